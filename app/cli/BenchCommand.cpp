@@ -1,0 +1,78 @@
+#include "CliUtil.hpp"
+#include "Commands.hpp"
+#include "cl/Context.hpp"
+#include "render/Renderer.hpp"
+#include "render/Roofline.hpp"
+#include "scene/SceneSource.hpp"
+
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
+namespace semshade::cli {
+namespace {
+
+struct BenchOptions {
+    std::string device;
+    int width = 1280, height = 720;
+    int runs = 7;
+    std::string atoms = "100000,1000000,2000000";
+};
+
+int runGBufferBench(const BenchOptions& o) {
+    if (o.runs < 5) throw std::invalid_argument("--runs must be at least 5 (medians of fewer runs mislead)");
+    cl::Context ctx(cl::selectDevice(o.device));
+    std::printf("device: %s | %s\n", ctx.device().platformName.c_str(), ctx.device().name.c_str());
+    const Roofline roof = measureRoofline(ctx);
+    std::printf("roofline: copy %.1f GB/s, FP32 FMA %.0f GFLOP/s (medians of 7)\n", roof.copyGBs, roof.fmaGflops);
+    std::printf("%-10s %9s %8s %10s %10s %11s %12s %10s\n", "atoms", "visible", "size", "total ms", "shade ms",
+                "Mspheres/s", "GB/s (frac)", "dev MB");
+    std::stringstream ss(o.atoms);
+    for (std::string item; std::getline(ss, item, ',');) {
+        const int n = std::stoi(item);
+        const Scene scene = makeSpheresScene(n, 1);
+        Renderer renderer(ctx, scene);
+        const Camera cam = makeCamera(scene, CameraSpec{}, o.width, o.height);
+        const FrameSize size = FrameSize::of(o.width, o.height);
+        std::vector<double> total, shade;
+        FrameStats last;
+        for (int i = 0; i < o.runs + 1; ++i) {
+            last = renderer.render(cam, size);
+            if (i == 0) continue; // compiles kernels for their work-group sizes
+            double sum = 0.0;
+            for (const auto& p : last.passes) sum += p.deviceMs;
+            total.push_back(sum);
+            const auto& launches = ctx.launches();
+            shade.push_back(cl::Context::milliseconds(launches.back()));
+        }
+        const double t = median(total);
+        // Bytes the G-buffer must at least move: its outputs (10 words per padded pixel) plus
+        // reading each bin entry's sphere and rectangle once.
+        const double bytes = double(size.plane()) * 40.0 + double(last.gbuffer.binEntries) * 36.0 +
+                             double(last.gbuffer.visibleAtoms) * 64.0;
+        const double gbs = bytes / (t * 1e-3) / 1e9;
+        std::printf("%-10d %9llu %4dx%-4d %10.2f %10.2f %11.1f %6.1f (%.2f) %10.1f\n", n,
+                    static_cast<unsigned long long>(last.gbuffer.visibleAtoms), o.width, o.height, t,
+                    median(shade), double(last.gbuffer.visibleAtoms) / (t * 1e-3) / 1e6, gbs, gbs / roof.copyGBs,
+                    double(last.gbuffer.deviceBytes) / 1e6);
+    }
+    std::printf("peak host memory: %.1f MB\n", double(peakHostBytes()) / 1e6);
+    return 0;
+}
+
+} // namespace
+
+Action addBenchCommand(CLI::App& app) {
+    auto o = std::make_shared<BenchOptions>();
+    CLI::App* bench = app.add_subcommand("bench", "Benchmarks (medians of >= 5 runs beside the machine's roofline)");
+    bench->require_subcommand(1);
+    CLI::App* g = bench->add_subcommand("gbuffer", "G-buffer: median ms and Mspheres/s per atom count");
+    g->add_option("--width", o->width)->capture_default_str();
+    g->add_option("--height", o->height)->capture_default_str();
+    g->add_option("--runs", o->runs, "Timed runs per configuration (>= 5)")->capture_default_str();
+    g->add_option("--atoms", o->atoms, "Comma-separated atom counts")->capture_default_str();
+    addDeviceOption(*g, o->device);
+    return [o] { return runGBufferBench(*o); };
+}
+
+} // namespace semshade::cli

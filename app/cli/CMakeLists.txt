@@ -1,0 +1,2 @@
+add_executable(semshade main.cpp DevicesCommand.cpp RenderCommand.cpp BenchCommand.cpp CliUtil.cpp)
+target_link_libraries(semshade PRIVATE semshade_core CLI11::CLI11)

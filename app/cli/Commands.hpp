@@ -1,0 +1,17 @@
+// Subcommands of the semshade CLI. Each registers its options on the CLI11 app and returns
+// the function to run when it was chosen.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace semshade::cli {
+
+using Action = std::function<int()>;
+
+Action addDevicesCommand(CLI::App& app);
+Action addRenderCommand(CLI::App& app);
+Action addBenchCommand(CLI::App& app);
+
+} // namespace semshade::cli

@@ -1,0 +1,154 @@
+#include "CliUtil.hpp"
+#include "Commands.hpp"
+#include "cl/Context.hpp"
+#include "io/AtomicFile.hpp"
+#include "render/Renderer.hpp"
+#include "scene/SceneSource.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+
+namespace semshade::cli {
+namespace {
+
+constexpr int kMaxSide = 16384;
+constexpr long long kMaxPixels = 8192LL * 8192LL;
+
+struct RenderOptions {
+    std::string scene = "builtin:spheres";
+    std::string out;
+    int width = 1280, height = 720;
+    double distance = 0.0;
+    std::string viewDir = "0,0,-1", up = "0,1,0";
+    double fov = 40.0;
+    double ortho = 0.0;
+    std::string aovs;
+    std::string stats;
+    std::string device;
+    CLI::Option* distanceOpt = nullptr;
+    CLI::Option* orthoOpt = nullptr;
+};
+
+std::vector<std::string> splitList(const std::string& text) {
+    std::vector<std::string> items;
+    std::stringstream ss(text);
+    for (std::string item; std::getline(ss, item, ',');)
+        if (!item.empty()) items.push_back(item);
+    return items;
+}
+
+std::filesystem::path aovPath(const std::filesystem::path& out, const std::string& name) {
+    std::filesystem::path p = out;
+    p.replace_filename(out.stem().string() + "." + name + ".exr");
+    return p;
+}
+
+int runRender(const RenderOptions& o) {
+    // Validate everything cheap before touching a device or allocating a frame.
+    if (o.width < 1 || o.height < 1 || o.width > kMaxSide || o.height > kMaxSide ||
+        (long long)o.width * o.height > kMaxPixels)
+        throw std::invalid_argument("--width/--height " + std::to_string(o.width) + "x" + std::to_string(o.height) +
+                                    ": each side must be 1.." + std::to_string(kMaxSide) +
+                                    " and the image at most 8192x8192 pixels");
+    const std::filesystem::path out = o.out;
+    if (!io::isSupportedImagePath(out))
+        throw std::invalid_argument("--out " + o.out + ": the extension must be .png or .exr");
+    io::checkWritableTarget(out);
+    if (!o.stats.empty()) io::checkWritableTarget(o.stats);
+    const auto aovs = splitList(o.aovs);
+    for (const auto& a : aovs) {
+        const auto& known = Renderer::aovNames();
+        if (std::find(known.begin(), known.end(), a) == known.end()) {
+            std::string list;
+            for (const auto& k : known) list += (list.empty() ? "" : ",") + k;
+            throw std::invalid_argument("--aov: unknown buffer '" + a + "' (known: " + list + ")");
+        }
+    }
+    CameraSpec camSpec;
+    camSpec.viewDir = parseVec3("--view-dir", o.viewDir);
+    camSpec.up = parseVec3("--up", o.up);
+    camSpec.fovYDegrees = o.fov;
+    if (o.distanceOpt->count()) camSpec.distance = o.distance;
+    if (o.orthoOpt->count()) camSpec.orthoHeight = o.ortho;
+
+    const Scene scene = loadScene(o.scene);
+    scene.validate();
+    const Camera camera = makeCamera(scene, camSpec, o.width, o.height);
+
+    cl::Context ctx(cl::selectDevice(o.device));
+    Renderer renderer(ctx, scene);
+    const FrameStats stats = renderer.render(camera, FrameSize::of(o.width, o.height));
+
+    io::writeImage(out, renderer.readAov("final"));
+    std::printf("wrote %s (%dx%d, %s, %llu atoms, %zu visible instances)\n", out.c_str(), o.width, o.height,
+                scene.name.c_str(), static_cast<unsigned long long>(scene.atomCount()),
+                stats.gbuffer.visibleInstances);
+    for (const auto& a : aovs) {
+        const auto p = aovPath(out, a);
+        io::writeImage(p, renderer.readAov(a));
+        std::printf("wrote %s\n", p.c_str());
+    }
+    if (!o.stats.empty()) {
+        nlohmann::ordered_json j;
+        j["device"] = ctx.device().platformName + " | " + ctx.device().name;
+        j["width"] = o.width;
+        j["height"] = o.height;
+        j["scene"] = {{"name", scene.name},
+                      {"atoms", scene.atomCount()},
+                      {"instances", scene.instances.size()},
+                      {"templates", scene.templates.size()}};
+        j["camera"] = {{"distance", camera.distance},
+                       {"orthographic", camera.orthographic},
+                       {"position", {camera.position.x, camera.position.y, camera.position.z}}};
+        auto passes = nlohmann::ordered_json::array();
+        double total = 0.0;
+        for (const auto& p : stats.passes) {
+            passes.push_back({{"name", p.pass}, {"launches", p.launches}, {"device_ms", p.deviceMs}});
+            total += p.deviceMs;
+        }
+        j["passes_run"] = passes;
+        j["device_ms_total"] = total;
+        j["wall_ms"] = stats.wallMs;
+        j["gbuffer"] = {{"visible_instances", stats.gbuffer.visibleInstances},
+                        {"visible_atoms", stats.gbuffer.visibleAtoms},
+                        {"bin_entries", stats.gbuffer.binEntries},
+                        {"device_bytes", stats.gbuffer.deviceBytes}};
+        j["peak_host_bytes"] = peakHostBytes();
+        io::writeFileAtomically(o.stats, j.dump(2) + "\n");
+        std::printf("wrote %s\n", o.stats.c_str());
+    }
+    return 0;
+}
+
+} // namespace
+
+Action addRenderCommand(CLI::App& app) {
+    auto o = std::make_shared<RenderOptions>();
+    CLI::App* cmd = app.add_subcommand("render", "Render a still image (and any buffer as EXR)");
+    cmd->add_option("--scene", o->scene, "Scene: builtin:sphere, builtin:spheres[?atoms=N&seed=S]")
+        ->capture_default_str();
+    cmd->add_option("--out", o->out, "Output image, .png (display) or .exr (float)")->required();
+    cmd->add_option("--width", o->width, "Image width in pixels")->capture_default_str();
+    cmd->add_option("--height", o->height, "Image height in pixels")->capture_default_str();
+    o->distanceOpt = cmd->add_option("--distance", o->distance,
+                                     "Camera to scene-centre distance in Å (default: frame the scene)");
+    cmd->add_option("--view-dir", o->viewDir, "Direction from camera to scene centre, x,y,z")
+        ->capture_default_str();
+    cmd->add_option("--up", o->up, "Up direction, x,y,z")->capture_default_str();
+    auto* fov = cmd->add_option("--fov", o->fov, "Vertical field of view in degrees (perspective)")
+                    ->capture_default_str();
+    o->orthoOpt = cmd->add_option("--ortho", o->ortho, "Orthographic projection with this view height in Å");
+    fov->excludes(o->orthoOpt);
+    cmd->add_option("--aov", o->aovs,
+                    "Comma-separated buffers written next to --out as STEM.NAME.exr: "
+                    "position,normal,depth,id,albedo,final");
+    cmd->add_option("--stats", o->stats, "Write frame statistics (device, per-pass ms, memory) as JSON");
+    addDeviceOption(*cmd, o->device);
+    return [o] { return runRender(*o); };
+}
+
+} // namespace semshade::cli

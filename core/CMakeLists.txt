@@ -1,0 +1,33 @@
+# Kernel sources are embedded into the library so binaries run from anywhere; the
+# embedding keeps each file's repository path so build logs name real files.
+file(GLOB SEMSHADE_KERNEL_FILES CONFIGURE_DEPENDS
+     ${CMAKE_SOURCE_DIR}/kernels/*.cl ${CMAKE_SOURCE_DIR}/kernels/shared/*.h)
+set(SEMSHADE_EMBEDDED_KERNELS ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_kernels.cpp)
+add_custom_command(
+  OUTPUT ${SEMSHADE_EMBEDDED_KERNELS}
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_ROOT=${CMAKE_SOURCE_DIR} -DOUTPUT=${SEMSHADE_EMBEDDED_KERNELS}
+          -P ${CMAKE_SOURCE_DIR}/cmake/EmbedKernels.cmake
+  DEPENDS ${SEMSHADE_KERNEL_FILES} ${CMAKE_SOURCE_DIR}/cmake/EmbedKernels.cmake
+  COMMENT "Embedding OpenCL kernel sources")
+
+add_library(semshade_core STATIC
+  cl/Context.cpp
+  cl/Device.cpp
+  cl/Error.cpp
+  cl/KernelSources.cpp
+  cl/ProgramCache.cpp
+  io/AtomicFile.cpp
+  io/Image.cpp
+  passes/GBufferPass.cpp
+  render/Camera.cpp
+  render/Roofline.cpp
+  render/Renderer.cpp
+  scene/BuiltinScenes.cpp
+  scene/Scene.cpp
+  ${SEMSHADE_EMBEDDED_KERNELS})
+target_include_directories(semshade_core PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}
+  ${CMAKE_SOURCE_DIR}/kernels)
+target_compile_definitions(semshade_core PUBLIC CL_TARGET_OPENCL_VERSION=300 GLM_FORCE_XYZW_ONLY)
+target_link_libraries(semshade_core PUBLIC OpenCL::OpenCL glm::glm nlohmann_json::nlohmann_json
+  OpenImageIO::OpenImageIO Threads::Threads)

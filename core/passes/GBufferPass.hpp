@@ -1,0 +1,46 @@
+// GBufferPass: instances → camera-space spheres → tile bins → exact nearest ray–sphere hit
+// per pixel (kernels/gbuffer.cl). Instances outside the view frustum are culled on the host
+// from their bounding spheres before any atom is touched.
+#pragma once
+
+#include "passes/GBuffer.hpp"
+#include "render/Camera.hpp"
+#include "scene/Scene.hpp"
+
+#include <cstdint>
+#include <string>
+
+namespace semshade {
+
+struct GBufferStats {
+    size_t visibleInstances = 0;
+    uint64_t visibleAtoms = 0;
+    size_t binEntries = 0;
+    size_t deviceBytes = 0; ///< scratch + output buffers this pass holds
+    int slices = 0;
+};
+
+class GBufferPass {
+  public:
+    static constexpr const char* kName = "gbuffer";
+    /// Depth slices per tile: more slices → finer front-to-back early-out, more counters.
+    static constexpr int kSlices = 32;
+
+    explicit GBufferPass(cl::Context& ctx);
+
+    /// Uploads the scene's templates (atoms and colours); instances are read every frame.
+    void setScene(const Scene& scene);
+    /// Renders into `out` (allocated to the frame size). Launches are recorded under kName.
+    GBufferStats render(const Camera& camera, const FrameSize& size, GBuffer& out);
+
+  private:
+    void ensure(cl::Buffer& b, size_t bytes);
+
+    cl::Context& ctx_;
+    const Scene* scene_ = nullptr;
+    std::vector<uint32_t> templateAtomOffset_;
+    cl::Buffer atoms_, atomColors_;
+    cl::Buffer instances_, chunks_, spheres_, rects_, binCounts_, binStart_, cursor_, entries_;
+};
+
+} // namespace semshade

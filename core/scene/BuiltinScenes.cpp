@@ -1,0 +1,142 @@
+#include "scene/SceneSource.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+namespace semshade {
+namespace {
+
+template <typename T> T parseNumber(const SceneSpec& spec, const std::string& key, T fallback, T lo, T hi) {
+    const auto it = spec.params.find(key);
+    if (it == spec.params.end()) return fallback;
+    T value{};
+    const std::string& s = it->second;
+    const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+    if (ec != std::errc() || ptr != s.data() + s.size())
+        throw std::invalid_argument("scene " + spec.name + ": parameter " + key + "='" + s + "' is not a number");
+    if (value < lo || value > hi)
+        throw std::invalid_argument("scene " + spec.name + ": parameter " + key + "=" + s + " is outside [" +
+                                    std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return value;
+}
+
+void rejectUnknown(const SceneSpec& spec, std::initializer_list<const char*> known) {
+    for (const auto& [key, value] : spec.params) {
+        bool ok = false;
+        for (const char* k : known) ok = ok || key == k;
+        if (!ok) {
+            std::string list;
+            for (const char* k : known) list += std::string(list.empty() ? "" : ", ") + k;
+            throw std::invalid_argument("scene " + spec.name + ": unknown parameter '" + key + "' (known: " +
+                                        (list.empty() ? "none" : list) + ")");
+        }
+    }
+}
+
+} // namespace
+
+SceneSpec parseSceneSpec(const std::string& text) {
+    SceneSpec spec;
+    const auto q = text.find('?');
+    spec.name = text.substr(0, q);
+    if (spec.name.empty()) throw std::invalid_argument("empty scene name");
+    if (q == std::string::npos) return spec;
+    std::string rest = text.substr(q + 1);
+    size_t start = 0;
+    while (start <= rest.size()) {
+        const auto amp = rest.find('&', start);
+        const std::string pair = rest.substr(start, amp == std::string::npos ? std::string::npos : amp - start);
+        const auto eq = pair.find('=');
+        if (pair.empty() || eq == std::string::npos || eq == 0)
+            throw std::invalid_argument("scene " + text + ": expected key=value, got '" + pair + "'");
+        spec.params[pair.substr(0, eq)] = pair.substr(eq + 1);
+        if (amp == std::string::npos) break;
+        start = amp + 1;
+    }
+    return spec;
+}
+
+Scene makeSphereScene(glm::dvec3 centre, double radius) {
+    Scene s;
+    s.name = "builtin:sphere";
+    const int node = s.addNode("sphere", -1, packColor(230, 120, 60));
+    MoleculeTemplate t;
+    t.name = "sphere";
+    t.atoms.push_back(glm::vec4(0.0f, 0.0f, 0.0f, static_cast<float>(radius)));
+    t.colors.push_back(packColor(230, 120, 60));
+    t.elements.push_back("C");
+    s.templates.push_back(t);
+    Instance inst;
+    inst.node = static_cast<uint32_t>(node);
+    inst.position = centre;
+    s.instances.push_back(inst);
+    s.finalize();
+    return s;
+}
+
+Scene makeSpheresScene(int atoms, uint32_t seed) {
+    Scene s;
+    s.name = "builtin:spheres";
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+    std::normal_distribution<double> gauss(0.0, 1.0);
+
+    const int cluster = s.addNode("cluster", -1, packColor(90, 150, 220));
+    const int core = s.addNode("core", cluster, packColor(235, 170, 60));
+    const int satellite = s.addNode("satellite", -1, packColor(120, 200, 120));
+    const PackedColor palette[3] = {packColor(90, 150, 220), packColor(235, 170, 60), packColor(120, 200, 120)};
+
+    // Three molecule shapes: compact blobs of about 12 atoms, carbon-sized spheres.
+    for (int k = 0; k < 3; ++k) {
+        MoleculeTemplate t;
+        t.name = "blob" + std::to_string(k);
+        const int n = 10 + 2 * k;
+        for (int i = 0; i < n; ++i) {
+            glm::vec3 p;
+            do p = glm::vec3(unit(rng), unit(rng), unit(rng));
+            while (glm::dot(p, p) > 1.0f);
+            t.atoms.push_back(glm::vec4(p * 3.5f, 1.5f + 0.3f * unit(rng)));
+            t.colors.push_back(palette[k]);
+            t.elements.push_back("C");
+        }
+        s.templates.push_back(t);
+    }
+    const int molecules = std::max(1, atoms / 12);
+    for (int i = 0; i < molecules; ++i) {
+        Instance inst;
+        const int group = i % 5 == 0 ? 2 : (i % 3 == 0 ? 1 : 0);
+        const uint32_t nodes[3] = {uint32_t(cluster), uint32_t(core), uint32_t(satellite)};
+        inst.node = nodes[group];
+        inst.templateIndex = static_cast<uint32_t>(group);
+        const double spread = group == 1 ? 6.0 : 13.0;
+        glm::dvec3 p(gauss(rng), gauss(rng), gauss(rng));
+        inst.position = p * spread * std::cbrt(molecules / 250.0) + (group == 2 ? glm::dvec3(40.0, 8.0, 0.0)
+                                                                              : glm::dvec3(0.0));
+        inst.rotation = glm::normalize(glm::dquat(gauss(rng), gauss(rng), gauss(rng), gauss(rng)));
+        s.instances.push_back(inst);
+    }
+    s.finalize();
+    return s;
+}
+
+Scene loadScene(const std::string& text) {
+    const SceneSpec spec = parseSceneSpec(text);
+    if (spec.name == "builtin:sphere") {
+        rejectUnknown(spec, {"radius"});
+        return makeSphereScene(glm::dvec3(0.0), parseNumber(spec, "radius", 10.0, 1e-3, 1e6));
+    }
+    if (spec.name == "builtin:spheres") {
+        rejectUnknown(spec, {"atoms", "seed"});
+        return makeSpheresScene(parseNumber(spec, "atoms", 3000, 1, 50'000'000),
+                                parseNumber<uint32_t>(spec, "seed", 1u, 0u, 0xffffffffu));
+    }
+    if (spec.name.rfind("builtin:", 0) == 0)
+        throw std::invalid_argument("unknown built-in scene '" + spec.name +
+                                    "' (available: builtin:sphere, builtin:spheres)");
+    throw std::invalid_argument(spec.name + ": scene files are not supported yet (use builtin:sphere or "
+                                            "builtin:spheres)");
+}
+
+} // namespace semshade

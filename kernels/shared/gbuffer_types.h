@@ -1,0 +1,55 @@
+/* G-buffer pass data shared by host and device: layouts are explicit (no float3, which is
+ * 16 bytes in OpenCL C) and checked by size on the host. */
+#ifndef SEMSHADE_GBUFFER_TYPES_H
+#define SEMSHADE_GBUFFER_TYPES_H
+
+#include "shared/cl_compat.h"
+
+/* Screen tiles are TILE×TILE pixels; buffers are padded to whole tiles, so every row of a
+ * tile is a full LANES-wide vector store. */
+#define SEMSHADE_TILE 16
+/* Atoms of one instance are transformed in chunks of this many work-items. */
+#define SEMSHADE_CHUNK 64
+/* Background pixels carry this id (instance and atom); depth 0, normal and position 0. */
+#define SEMSHADE_BACKGROUND 0xffffffffu
+
+/* A visible instance, transformed on the host in double precision into camera space:
+ * view = rot * local + trans. */
+typedef struct {
+    ss_float rot[9];   /* row-major 3×3 */
+    ss_float trans[3];
+    ss_uint atomOffset; /* first atom of its template in the packed template atom array */
+    ss_uint instanceId; /* index into Scene::instances */
+    ss_uint color;      /* 0xAABBGGRR; alpha 0 → per-atom colours */
+    ss_uint pad;
+} SemshadeVisibleInstance;
+SEMSHADE_STATIC_ASSERT(sizeof(SemshadeVisibleInstance) == 64, "VisibleInstance layout");
+
+/* SEMSHADE_CHUNK consecutive atoms of one visible instance. */
+typedef struct {
+    ss_uint visible;   /* index into the visible-instance array */
+    ss_uint firstAtom; /* first atom within the template */
+    ss_uint count;     /* atoms in this chunk, 1..SEMSHADE_CHUNK */
+    ss_uint pad;
+} SemshadeChunk;
+SEMSHADE_STATIC_ASSERT(sizeof(SemshadeChunk) == 16, "Chunk layout");
+
+typedef struct {
+    ss_uint width, height;   /* image size */
+    ss_uint pitch;           /* padded row length = tilesX * TILE */
+    ss_uint tilesX, tilesY;
+    ss_uint slices;          /* depth slices per tile for front-to-back early-out */
+    ss_uint sphereSlots;     /* chunks * SEMSHADE_CHUNK */
+    ss_uint orthographic;    /* 0 perspective, 1 orthographic */
+    ss_float tanHalfFovY;    /* perspective: ray y = ndcY * tanHalfFovY */
+    ss_float orthoHalfHeight;
+    ss_float aspect;         /* width / height */
+    ss_float nearZ;          /* hits with view z below this are clipped */
+    ss_float sliceZ0;        /* near depth of slice 0 */
+    ss_float sliceDepth;     /* depth extent of one slice */
+    ss_float invSliceDepth;
+    ss_float pad;
+} SemshadeGBufferParams;
+SEMSHADE_STATIC_ASSERT(sizeof(SemshadeGBufferParams) == 64, "GBufferParams layout");
+
+#endif

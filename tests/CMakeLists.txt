@@ -1,0 +1,13 @@
+find_package(GTest REQUIRED)
+add_executable(semshade_tests
+  test_main.cpp
+  gbuffer_test.cpp
+  runtime_test.cpp)
+target_link_libraries(semshade_tests PRIVATE semshade_core GTest::gtest)
+# Kernel binaries cached inside the build tree, never in the user's home, so tests never
+# see binaries from another checkout.
+set(SEMSHADE_TEST_ENV "SEMSHADE_CACHE_DIR=${CMAKE_BINARY_DIR}/kernel-cache;POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
+include(GoogleTest)
+gtest_discover_tests(semshade_tests PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+add_test(NAME cli_errors COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_errors.sh $<TARGET_FILE:semshade>)
+set_tests_properties(cli_errors PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}")
