@@ -18,7 +18,9 @@ add_library(semshade_core STATIC
   cl/ProgramCache.cpp
   io/AtomicFile.cpp
   io/Image.cpp
+  passes/FrameInputs.cpp
   passes/GBufferPass.cpp
+  preset/ParameterTable.cpp
   render/Camera.cpp
   render/Roofline.cpp
   render/Renderer.cpp

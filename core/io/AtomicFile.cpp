@@ -4,7 +4,9 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 #include <system_error>
 
@@ -13,9 +15,16 @@ namespace fs = std::filesystem;
 
 fs::path temporarySibling(const fs::path& target) {
     static std::atomic<unsigned> counter{0};
-    const std::string tag = ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+    // Built by append: GCC 12 warns falsely (-Wrestrict) on `"." + std::string` here.
+    std::string name(1, '.');
+    name += target.stem().string();
+    name += ".tmp";
+    name += std::to_string(::getpid());
+    name += '-';
+    name += std::to_string(counter++);
+    name += target.extension().string();
     fs::path t = target;
-    t.replace_filename("." + target.stem().string() + tag + target.extension().string());
+    t.replace_filename(name);
     return t;
 }
 
@@ -63,9 +72,18 @@ void checkWritableTarget(const fs::path& target) {
     std::error_code ec;
     if (!fs::is_directory(dir, ec))
         throw std::runtime_error(target.string() + ": directory " + dir.string() + " does not exist");
-    if (::access(dir.c_str(), W_OK) != 0)
-        throw std::runtime_error(target.string() + ": directory " + dir.string() + " is not writable");
     if (fs::is_directory(target, ec)) throw std::runtime_error(target.string() + ": is a directory");
+    // Probe by creating (and removing) the temporary sibling the writer will use: access(W_OK)
+    // says yes to root on read-only or special filesystems where creating a file still fails.
+    const fs::path probe = temporarySibling(target);
+    const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+    if (fd < 0) {
+        const int err = errno;
+        throw std::runtime_error(target.string() + ": directory " + dir.string() + " is not writable (" +
+                                 std::strerror(err) + ")");
+    }
+    ::close(fd);
+    ::unlink(probe.c_str());
 }
 
 } // namespace semshade::io

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <random>
 #include <stdexcept>
 
@@ -41,7 +42,8 @@ SceneSpec parseSceneSpec(const std::string& text) {
     SceneSpec spec;
     const auto q = text.find('?');
     spec.name = text.substr(0, q);
-    if (spec.name.empty()) throw std::invalid_argument("empty scene name");
+    if (spec.name.empty())
+        throw std::invalid_argument("empty scene name (use builtin:sphere, builtin:spheres or a file path)");
     if (q == std::string::npos) return spec;
     std::string rest = text.substr(q + 1);
     size_t start = 0;
@@ -135,8 +137,13 @@ Scene loadScene(const std::string& text) {
     if (spec.name.rfind("builtin:", 0) == 0)
         throw std::invalid_argument("unknown built-in scene '" + spec.name +
                                     "' (available: builtin:sphere, builtin:spheres)");
-    throw std::invalid_argument(spec.name + ": scene files are not supported yet (use builtin:sphere or "
-                                            "builtin:spheres)");
+    std::error_code ec;
+    if (!std::filesystem::exists(spec.name, ec))
+        throw std::invalid_argument("scene file " + spec.name +
+                                    ": no such file (built-in scenes: builtin:sphere, builtin:spheres)");
+    throw std::invalid_argument("scene file " + spec.name +
+                                ": reading scene files arrives in a later version of semshade (use "
+                                "builtin:sphere or builtin:spheres for now)");
 }
 
 } // namespace semshade

@@ -1,0 +1,292 @@
+#include "preset/ParameterTable.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+namespace semshade {
+namespace {
+
+#define FIELD(member) [](Settings& s) -> void* { return &s.member; }
+
+std::vector<ParamDef> buildTable() {
+    using K = ParamKind;
+    const std::vector<std::string_view> modes = {"semantic", "ssdo", "ssao", "flat"};
+    const std::vector<std::string_view> tones = {"aces", "reinhard", "linear"};
+    return {
+        {"shading.mode", K::Enum, 0, 0, "", "semantic: hierarchy-aware SSDO; ssdo: same without the region test; "
+         "ssao: scalar AO multiplied onto the lighting; flat: no occlusion or shadows", modes, FIELD(mode)},
+        {"levels.thresholds", K::FloatList, 0, 1e9, "Å", "Camera-to-scene-centre distances, descending, one per "
+         "level; between two, both region sets are blended; empty: derived from the scene radius", {},
+         FIELD(thresholds)},
+        {"levels.list", K::IntList, 0, 64, "", "Explicit level numbers (0..D compartment depth, D+1 molecules, "
+         "D+2 atoms); empty: every level in order", {}, FIELD(levels)},
+        {"occlusion.samples", K::Int, 0, 256, "", "Hemisphere samples per radius and pixel", {}, FIELD(samples)},
+        {"occlusion.near_radius", K::Float, 0.01, 1e5, "Å", "Sampling radius for atom-scale occlusion", {},
+         FIELD(nearRadius)},
+        {"occlusion.far_radius", K::Float, 0.01, 1e6, "Å", "Sampling radius for molecule- and compartment-scale "
+         "occlusion; total visibility is the product of both radii", {}, FIELD(farRadius)},
+        {"occlusion.bias", K::Float, 0, 1e3, "Å", "Depth bias: a surface must be this much in front of a sample "
+         "to occlude it", {}, FIELD(occlusionBias)},
+        {"occlusion.strength", K::Float, 0, 1, "", "0 disables occlusion", {}, FIELD(occlusionStrength)},
+        {"occlusion.halton", K::Bool, 0, 1, "", "Halton sample points (off: hashed random points)", {},
+         FIELD(halton)},
+        {"occlusion.pixel_rotation", K::Bool, 0, 1, "", "Per-pixel Cranley-Patterson rotation of the samples "
+         "(off: every pixel uses the same points, giving banding)", {}, FIELD(pixelRotation)},
+        {"environment.sky", K::Color, 0, 16, "linear RGB", "Environment light from above (view-space up)", {},
+         FIELD(skyColor)},
+        {"environment.ground", K::Color, 0, 16, "linear RGB", "Environment light from below", {},
+         FIELD(groundColor)},
+        {"environment.intensity", K::Float, 0, 16, "", "Scale of the environment (ambient) light", {},
+         FIELD(ambientIntensity)},
+        {"bounce.strength", K::Float, 0, 8, "", "One-bounce indirect light; 0 disables the bounce pass", {},
+         FIELD(bounceStrength)},
+        {"bounce.samples", K::Int, 1, 64, "", "Directions searched for senders per pixel", {},
+         FIELD(bounceSamples)},
+        {"bounce.steps", K::Int, 1, 64, "", "Fixed steps along each direction", {}, FIELD(bounceSteps)},
+        {"bounce.radius", K::Float, 0.01, 1e5, "Å", "How far senders are searched", {}, FIELD(bounceRadius)},
+        {"blur.occlusion_radius", K::Int, 0, 32, "px", "Bilateral blur of the occlusion; 0 disables", {},
+         FIELD(occlusionBlurRadius)},
+        {"blur.bounce_radius", K::Int, 0, 32, "px", "Bilateral blur of the bounce; 0 disables", {},
+         FIELD(bounceBlurRadius)},
+        {"blur.shadow_radius", K::Int, 0, 32, "px", "Bilateral blur of the shadow (soft shadows); 0 disables", {},
+         FIELD(shadowBlurRadius)},
+        {"blur.depth_sigma", K::Float, 1e-4, 1, "", "Relative depth difference at which blur weights fall to 1/e",
+         {}, FIELD(blurDepthSigma)},
+        {"blur.normal_power", K::Float, 0, 128, "", "Exponent of the normal-similarity weight", {},
+         FIELD(blurNormalPower)},
+        {"shadow.steps", K::Int, 1, 256, "", "Depth-buffer march steps toward the key light", {},
+         FIELD(shadowSteps)},
+        {"shadow.max_distance", K::Float, 0.01, 1e6, "Å", "Length of the shadow march", {},
+         FIELD(shadowMaxDistance)},
+        {"shadow.thickness", K::Float, 0.01, 1e6, "Å", "Assumed thickness of depth-buffer surfaces", {},
+         FIELD(shadowThickness)},
+        {"shadow.strength", K::Float, 0, 1, "", "How much a blocked key light darkens; 0 disables shadows", {},
+         FIELD(shadowStrength)},
+        {"light.key.direction", K::Direction, -1, 1, "view space", "Toward the key light (the only shadowed one)",
+         {}, FIELD(key.direction)},
+        {"light.key.color", K::Color, 0, 16, "linear RGB", "Key light colour", {}, FIELD(key.color)},
+        {"light.key.intensity", K::Float, 0, 64, "", "Key light intensity; 0 also disables shadows", {},
+         FIELD(key.intensity)},
+        {"light.fill.direction", K::Direction, -1, 1, "view space", "Toward the fill light", {},
+         FIELD(fill.direction)},
+        {"light.fill.color", K::Color, 0, 16, "linear RGB", "Fill light colour", {}, FIELD(fill.color)},
+        {"light.fill.intensity", K::Float, 0, 64, "", "Fill light intensity", {}, FIELD(fill.intensity)},
+        {"light.back.direction", K::Direction, -1, 1, "view space", "Toward the back (rim) light", {},
+         FIELD(back.direction)},
+        {"light.back.color", K::Color, 0, 16, "linear RGB", "Back light colour", {}, FIELD(back.color)},
+        {"light.back.intensity", K::Float, 0, 64, "", "Back light intensity", {}, FIELD(back.intensity)},
+        {"image.exposure", K::Float, -16, 16, "stops", "Exposure before tone mapping", {}, FIELD(exposure)},
+        {"image.tone_mapping", K::Enum, 0, 0, "", "Tone curve", tones, FIELD(toneMapping)},
+        {"image.background", K::Color, 0, 16, "linear RGB", "Background colour", {}, FIELD(backgroundColor)},
+    };
+}
+#undef FIELD
+
+std::string formatNumber(double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.9g", v);
+    return buf;
+}
+
+double parseDouble(const ParamDef& p, const std::string& text) {
+    double v = 0.0;
+    const char* begin = text.data();
+    const char* end = begin + text.size();
+    const auto [ptr, ec] = std::from_chars(begin, end, v);
+    if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(v))
+        throw std::invalid_argument(std::string(p.name) + ": '" + text + "' is not a number");
+    if (v < p.min || v > p.max)
+        throw std::invalid_argument(std::string(p.name) + ": " + text + " is outside " + p.rangeText());
+    return v;
+}
+
+std::vector<std::string> splitCommas(const std::string& text) {
+    std::vector<std::string> parts;
+    if (text.empty()) return parts;
+    std::stringstream ss(text);
+    for (std::string part; std::getline(ss, part, ',');) parts.push_back(part);
+    if (text.back() == ',') parts.push_back("");
+    return parts;
+}
+
+size_t editDistance(std::string_view a, std::string_view b) {
+    std::vector<size_t> row(b.size() + 1);
+    for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (size_t i = 1; i <= a.size(); ++i) {
+        size_t prev = row[0];
+        row[0] = i;
+        for (size_t j = 1; j <= b.size(); ++j) {
+            const size_t cur = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, prev + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            prev = cur;
+        }
+    }
+    return row[b.size()];
+}
+
+} // namespace
+
+std::string ParamDef::flag() const {
+    std::string f = "--" + std::string(name);
+    std::replace(f.begin(), f.end(), '.', '-');
+    std::replace(f.begin(), f.end(), '_', '-');
+    return f;
+}
+
+std::string ParamDef::rangeText() const {
+    if (kind == ParamKind::Enum) {
+        std::string names;
+        for (auto n : enumNames) names += (names.empty() ? "" : "|") + std::string(n);
+        return "{" + names + "}";
+    }
+    if (kind == ParamKind::Bool) return "{true|false}";
+    std::string r = "[" + formatNumber(min) + ", " + formatNumber(max) + "]";
+    if (!unit.empty()) r += " " + std::string(unit);
+    return r;
+}
+
+void ParamDef::set(Settings& s, const std::string& text) const {
+    void* f = field(s);
+    switch (kind) {
+    case ParamKind::Float: *static_cast<float*>(f) = float(parseDouble(*this, text)); return;
+    case ParamKind::Int: {
+        const double v = parseDouble(*this, text);
+        if (v != std::floor(v)) throw std::invalid_argument(std::string(name) + ": " + text + " is not an integer");
+        *static_cast<int*>(f) = int(v);
+        return;
+    }
+    case ParamKind::Bool:
+        if (text == "true" || text == "1" || text == "on") *static_cast<bool*>(f) = true;
+        else if (text == "false" || text == "0" || text == "off") *static_cast<bool*>(f) = false;
+        else throw std::invalid_argument(std::string(name) + ": '" + text + "' is not one of " + rangeText());
+        return;
+    case ParamKind::Enum: {
+        const auto it = std::find(enumNames.begin(), enumNames.end(), text);
+        if (it == enumNames.end())
+            throw std::invalid_argument(std::string(name) + ": '" + text + "' is not one of " + rangeText());
+        // Every Enum field is an int-sized scoped enum.
+        *static_cast<int*>(f) = int(it - enumNames.begin());
+        return;
+    }
+    case ParamKind::Color:
+    case ParamKind::Direction: {
+        const auto parts = splitCommas(text);
+        if (parts.size() != 3)
+            throw std::invalid_argument(std::string(name) + ": '" + text + "' needs three comma-separated numbers");
+        std::array<float, 3> v{};
+        for (int i = 0; i < 3; ++i) v[i] = float(parseDouble(*this, parts[i]));
+        if (kind == ParamKind::Direction) {
+            const double len = std::sqrt(double(v[0]) * v[0] + double(v[1]) * v[1] + double(v[2]) * v[2]);
+            if (len < 1e-6) throw std::invalid_argument(std::string(name) + ": direction must not be zero");
+            for (auto& c : v) c = float(c / len);
+        }
+        *static_cast<std::array<float, 3>*>(f) = v;
+        return;
+    }
+    case ParamKind::FloatList: {
+        std::vector<float> v;
+        for (const auto& part : splitCommas(text)) v.push_back(float(parseDouble(*this, part)));
+        *static_cast<std::vector<float>*>(f) = v;
+        return;
+    }
+    case ParamKind::IntList: {
+        std::vector<int> v;
+        for (const auto& part : splitCommas(text)) {
+            const double d = parseDouble(*this, part);
+            if (d != std::floor(d)) throw std::invalid_argument(std::string(name) + ": " + part + " is not an integer");
+            v.push_back(int(d));
+        }
+        *static_cast<std::vector<int>*>(f) = v;
+        return;
+    }
+    }
+}
+
+std::string ParamDef::get(const Settings& cs) const {
+    Settings& s = const_cast<Settings&>(cs); // field() is shared by readers and writers
+    void* f = field(s);
+    switch (kind) {
+    case ParamKind::Float: return formatNumber(*static_cast<float*>(f));
+    case ParamKind::Int: return std::to_string(*static_cast<int*>(f));
+    case ParamKind::Bool: return *static_cast<bool*>(f) ? "true" : "false";
+    case ParamKind::Enum: return std::string(enumNames.at(size_t(*static_cast<int*>(f))));
+    case ParamKind::Color:
+    case ParamKind::Direction: {
+        const auto& v = *static_cast<std::array<float, 3>*>(f);
+        return formatNumber(v[0]) + "," + formatNumber(v[1]) + "," + formatNumber(v[2]);
+    }
+    case ParamKind::FloatList: {
+        std::string out;
+        for (float x : *static_cast<std::vector<float>*>(f)) out += (out.empty() ? "" : ",") + formatNumber(x);
+        return out;
+    }
+    case ParamKind::IntList: {
+        std::string out;
+        for (int x : *static_cast<std::vector<int>*>(f)) out += (out.empty() ? "" : ",") + std::to_string(x);
+        return out;
+    }
+    }
+    return {};
+}
+
+const std::vector<ParamDef>& parameterTable() {
+    static const std::vector<ParamDef> table = buildTable();
+    return table;
+}
+
+const ParamDef* findParameter(std::string_view name) {
+    for (const auto& p : parameterTable())
+        if (p.name == name) return &p;
+    return nullptr;
+}
+
+std::string closestParameterName(std::string_view name) {
+    std::string best;
+    size_t bestDistance = 4; // farther than this is not a typo
+    for (const auto& p : parameterTable()) {
+        const size_t d = editDistance(name, p.name);
+        if (d < bestDistance) {
+            bestDistance = d;
+            best = std::string(p.name);
+        }
+    }
+    return best;
+}
+
+void applyQuality(Settings& s, Quality q) {
+    // Counts per level, XeGTAO-style; the accuracy/time sweep retunes them from measurements.
+    struct Level { int samples, bounceSamples, shadowSteps, blur; };
+    static constexpr Level levels[] = {{4, 2, 8, 2}, {8, 4, 16, 3}, {16, 8, 32, 4}, {48, 16, 64, 4}};
+    const Level& l = levels[int(q)];
+    s.samples = l.samples;
+    s.bounceSamples = l.bounceSamples;
+    s.shadowSteps = l.shadowSteps;
+    s.occlusionBlurRadius = s.occlusionBlurRadius > 0 ? l.blur : 0;
+    s.bounceBlurRadius = s.bounceBlurRadius > 0 ? l.blur : 0;
+    s.shadowBlurRadius = s.shadowBlurRadius > 0 ? std::max(1, l.blur - 1) : 0;
+}
+
+Quality parseQuality(const std::string& name) {
+    if (name == "low") return Quality::Low;
+    if (name == "medium") return Quality::Medium;
+    if (name == "high") return Quality::High;
+    if (name == "ultra") return Quality::Ultra;
+    throw std::invalid_argument("--quality '" + name + "' is not one of {low|medium|high|ultra}");
+}
+
+ShadingMode parseShadingMode(const std::string& name) {
+    Settings s;
+    findParameter("shading.mode")->set(s, name);
+    return s.mode;
+}
+
+const char* toString(ShadingMode m) {
+    static const char* names[] = {"semantic", "ssdo", "ssao", "flat"};
+    return names[int(m)];
+}
+
+} // namespace semshade

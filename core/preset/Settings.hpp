@@ -1,0 +1,94 @@
+// Every shading parameter as a plain struct (XeGTAO's GTAOSettings, Filament's *Options).
+// Values, ranges, units and descriptions live in ParameterTable.cpp, the one table presets,
+// CLI flags and studio widgets are generated from; defaults here must match that table
+// (a test checks it).
+#pragma once
+
+#include <array>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace semshade {
+
+enum class ShadingMode { Semantic, Ssdo, Ssao, Flat };
+enum class ToneMapping { Aces, Reinhard, Linear };
+enum class Quality { Low, Medium, High, Ultra };
+
+using Rgb = std::array<float, 3>;
+using Vec3f = std::array<float, 3>;
+
+struct LightSettings {
+    Vec3f direction{0.0f, 0.0f, -1.0f}; ///< view space, pointing from the surface toward the light
+    Rgb color{1.0f, 1.0f, 1.0f};
+    float intensity = 1.0f;
+};
+
+/// Per-region flags; unset values inherit from the parent compartment (root default: true).
+struct RegionFlagOverrides {
+    std::optional<bool> castsOcclusion, receivesOcclusion, castsShadow, receivesShadow;
+    bool empty() const { return !castsOcclusion && !receivesOcclusion && !castsShadow && !receivesShadow; }
+};
+
+struct Settings {
+    ShadingMode mode = ShadingMode::Semantic;
+
+    // Semantic levels. thresholds: camera→scene-centre distances in Å, descending, one per
+    // level; empty → derived from the scene radius. levels: explicit list of level numbers
+    // (0..D compartment depths, D+1 molecules, D+2 atoms); empty → all of them in order.
+    std::vector<float> thresholds;
+    std::vector<int> levels;
+
+    // Occlusion (semantic SSDO).
+    int samples = 16;           ///< per radius
+    float nearRadius = 6.0f;    ///< Å, atom-scale occlusion
+    float farRadius = 60.0f;    ///< Å, molecule/compartment-scale occlusion
+    float occlusionBias = 0.5f; ///< Å, depth bias against self-occlusion
+    float occlusionStrength = 1.0f;
+    bool halton = true;        ///< Halton points (false: plain hashed random)
+    bool pixelRotation = true; ///< per-pixel Cranley–Patterson rotation
+    Rgb skyColor{0.85f, 0.9f, 1.0f};
+    Rgb groundColor{0.35f, 0.3f, 0.28f};
+    float ambientIntensity = 0.6f;
+
+    // Bounce.
+    float bounceStrength = 0.5f;
+    int bounceSamples = 8;
+    int bounceSteps = 4;
+    float bounceRadius = 20.0f; ///< Å
+
+    // Bilateral blur (radius in pixels; 0 disables that blur).
+    int occlusionBlurRadius = 4;
+    int bounceBlurRadius = 4;
+    int shadowBlurRadius = 3;
+    float blurDepthSigma = 0.02f; ///< relative depth difference at which weights fall to e^-1
+    float blurNormalPower = 8.0f;
+
+    // Shadow march toward the key light.
+    int shadowSteps = 32;
+    float shadowMaxDistance = 150.0f; ///< Å
+    float shadowThickness = 20.0f;    ///< Å, how deep a depth-buffer surface is assumed to be
+    float shadowStrength = 0.85f;
+
+    // Three-point lighting, view space.
+    LightSettings key{{-0.45f, 0.55f, -0.7f}, {1.0f, 0.97f, 0.92f}, 1.6f};
+    LightSettings fill{{0.6f, 0.1f, -0.8f}, {0.85f, 0.9f, 1.0f}, 0.35f};
+    LightSettings back{{0.1f, 0.45f, 0.9f}, {1.0f, 1.0f, 1.0f}, 0.6f};
+
+    // Image.
+    float exposure = 0.0f; ///< stops
+    ToneMapping toneMapping = ToneMapping::Aces;
+    Rgb backgroundColor{0.02f, 0.02f, 0.025f};
+
+    // Per-region flags keyed by hierarchy path ("virion/capsid").
+    std::map<std::string, RegionFlagOverrides> regionFlags;
+};
+
+/// Sample counts, march steps and blur radii of a quality level.
+void applyQuality(Settings& s, Quality q);
+Quality parseQuality(const std::string& name); ///< throws std::invalid_argument listing the names
+ShadingMode parseShadingMode(const std::string& name);
+const char* toString(ShadingMode m);
+
+} // namespace semshade
