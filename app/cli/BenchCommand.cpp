@@ -67,8 +67,8 @@ Action addBenchCommand(CLI::App& app) {
     CLI::App* bench = app.add_subcommand("bench", "Benchmarks (medians of >= 5 runs beside the machine's roofline)");
     bench->require_subcommand(1);
     CLI::App* g = bench->add_subcommand("gbuffer", "G-buffer: median ms and Mspheres/s per atom count");
-    g->add_option("--width", o->width)->capture_default_str();
-    g->add_option("--height", o->height)->capture_default_str();
+    g->add_option("--width", o->width, "Image width in pixels")->capture_default_str();
+    g->add_option("--height", o->height, "Image height in pixels")->capture_default_str();
     g->add_option("--runs", o->runs, "Timed runs per configuration (>= 5)")->capture_default_str();
     g->add_option("--atoms", o->atoms, "Comma-separated atom counts")->capture_default_str();
     addDeviceOption(*g, o->device);

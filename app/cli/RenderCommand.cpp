@@ -7,10 +7,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
+#include <utility>
 
 namespace semshade::cli {
 namespace {
@@ -49,11 +52,13 @@ std::filesystem::path aovPath(const std::filesystem::path& out, const std::strin
 
 int runRender(const RenderOptions& o) {
     // Validate everything cheap before touching a device or allocating a frame.
-    if (o.width < 1 || o.height < 1 || o.width > kMaxSide || o.height > kMaxSide ||
-        (long long)o.width * o.height > kMaxPixels)
-        throw std::invalid_argument("--width/--height " + std::to_string(o.width) + "x" + std::to_string(o.height) +
-                                    ": each side must be 1.." + std::to_string(kMaxSide) +
-                                    " and the image at most 8192x8192 pixels");
+    for (const auto& [flag, value] : {std::pair{"--width", o.width}, std::pair{"--height", o.height}})
+        if (value < 1 || value > kMaxSide)
+            throw std::invalid_argument(std::string(flag) + " " + std::to_string(value) + ": must be 1.." +
+                                        std::to_string(kMaxSide) + " pixels");
+    if ((long long)o.width * o.height > kMaxPixels)
+        throw std::invalid_argument("--width x --height " + std::to_string(o.width) + "x" + std::to_string(o.height) +
+                                    ": at most " + std::to_string(kMaxPixels) + " pixels (8192x8192) per image");
     const std::filesystem::path out = o.out;
     if (!io::isSupportedImagePath(out))
         throw std::invalid_argument("--out " + o.out + ": the extension must be .png or .exr");

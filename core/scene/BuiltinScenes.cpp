@@ -43,7 +43,8 @@ SceneSpec parseSceneSpec(const std::string& text) {
     const auto q = text.find('?');
     spec.name = text.substr(0, q);
     if (spec.name.empty())
-        throw std::invalid_argument("empty scene name (use builtin:sphere, builtin:spheres or a file path)");
+        throw std::invalid_argument("scene '" + text + "': empty scene name (use builtin:sphere, builtin:spheres "
+                                    "or a file path)");
     if (q == std::string::npos) return spec;
     std::string rest = text.substr(q + 1);
     size_t start = 0;
