@@ -18,13 +18,17 @@ add_library(semshade_core STATIC
   cl/ProgramCache.cpp
   io/AtomicFile.cpp
   io/Image.cpp
+  graph/PassGraph.cpp
+  passes/CompositePass.cpp
   passes/FrameInputs.cpp
+  passes/LabelRegionsPass.cpp
   passes/GBufferPass.cpp
   preset/ParameterTable.cpp
   render/Camera.cpp
   render/Roofline.cpp
   render/Renderer.cpp
   scene/BuiltinScenes.cpp
+  scene/RegionLevels.cpp
   scene/Scene.cpp
   ${SEMSHADE_EMBEDDED_KERNELS})
 target_include_directories(semshade_core PUBLIC

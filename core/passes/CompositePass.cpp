@@ -1,0 +1,50 @@
+#include "passes/CompositePass.hpp"
+
+#include "shared/composite_types.h"
+
+#include <cmath>
+
+namespace semshade {
+namespace {
+
+SemshadeLight toLight(const LightSettings& l) {
+    SemshadeLight out{};
+    const float len = std::sqrt(l.direction[0] * l.direction[0] + l.direction[1] * l.direction[1] +
+                                l.direction[2] * l.direction[2]);
+    for (int c = 0; c < 3; ++c) {
+        out.direction[c] = len > 0 ? l.direction[c] / len : 0.0f;
+        out.radiance[c] = l.color[c] * l.intensity;
+    }
+    return out;
+}
+
+} // namespace
+
+void CompositePass::run(const GBuffer& g, const Settings& s, const CompositeInputs& in, cl::Buffer& composite,
+                        cl::Buffer& display) {
+    SemshadeCompositeParams P{};
+    P.key = toLight(s.key);
+    P.fill = toLight(s.fill);
+    P.back = toLight(s.back);
+    for (int c = 0; c < 3; ++c) {
+        P.sky[c] = s.skyColor[c] * s.ambientIntensity;
+        P.ground[c] = s.groundColor[c] * s.ambientIntensity;
+        P.background[c] = s.backgroundColor[c];
+    }
+    P.exposureScale = std::exp2(s.exposure);
+    P.shadowStrength = s.shadowStrength;
+    P.mode = uint32_t(s.mode);
+    P.toneMapping = uint32_t(s.toneMapping);
+    P.inputs = (in.occlusion ? SEMSHADE_HAS_OCCLUSION : 0u) | (in.bounce ? SEMSHADE_HAS_BOUNCE : 0u) |
+               (in.shadow ? SEMSHADE_HAS_SHADOW : 0u);
+    P.plane = uint32_t(g.size.plane());
+    if (!dummy_.get()) dummy_ = ctx_.createBuffer(16);
+    ensureBuffer(ctx_, composite, 3 * g.size.plane() * 4);
+    ensureBuffer(ctx_, display, g.size.plane() * 4);
+    cl_kernel k = ctx_.kernel("composite.cl", "composite");
+    cl::setArgs(k, P, g.normal, g.albedo, g.instanceId, in.occlusion ? *in.occlusion : dummy_,
+                in.bounce ? *in.bounce : dummy_, in.shadow ? *in.shadow : dummy_, composite, display);
+    ctx_.launch(kName, k, {g.size.plane(), 1}, {64, 1}, 1);
+}
+
+} // namespace semshade
