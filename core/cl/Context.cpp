@@ -1,8 +1,10 @@
 #include "cl/Context.hpp"
 
+#include <stdexcept>
+
 namespace semshade::cl {
 
-Context::Context(const DeviceInfo& device, SourceSet sources) : device_(device) {
+Context::Context(const DeviceInfo& device, SourceSet sources, int lanesOverride) : device_(device) {
     cl_int err = CL_SUCCESS;
     const cl_context_properties props[] = {CL_CONTEXT_PLATFORM,
                                            reinterpret_cast<cl_context_properties>(device.platform), 0};
@@ -11,7 +13,10 @@ Context::Context(const DeviceInfo& device, SourceSet sources) : device_(device) 
     const cl_queue_properties qprops[] = {CL_QUEUE_PROPERTIES, CL_QUEUE_PROFILING_ENABLE, 0};
     queue_ = QueueHandle(clCreateCommandQueueWithProperties(context_.get(), device.device, qprops, &err));
     SEMSHADE_CL_ERR(err, "clCreateCommandQueueWithProperties");
-    lanes_ = device.isCpu() ? 16 : 1;
+    if (lanesOverride != 0 && lanesOverride != 1 && lanesOverride != 16)
+        throw std::invalid_argument("Context: lanesOverride must be 0, 1 or 16, got " +
+                                    std::to_string(lanesOverride));
+    lanes_ = lanesOverride != 0 ? lanesOverride : device.isCpu() ? 16 : 1;
     programs_ = std::make_unique<ProgramCache>(context_.get(), device_, std::move(sources));
 }
 

@@ -31,7 +31,9 @@ struct LaunchRecord {
 
 class Context {
   public:
-    explicit Context(const DeviceInfo& device, SourceSet sources = SourceSet());
+    /// lanesOverride 1 or 16 forces the hot kernels' lane count (tests compare both widths on
+    /// one device); 0 picks it from the device type.
+    explicit Context(const DeviceInfo& device, SourceSet sources = SourceSet(), int lanesOverride = 0);
     Context(const Context&) = delete;
     Context& operator=(const Context&) = delete;
 
@@ -41,7 +43,7 @@ class Context {
     ProgramCache& programs() { return *programs_; }
 
     /// Pixels per work-item the hot kernels are compiled for: 16 on CPU devices (explicit
-    /// float16 is what PoCL vectorises well), 1 on GPUs.
+    /// float16 is what PoCL vectorises well), 1 on GPUs, unless overridden at construction.
     int lanes() const { return lanes_; }
     /// Options every program gets: lane count and warnings-as-errors.
     std::string baseBuildOptions() const;
