@@ -1,2 +1,182 @@
-#!/bin/sh
-exit 0
+#!/usr/bin/env bash
+# The CLI on bad input: every case must exit non-zero with ONE stderr line
+# "semshade: error: ..." naming the culprit, print nothing on stdout, leave no file behind
+# and leave an existing output file untouched. Plus one successful render (png, AOV exrs,
+# valid --stats JSON) and --help of every subcommand.
+#
+# usage: tests/cli_errors.sh path/to/semshade      (ctest runs it as `cli_errors`)
+set -uo pipefail
+
+BIN=${1:?usage: cli_errors.sh path/to/semshade}
+BIN=$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/semshade-cli.XXXXXX")
+trap 'chmod -R u+w "$WORK" 2>/dev/null; rm -rf "$WORK"' EXIT
+
+failures=0
+cases=0
+fail() {
+    echo "FAIL: $*" >&2
+    failures=$((failures + 1))
+}
+
+# run_as TAG DIR ARGS...: runs the binary in DIR; leaves $WORK/TAG.{out,err,rc}.
+run_as() {
+    local tag=$1 dir=$2
+    shift 2
+    (cd "$dir" && "$BIN" "$@") >"$WORK/$tag.out" 2>"$WORK/$tag.err"
+    echo $? >"$WORK/$tag.rc"
+}
+# run_in DIR ARGS...: runs the binary in DIR; leaves rc, $WORK/last.out and $WORK/last.err.
+run_in() {
+    run_as last "$@"
+    rc=$(cat "$WORK/last.rc")
+}
+
+# check_message TAG LABEL NEEDLES: run TAG failed with one 'semshade: error:' line that
+# contains every ';'-separated needle, and printed nothing on stdout.
+check_message() {
+    local tag=$1 label=$2 needles=$3 lines first needle status
+    local err="$WORK/$tag.err" out="$WORK/$tag.out"
+    status=$(cat "$WORK/$tag.rc")
+    lines=$(wc -l <"$err")
+    first=$(head -n 1 "$err")
+    if [ "$status" -eq 0 ]; then fail "$label: exit status 0"; fi
+    if [ "$lines" -ne 1 ]; then
+        fail "$label: stderr has $lines lines, expected 1:"
+        sed 's/^/    /' "$err" >&2
+    fi
+    case $first in
+    "semshade: error: "*) ;;
+    *) fail "$label: stderr does not start with 'semshade: error: ': $first" ;;
+    esac
+    IFS=';' read -r -a list <<<"$needles"
+    for needle in "${list[@]}"; do
+        if ! grep -qF -- "$needle" "$err"; then fail "$label: message does not name '$needle': $first"; fi
+    done
+    if [ -s "$out" ]; then fail "$label: wrote to stdout: $(head -c 200 "$out")"; fi
+}
+
+# expect_error NEEDLES ARGS...: runs ARGS twice, in an empty directory (which must stay
+# empty) and in one holding out.png, out.depth.exr and stats.json (which must stay as they were).
+expect_error() {
+    local needles=$1
+    shift
+    cases=$((cases + 1))
+    local label="semshade $*"
+    local empty="$WORK/case$cases-empty" full="$WORK/case$cases-full"
+    mkdir -p "$empty" "$full"
+
+    for f in out.png out.depth.exr stats.json; do printf 'keep %s\n' "$f" >"$full/$f"; done
+    # Both at once: most of a failing run is the dynamic loader (OIIO pulls in ~260 libraries).
+    run_as empty "$empty" "$@" &
+    run_as full "$full" "$@"
+    wait
+    check_message empty "$label" "$needles"
+    if [ -n "$(ls -A "$empty")" ]; then fail "$label: left files behind: $(ls -A "$empty" | tr '\n' ' ')"; fi
+    check_message full "$label (existing outputs)" "$needles"
+    for f in out.png out.depth.exr stats.json; do
+        if [ "$(cat "$full/$f")" != "keep $f" ]; then fail "$label: changed the existing $f"; fi
+    done
+    local listing
+    listing=$(ls -A "$full" | sort | tr '\n' ' ')
+    if [ "$listing" != "out.depth.exr out.png stats.json " ]; then fail "$label: left files behind: $listing"; fi
+}
+
+R=(render --out out.png)
+
+# Usage errors (CLI11).
+expect_error "--bogus" "${R[@]}" --bogus
+expect_error "frobnicate" frobnicate
+expect_error "--width;abc" "${R[@]}" --width abc
+expect_error "--out" render --scene builtin:sphere
+expect_error "--scene" "${R[@]}" --scene
+expect_error "--width" "${R[@]}" --width 1 --width 2
+# Size limits: the flag, the value and the limit.
+expect_error "--width 0;16384" "${R[@]}" --width 0
+expect_error "--width -5;16384" "${R[@]}" --width -5
+expect_error "--width 100000;16384" "${R[@]}" --width 100000
+expect_error "--height 0;16384" "${R[@]}" --height 0
+expect_error "16000x16000;8192x8192" "${R[@]}" --width 16000 --height 16000
+# Scenes.
+expect_error "empty scene name" "${R[@]}" --scene ''
+expect_error "empty scene name" "${R[@]}" --scene '?atoms=10'
+expect_error "builtin:nope;builtin:spheres" "${R[@]}" --scene builtin:nope
+expect_error "'frob';known: atoms, seed" "${R[@]}" --scene 'builtin:spheres?frob=1'
+expect_error "atoms='many'" "${R[@]}" --scene 'builtin:spheres?atoms=many'
+expect_error "$WORK/missing.pdb;no such file" "${R[@]}" --scene "$WORK/missing.pdb"
+printf 'ATOM\n' >"$WORK/existing.pdb"
+expect_error "$WORK/existing.pdb;later version" "${R[@]}" --scene "$WORK/existing.pdb"
+# Output paths.
+expect_error "out.jpg;.png or .exr" render --out out.jpg
+expect_error "$WORK/no-such-dir/out.png;does not exist" render --out "$WORK/no-such-dir/out.png"
+expect_error "$WORK/no-such-dir/s.json;does not exist" "${R[@]}" --stats "$WORK/no-such-dir/s.json"
+# An unwritable directory: permissions stop everyone but root; sysfs refuses root too.
+if [ "$(id -u)" -eq 0 ]; then
+    ro=/sys
+else
+    ro="$WORK/read-only"
+    mkdir -p "$ro"
+    chmod 555 "$ro"
+fi
+expect_error "$ro/out.png;not writable" render --out "$ro/out.png"
+# Buffers and camera.
+expect_error "'bogus';known: position,normal,depth,id,albedo" "${R[@]}" --aov depth,bogus
+expect_error "'bogus'" "${R[@]}" --aov depth,bogus --stats stats.json
+expect_error "--view-dir;1,2" "${R[@]}" --view-dir 1,2
+expect_error "--view-dir;x" "${R[@]}" --view-dir 1,x,0
+expect_error "--up;parallel;--view-dir" "${R[@]}" --view-dir 0,0,1 --up 0,0,-3
+expect_error "--up;non-zero" "${R[@]}" --up 0,0,0
+expect_error "--fov" "${R[@]}" --fov 180
+expect_error "--fov;--ortho" "${R[@]}" --fov 30 --ortho 10
+expect_error "--device;no-such-device" "${R[@]}" --device no-such-device
+expect_error "--runs" bench gbuffer --runs 2
+
+# Success: the png, one exr per AOV, and a stats file that is valid JSON.
+ok="$WORK/ok"
+mkdir -p "$ok"
+run_in "$ok" render --scene 'builtin:spheres?atoms=2000' --width 96 --height 64 --out ok.png \
+    --aov depth,normal,id --stats ok.json
+cases=$((cases + 1))
+if [ "$rc" -ne 0 ]; then
+    fail "successful render exited $rc: $(cat "$WORK/last.err")"
+else
+    if [ -s "$WORK/last.err" ]; then fail "successful render wrote to stderr: $(cat "$WORK/last.err")"; fi
+    listing=$(ls -A "$ok" | sort | tr '\n' ' ')
+    if [ "$listing" != "ok.depth.exr ok.id.exr ok.json ok.normal.exr ok.png " ]; then
+        fail "successful render wrote: $listing"
+    fi
+    python3 - "$ok" <<'EOF' || fail "successful render: outputs are not what they claim"
+import json, struct, sys
+d = sys.argv[1]
+with open(f"{d}/ok.png", "rb") as f:
+    head = f.read(24)
+assert head[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
+assert struct.unpack(">II", head[16:24]) == (96, 64), "PNG size"
+for a in ("depth", "normal", "id"):
+    with open(f"{d}/ok.{a}.exr", "rb") as f:
+        assert f.read(4) == b"\x76\x2f\x31\x01", f"ok.{a}.exr is not OpenEXR"
+with open(f"{d}/ok.json") as f:
+    stats = json.load(f)
+assert stats["width"] == 96 and stats["height"] == 64, stats
+assert stats["scene"]["atoms"] > 0, stats
+assert stats["gbuffer"]["device_bytes"] > 0, stats
+EOF
+fi
+
+# --help of every (sub)command exits 0 and prints usage.
+for cmd in "" devices render bench "bench gbuffer"; do
+    cases=$((cases + 1))
+    # shellcheck disable=SC2086
+    run_in "$WORK" $cmd --help
+    if [ "$rc" -ne 0 ]; then fail "semshade $cmd --help exited $rc"; fi
+    if ! grep -q "Usage:" "$WORK/last.out"; then fail "semshade $cmd --help printed no usage"; fi
+done
+cases=$((cases + 1))
+run_in "$WORK" devices
+if [ "$rc" -ne 0 ] || ! grep -q '^\*' "$WORK/last.out"; then fail "semshade devices: exit $rc, no default marked"; fi
+
+if [ "$failures" -ne 0 ]; then
+    echo "cli_errors: $failures failure(s) in $cases cases" >&2
+    exit 1
+fi
+echo "cli_errors: all $cases cases passed"
