@@ -1,0 +1,89 @@
+#!/usr/bin/env bash
+# semshade on a fresh Debian 12 machine, in one step each:
+#
+#   ./setup.sh          install missing packages, build Release into build/, render the main
+#                       job (build/semshade.png + depth/normal/id EXRs + build/semshade-stats.json)
+#   ./setup.sh --test   install missing packages, build Release into build/, run every test
+#                       (ctest --test-dir build --output-on-failure)
+#
+# Packages come from apt-get (as root, or through sudo otherwise); when every package is
+# already installed apt is not touched at all. Kernel binaries are cached inside build/.
+set -euo pipefail
+
+usage() { sed -n '2,10s/^# \{0,1\}//p' "$0"; }
+
+mode="run"
+for arg in "$@"; do
+    case $arg in
+    --test) mode="test" ;;
+    -h | --help)
+        usage
+        exit 0
+        ;;
+    *)
+        echo "setup.sh: unknown argument '$arg'" >&2
+        usage >&2
+        exit 2
+        ;;
+    esac
+done
+
+cd "$(dirname "$(readlink -f "$0")")"
+
+# Debian 12 packages (README "Dependencies"). Build: cmake, g++, pkg-config. OpenCL: PoCL's CPU
+# device, the ICD loader, C and C++ headers, clinfo. Libraries: GLFW, glm, Dear ImGui 1.86,
+# OpenImageIO (+ opencv-core, which its CMake config names), gemmi, nlohmann-json, CLI11.
+# Tests: GoogleTest, Google Benchmark, Xvfb + xdotool + Mesa for the studio, matplotlib for plots.
+packages=(
+    cmake g++ pkg-config
+    pocl-opencl-icd ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers clinfo
+    libglfw3-dev libglm-dev libimgui-dev libopenimageio-dev openimageio-tools libopencv-core-dev
+    gemmi-dev nlohmann-json3-dev libcli11-dev
+    libgtest-dev libbenchmark-dev
+    xvfb xauth xdotool libgl1-mesa-dri libgl-dev
+    python3-matplotlib
+)
+
+missing=()
+for p in "${packages[@]}"; do
+    if [ "$(dpkg-query -W -f='${db:Status-Status}' "$p" 2>/dev/null || true)" != installed ]; then
+        missing+=("$p")
+    fi
+done
+
+if [ "${#missing[@]}" -gt 0 ]; then
+    echo "setup.sh: installing ${#missing[@]} missing package(s): ${missing[*]}"
+    if [ "$(id -u)" -eq 0 ]; then
+        as_root=()
+    elif command -v sudo >/dev/null 2>&1; then
+        as_root=(sudo)
+    else
+        echo "setup.sh: not root and no sudo; install these packages first: ${missing[*]}" >&2
+        exit 1
+    fi
+    "${as_root[@]}" apt-get update
+    "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${missing[@]}"
+else
+    echo "setup.sh: all ${#packages[@]} packages present, apt not needed"
+fi
+
+jobs=$(nproc 2>/dev/null || echo 2)
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j"$jobs"
+
+# Compiled kernels live in the build tree, never in ~/.cache: a rebuilt checkout never sees
+# binaries from another one.
+export POCL_CACHE_DIR="$PWD/build/pocl-cache"
+export SEMSHADE_CACHE_DIR="$PWD/build/kernel-cache"
+mkdir -p "$POCL_CACHE_DIR" "$SEMSHADE_CACHE_DIR"
+
+if [ "$mode" = test ]; then
+    ctest --test-dir build --output-on-failure
+    exit 0
+fi
+
+build/bin/semshade render --scene builtin:spheres --out build/semshade.png --aov depth,normal,id \
+    --stats build/semshade-stats.json
+echo
+echo "semshade: image written to $PWD/build/semshade.png"
+echo "          buffers: $PWD/build/semshade.{depth,normal,id}.exr, stats: $PWD/build/semshade-stats.json"
