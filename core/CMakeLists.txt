@@ -24,6 +24,7 @@ add_library(semshade_core STATIC
   passes/LabelRegionsPass.cpp
   passes/GBufferPass.cpp
   preset/ParameterTable.cpp
+  preset/Preset.cpp
   render/Camera.cpp
   render/Roofline.cpp
   render/Renderer.cpp

@@ -2,8 +2,11 @@ find_package(GTest REQUIRED)
 add_executable(semshade_tests
   test_main.cpp
   gbuffer_test.cpp
+  levels_test.cpp
   runtime_test.cpp)
 target_link_libraries(semshade_tests PRIVATE semshade_core GTest::gtest)
+target_compile_definitions(semshade_tests PRIVATE SEMSHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_include_directories(semshade_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/support)
 # Kernel binaries cached inside the build tree, never in the user's home, so tests never
 # see binaries from another checkout.
 set(SEMSHADE_TEST_ENV "SEMSHADE_CACHE_DIR=${CMAKE_BINARY_DIR}/kernel-cache;POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")

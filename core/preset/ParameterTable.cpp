@@ -179,11 +179,10 @@ void ParamDef::set(Settings& s, const std::string& text) const {
             throw std::invalid_argument(std::string(name) + ": '" + text + "' needs three comma-separated numbers");
         std::array<float, 3> v{};
         for (int i = 0; i < 3; ++i) v[i] = float(parseDouble(*this, parts[i]));
-        if (kind == ParamKind::Direction) {
-            const double len = std::sqrt(double(v[0]) * v[0] + double(v[1]) * v[1] + double(v[2]) * v[2]);
-            if (len < 1e-6) throw std::invalid_argument(std::string(name) + ": direction must not be zero");
-            for (auto& c : v) c = float(c / len);
-        }
+        // Directions are stored as given (so presets round-trip) and normalised where used.
+        if (kind == ParamKind::Direction &&
+            std::sqrt(double(v[0]) * v[0] + double(v[1]) * v[1] + double(v[2]) * v[2]) < 1e-6)
+            throw std::invalid_argument(std::string(name) + ": direction must not be zero");
         *static_cast<std::array<float, 3>*>(f) = v;
         return;
     }

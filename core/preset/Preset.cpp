@@ -1,0 +1,213 @@
+#include "preset/Preset.hpp"
+
+#include "io/AtomicFile.hpp"
+#include "preset/ParameterTable.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace semshade {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// "occlusion.near_radius" → {"occlusion", "near_radius"}.
+std::vector<std::string> splitPath(std::string_view name) {
+    std::vector<std::string> parts;
+    size_t start = 0;
+    while (true) {
+        const size_t dot = name.find('.', start);
+        parts.emplace_back(name.substr(start, dot == std::string_view::npos ? std::string_view::npos : dot - start));
+        if (dot == std::string_view::npos) return parts;
+        start = dot + 1;
+    }
+}
+
+std::string jsonPointer(const std::vector<std::string>& parts) {
+    std::string p;
+    for (const auto& s : parts) p += "/" + s;
+    return p;
+}
+
+// The value's text in the form ParamDef::set() parses.
+std::string valueText(const ParamDef& def, const Json& v, const std::string& where) {
+    const auto fail = [&](const std::string& expected) -> std::string {
+        throw std::invalid_argument(where + ": expected " + expected + ", got " + v.dump());
+    };
+    const auto number = [&](const Json& x) -> std::string {
+        if (!x.is_number()) fail("a number in " + def.rangeText());
+        std::ostringstream os;
+        os.precision(9);
+        os << x.get<double>();
+        return os.str();
+    };
+    switch (def.kind) {
+    case ParamKind::Float:
+    case ParamKind::Int: return number(v);
+    case ParamKind::Bool:
+        if (!v.is_boolean()) fail("true or false");
+        return v.get<bool>() ? "true" : "false";
+    case ParamKind::Enum:
+        if (!v.is_string()) fail("one of " + def.rangeText());
+        return v.get<std::string>();
+    case ParamKind::Color:
+    case ParamKind::Direction:
+        if (!v.is_array() || v.size() != 3) fail("an array of 3 numbers");
+        return number(v[0]) + "," + number(v[1]) + "," + number(v[2]);
+    case ParamKind::FloatList:
+    case ParamKind::IntList: {
+        if (!v.is_array()) fail("an array of numbers");
+        std::string out;
+        for (const auto& x : v) out += (out.empty() ? "" : ",") + number(x);
+        return out;
+    }
+    }
+    return {};
+}
+
+Json valueJson(const ParamDef& def, const Settings& s) {
+    const std::string text = def.get(s);
+    switch (def.kind) {
+    case ParamKind::Float: return std::stod(text);
+    case ParamKind::Int: return std::stoi(text);
+    case ParamKind::Bool: return text == "true";
+    case ParamKind::Enum: return text;
+    default: {
+        Json arr = Json::array();
+        std::stringstream ss(text);
+        for (std::string part; std::getline(ss, part, ',');) {
+            if (def.kind == ParamKind::IntList) arr.push_back(std::stoi(part));
+            else arr.push_back(std::stod(part));
+        }
+        return arr;
+    }
+    }
+}
+
+const char* kFlagNames[] = {"casts_occlusion", "receives_occlusion", "casts_shadow", "receives_shadow"};
+std::optional<bool> RegionFlagOverrides::*kFlagFields[] = {
+    &RegionFlagOverrides::castsOcclusion, &RegionFlagOverrides::receivesOcclusion,
+    &RegionFlagOverrides::castsShadow, &RegionFlagOverrides::receivesShadow};
+
+void parseRegions(const Json& regions, const std::string& where, Settings& s) {
+    if (!regions.is_object()) throw std::invalid_argument(where + "/regions: expected an object keyed by hierarchy path");
+    s.regionFlags.clear();
+    for (const auto& [path, flags] : regions.items()) {
+        const std::string at = where + "/regions/" + path;
+        if (!flags.is_object()) throw std::invalid_argument(at + ": expected an object of flags");
+        RegionFlagOverrides o;
+        for (const auto& [key, value] : flags.items()) {
+            int i = 0;
+            while (i < 4 && key != kFlagNames[i]) ++i;
+            if (i == 4)
+                throw std::invalid_argument(at + "/" + key +
+                                            ": unknown flag (known: casts_occlusion, receives_occlusion, "
+                                            "casts_shadow, receives_shadow)");
+            if (!value.is_boolean()) throw std::invalid_argument(at + "/" + key + ": expected true or false");
+            o.*kFlagFields[i] = value.get<bool>();
+        }
+        s.regionFlags[path] = o;
+    }
+}
+
+// Walks the object; every leaf must be a table parameter (or the region map / version).
+void parseObject(const Json& obj, std::vector<std::string>& path, const std::string& source, Settings& s) {
+    for (const auto& [key, value] : obj.items()) {
+        path.push_back(key);
+        const std::string name = [&] {
+            std::string n;
+            for (const auto& p : path) n += (n.empty() ? "" : ".") + p;
+            return n;
+        }();
+        const std::string where = source + ": " + jsonPointer(path);
+        if (const ParamDef* def = findParameter(name)) {
+            try {
+                def->set(s, valueText(*def, value, where));
+            } catch (const std::invalid_argument& e) {
+                const std::string msg = e.what();
+                throw std::invalid_argument(msg.rfind(where, 0) == 0 ? msg : where + ": " + msg.substr(msg.find(':') + 2));
+            }
+        } else if (value.is_object() && !findParameter(name)) {
+            bool prefix = false;
+            for (const auto& p : parameterTable()) prefix = prefix || p.name.rfind(name + ".", 0) == 0;
+            if (!prefix) {
+                const std::string near = closestParameterName(name);
+                throw std::invalid_argument(where + ": unknown key" +
+                                            (near.empty() ? "" : " (did you mean " + jsonPointer(splitPath(near)) + "?)"));
+            }
+            parseObject(value, path, source, s);
+        } else {
+            const std::string near = closestParameterName(name);
+            throw std::invalid_argument(where + ": unknown key" +
+                                        (near.empty() ? "" : " (did you mean " + jsonPointer(splitPath(near)) + "?)"));
+        }
+        path.pop_back();
+    }
+}
+
+} // namespace
+
+Settings parsePreset(const std::string& text, const std::string& source, Settings s) {
+    Json j;
+    try {
+        j = Json::parse(text);
+    } catch (const nlohmann::json::parse_error& e) {
+        throw std::invalid_argument(source + ": invalid JSON: " + e.what());
+    }
+    if (!j.is_object()) throw std::invalid_argument(source + ": a preset must be a JSON object");
+    if (!j.contains("version")) throw std::invalid_argument(source + ": /version: missing (this build writes " +
+                                                            std::to_string(kPresetVersion) + ")");
+    if (!j["version"].is_number_integer() || j["version"].get<int>() != kPresetVersion)
+        throw std::invalid_argument(source + ": /version: " + j["version"].dump() + " is not supported (expected " +
+                                    std::to_string(kPresetVersion) + ")");
+    Json rest = j;
+    rest.erase("version");
+    rest.erase("name");
+    rest.erase("description");
+    if (rest.contains("regions")) {
+        parseRegions(rest["regions"], source + ": ", s);
+        rest.erase("regions");
+    }
+    std::vector<std::string> path;
+    parseObject(rest, path, source, s);
+    return s;
+}
+
+Settings loadPreset(const std::filesystem::path& path, Settings base) {
+    std::ifstream in(path);
+    if (!in) throw std::invalid_argument(path.string() + ": cannot open preset");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return parsePreset(ss.str(), path.string(), std::move(base));
+}
+
+std::string presetToJson(const Settings& s) {
+    Json j;
+    j["version"] = kPresetVersion;
+    for (const auto& def : parameterTable()) {
+        Json* node = &j;
+        const auto parts = splitPath(def.name);
+        for (size_t i = 0; i + 1 < parts.size(); ++i) node = &(*node)[parts[i]];
+        (*node)[parts.back()] = valueJson(def, s);
+    }
+    Json regions = Json::object();
+    for (const auto& [path, o] : s.regionFlags) {
+        Json flags = Json::object();
+        for (int i = 0; i < 4; ++i)
+            if (o.*kFlagFields[i]) flags[kFlagNames[i]] = *(o.*kFlagFields[i]);
+        regions[path] = flags;
+    }
+    j["regions"] = regions;
+    return j.dump(2) + "\n";
+}
+
+void savePreset(const std::filesystem::path& path, const Settings& s) {
+    io::checkWritableTarget(path);
+    io::writeFileAtomically(path, presetToJson(s));
+}
+
+} // namespace semshade
