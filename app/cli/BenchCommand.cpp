@@ -39,11 +39,15 @@ int runGBufferBench(const BenchOptions& o) {
         for (int i = 0; i < o.runs + 1; ++i) {
             last = renderer.render(cam, size);
             if (i == 0) continue; // compiles kernels for their work-group sizes
-            double sum = 0.0;
-            for (const auto& p : last.passes) sum += p.deviceMs;
+            // Only the G-buffer's own launches count, by name: whatever else the frame runs
+            // (the composite, later the shading passes) is not G-buffer time.
+            double sum = 0.0, shadeMs = 0.0;
+            for (const auto& p : last.passes)
+                if (p.pass == GBufferPass::kName) sum += p.deviceMs;
+            for (const auto& l : ctx.launches())
+                if (l.pass == GBufferPass::kName && l.kernel == "gbuffer_shade") shadeMs += cl::Context::milliseconds(l);
             total.push_back(sum);
-            const auto& launches = ctx.launches();
-            shade.push_back(cl::Context::milliseconds(launches.back()));
+            shade.push_back(shadeMs);
         }
         const double t = median(total);
         // Bytes the G-buffer must at least move: its outputs (10 words per padded pixel) plus
