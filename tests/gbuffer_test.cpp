@@ -408,7 +408,7 @@ TEST(GBufferTest, CameraInsideASphereSeesItsInnerSurface) {
     const Scene scene = atomsScene({{0, 0, 0, 10}, {4, 2, -5, 1.5f}, {-3, -2, 5, 1}}, {{5.0, 6.0, 7.0}});
     Rig r(scene);
     const int W = 97, H = 61;
-    for (double ortho : {0.0, 12.0})
+    for (double ortho : {0.0, 10.0}) // 10 Å high: every ray of the frame meets the sphere
         for (double distance : {0.0, 3.0}) {
             SCOPED_TRACE("ortho " + std::to_string(ortho) + " distance " + std::to_string(distance));
             CameraSpec spec;
