@@ -19,10 +19,12 @@ add_library(semshade_core STATIC
   io/AtomicFile.cpp
   io/Image.cpp
   graph/PassGraph.cpp
+  passes/BouncePass.cpp
   passes/CompositePass.cpp
   passes/FrameInputs.cpp
   passes/LabelRegionsPass.cpp
   passes/GBufferPass.cpp
+  passes/OcclusionPass.cpp
   preset/ParameterTable.cpp
   preset/Preset.cpp
   render/Camera.cpp

@@ -1,8 +1,10 @@
 find_package(GTest REQUIRED)
 add_executable(semshade_tests
   test_main.cpp
+  bounce_test.cpp
   gbuffer_test.cpp
   levels_test.cpp
+  occlusion_test.cpp
   runtime_test.cpp)
 target_link_libraries(semshade_tests PRIVATE semshade_core GTest::gtest)
 target_compile_definitions(semshade_tests PRIVATE SEMSHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
