@@ -37,7 +37,7 @@ int runGBufferBench(const BenchOptions& o) {
         std::vector<double> total, shade;
         FrameStats last;
         for (int i = 0; i < o.runs + 1; ++i) {
-            last = renderer.render(cam, size);
+            last = renderer.render(cam, size, {"depth"}); // the G-buffer alone
             if (i == 0) continue; // compiles kernels for their work-group sizes
             // Only the G-buffer's own launches count, by name: whatever else the frame runs
             // (the composite, later the shading passes) is not G-buffer time.

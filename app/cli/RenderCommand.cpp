@@ -2,6 +2,8 @@
 #include "Commands.hpp"
 #include "cl/Context.hpp"
 #include "io/AtomicFile.hpp"
+#include "preset/ParameterTable.hpp"
+#include "preset/Preset.hpp"
 #include "render/Renderer.hpp"
 #include "scene/SceneSource.hpp"
 
@@ -10,6 +12,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -17,6 +20,15 @@
 
 namespace semshade::cli {
 namespace {
+
+// A preset argument is a path, or the name of a shipped preset ("ssao-baseline").
+std::filesystem::path resolvePresetPath(const std::string& arg) {
+    const std::filesystem::path p = arg;
+    if (std::filesystem::exists(p)) return p;
+    const std::filesystem::path shipped = std::filesystem::path(SEMSHADE_PRESET_DIR) / (arg + ".json");
+    if (p.extension().empty() && std::filesystem::exists(shipped)) return shipped;
+    throw std::invalid_argument("--preset " + arg + ": no such file (shipped presets are in " SEMSHADE_PRESET_DIR ")");
+}
 
 constexpr int kMaxSide = 16384;
 constexpr long long kMaxPixels = 8192LL * 8192LL;
@@ -32,9 +44,30 @@ struct RenderOptions {
     std::string aovs;
     std::string stats;
     std::string device;
+    std::string preset;
+    std::string quality;
+    std::string shading;
+    std::map<std::string, std::string> params; ///< table name → text, from the generated flags
     CLI::Option* distanceOpt = nullptr;
     CLI::Option* orthoOpt = nullptr;
 };
+
+// Defaults → preset → quality level → shading mode → individual parameter flags.
+Settings settingsFrom(const RenderOptions& o) {
+    Settings s;
+    if (!o.preset.empty()) s = loadPreset(resolvePresetPath(o.preset));
+    if (!o.quality.empty()) applyQuality(s, parseQuality(o.quality));
+    if (!o.shading.empty()) s.mode = parseShadingMode(o.shading);
+    for (const auto& [name, text] : o.params) {
+        const ParamDef* def = findParameter(name);
+        try {
+            def->set(s, text);
+        } catch (const std::invalid_argument& e) {
+            throw std::invalid_argument(def->flag() + " " + text + ": " + std::string(e.what()).substr(name.size() + 2));
+        }
+    }
+    return s;
+}
 
 std::vector<std::string> splitList(const std::string& text) {
     std::vector<std::string> items;
@@ -80,15 +113,23 @@ int runRender(const RenderOptions& o) {
     if (o.distanceOpt->count()) camSpec.distance = o.distance;
     if (o.orthoOpt->count()) camSpec.orthoHeight = o.ortho;
 
+    const Settings settings = settingsFrom(o);
+
     const Scene scene = loadScene(o.scene);
     scene.validate();
     const Camera camera = makeCamera(scene, camSpec, o.width, o.height);
 
     cl::Context ctx(cl::selectDevice(o.device));
     Renderer renderer(ctx, scene);
-    const FrameStats stats = renderer.render(camera, FrameSize::of(o.width, o.height));
+    renderer.setSettings(settings);
+    for (const auto& path : renderer.unknownRegionPaths())
+        std::fprintf(stderr, "semshade: warning: region flags for '%s' name no node of %s (kept)\n", path.c_str(),
+                     scene.name.c_str());
+    const FrameStats stats = renderer.render(camera, FrameSize::of(o.width, o.height), aovs);
 
-    io::writeImage(out, renderer.readAov("final"));
+    // PNG gets the display image; EXR the linear HDR composite.
+    const bool exr = out.extension() == ".exr" || out.extension() == ".EXR";
+    io::writeImage(out, renderer.readAov(exr ? "composite" : "final"));
     std::printf("wrote %s (%dx%d, %s, %llu atoms, %zu visible instances)\n", out.c_str(), o.width, o.height,
                 scene.name.c_str(), static_cast<unsigned long long>(scene.atomCount()),
                 stats.gbuffer.visibleInstances);
@@ -116,6 +157,15 @@ int runRender(const RenderOptions& o) {
             total += p.deviceMs;
         }
         j["passes_run"] = passes;
+        auto culled = nlohmann::ordered_json::array();
+        for (const auto& c : stats.culled) culled.push_back({{"name", c.pass}, {"reason", c.reason}});
+        j["passes_culled"] = culled;
+        const auto& lv = renderer.levels();
+        j["levels"] = {{"k", lv.levelName(stats.levels.levelK)},
+                       {"k_plus_1", lv.levelName(stats.levels.levelK1)},
+                       {"t", stats.levels.t},
+                       {"thresholds", lv.thresholds()}};
+        j["shading"] = toString(settings.mode);
         j["device_ms_total"] = total;
         j["wall_ms"] = stats.wallMs;
         j["gbuffer"] = {{"visible_instances", stats.gbuffer.visibleInstances},
@@ -148,9 +198,20 @@ Action addRenderCommand(CLI::App& app) {
                     ->capture_default_str();
     o->orthoOpt = cmd->add_option("--ortho", o->ortho, "Orthographic projection with this view height in Å");
     fov->excludes(o->orthoOpt);
-    cmd->add_option("--aov", o->aovs,
-                    "Comma-separated buffers written next to --out as STEM.NAME.exr: "
-                    "position,normal,depth,id,albedo,final");
+    std::string aovList;
+    for (const auto& a : Renderer::aovNames()) aovList += (aovList.empty() ? "" : ",") + a;
+    cmd->add_option("--aov", o->aovs, "Comma-separated buffers written next to --out as STEM.NAME.exr: " + aovList);
+    cmd->add_option("--preset", o->preset, "Preset JSON file, or the name of a shipped preset in presets/");
+    cmd->add_option("--quality", o->quality, "Quality level: low|medium|high|ultra (sample counts, steps, blur)");
+    cmd->add_option("--shading", o->shading, "Shading mode: semantic|ssdo|ssao|flat");
+    // One flag per parameter of the table; applied last, validated by the table.
+    for (const auto& def : parameterTable()) {
+        const std::string name(def.name);
+        std::string help = std::string(def.description) + " " + def.rangeText();
+        cmd->add_option_function<std::string>(
+               def.flag(), [o, name](const std::string& v) { o->params[name] = v; }, help)
+            ->group("Shading parameters");
+    }
     cmd->add_option("--stats", o->stats, "Write frame statistics (device, per-pass ms, memory) as JSON");
     addDeviceOption(*cmd, o->device);
     return [o] { return runRender(*o); };
