@@ -344,6 +344,24 @@ TEST(Bounce, HardCases) {
         {"denormals flushed", kW, kH, 16, 8, 12, "-cl-denorms-are-zero"},
     };
     const HostFrame scene = test::raycast(kW, kH, redWallWhiteSphere());
+    // The camera inside a sphere (radius 20): its inner surface, facing the eye, two regions.
+    HostFrame inside = test::raycast(kW, kH, {});
+    for (int y = 0; y < kH; ++y)
+        for (int x = 0; x < kW; ++x) {
+            const glm::dvec3 d{((x + 0.5) * 2.0 / kW - 1.0) * inside.view.sx,
+                               (1.0 - (y + 0.5) * 2.0 / kH) * inside.view.sy, 1.0};
+            const glm::dvec3 p = d * (20.0 / glm::length(d));
+            const size_t k = size_t(y) * inside.size.pitch + x, plane = inside.size.plane();
+            inside.depth[k] = float(p.z);
+            for (int c = 0; c < 3; ++c) {
+                inside.position[k + c * plane] = float(p[c]);
+                inside.normal[k + c * plane] = float(-p[c] / 20.0);
+            }
+            inside.region[k] = inside.regionNext[k] = p.x < 0 ? 1 : 2;
+            inside.flags[k] = 15;
+            inside.albedo[k] = p.x < 0 ? 0xff00ff00u : 0xffffffffu;
+            inside.instance[k] = 0;
+        }
     const HostFrame nearPlane = test::raycast(kW, kH, {redWallWhiteSphere()[0], [] {
                                                            Primitive p;
                                                            p.centre = {0, 0, 0.5};
@@ -363,8 +381,12 @@ TEST(Bounce, HardCases) {
             o.buildOptions = c.options;
             checkAll(runDevice(*ctx, f, s, o), f, s, o);
         }
-        SCOPED_TRACE("lanes " + std::to_string(ctx->lanes()) + ", geometry at the near plane");
+        SCOPED_TRACE("lanes " + std::to_string(ctx->lanes()) + ", geometry at the near plane, camera inside");
         checkAll(runDevice(*ctx, nearPlane, bounceSettings()), nearPlane, bounceSettings());
+        const DeviceResult in = runDevice(*ctx, inside, bounceSettings());
+        checkAll(in, inside, bounceSettings());
+        EXPECT_GT(*std::max_element(in.out.begin(), in.out.end()), 0.0f)
+            << "no bounce between the two halves";
         Settings off = bounceSettings();
         off.bounceStrength = 0.0f;
         const DeviceResult z = runDevice(*ctx, scene, off);

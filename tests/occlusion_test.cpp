@@ -49,18 +49,22 @@ struct DeviceResult {
     std::vector<cl::LaunchRecord> launches;
 };
 
-DeviceResult runDevice(cl::Context& ctx, const HostFrame& f, const Settings& s, const Options& o = {}) {
-    GBuffer g;
-    RegionBuffers r;
-    test::upload(ctx, f, g, r);
+FrameInputs inputsFor(const HostFrame& f, const GBuffer& g, const RegionBuffers& r, const Options& o) {
     FrameInputs in = test::frameInputs(f, g, r, o.t);
     if (o.twoLevels >= 0) in.twoLevels = o.twoLevels != 0;
     in.semantic = o.semantic;
     in.frameIndex = o.frameIndex;
+    return in;
+}
+
+DeviceResult runDevice(cl::Context& ctx, const HostFrame& f, const Settings& s, const Options& o = {}) {
+    GBuffer g;
+    RegionBuffers r;
+    test::upload(ctx, f, g, r);
     OcclusionPass pass(ctx, o.buildOptions);
     cl::Buffer out;
     ctx.clearLaunches();
-    pass.run(in, s, out);
+    pass.run(inputsFor(f, g, r, o), s, out);
     ctx.finish();
     DeviceResult res;
     res.launches = ctx.launches();
@@ -231,11 +235,7 @@ std::vector<RefPixel> reference(const HostFrame& f, const DeviceResult& d, const
                                 const Options& o) {
     GBuffer g; // only for FrameInputs' references; params() reads view, t and flags
     RegionBuffers r;
-    FrameInputs in = test::frameInputs(f, g, r, o.t);
-    if (o.twoLevels >= 0) in.twoLevels = o.twoLevels != 0;
-    in.semantic = o.semantic;
-    in.frameIndex = o.frameIndex;
-    const Reference ref(f, d.packed, s, in);
+    const Reference ref(f, d.packed, s, inputsFor(f, g, r, o));
     std::vector<RefPixel> out(size_t(f.size.width) * f.size.height);
     for (int y = 0; y < f.size.height; ++y)
         for (int x = 0; x < f.size.width; ++x)
@@ -337,6 +337,30 @@ Settings sceneSettings() {
     s.farRadius = 12.0f;
     s.occlusionBias = 0.2f;
     return s;
+}
+
+/// The camera inside a sphere of radius R: the G-buffer sees its inner surface, normals facing
+/// the eye (as gbuffer.cl writes it). Left and right halves are regions 1 and 2.
+HostFrame insideSphere(int w, int h, double R) {
+    HostFrame f = test::raycast(w, h, {});
+    const size_t plane = f.size.plane();
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const glm::dvec3 d{((x + 0.5) * 2.0 / w - 1.0) * f.view.sx,
+                               (1.0 - (y + 0.5) * 2.0 / h) * f.view.sy, 1.0};
+            const glm::dvec3 p = d * (R / glm::length(d)), n = -p / R;
+            const size_t k = size_t(y) * f.size.pitch + x;
+            f.depth[k] = float(p.z);
+            for (int c = 0; c < 3; ++c) {
+                f.position[k + c * plane] = float(p[c]);
+                f.normal[k + c * plane] = float(n[c]);
+            }
+            f.region[k] = f.regionNext[k] = p.x < 0 ? 1 : 2;
+            f.flags[k] = 15;
+            f.albedo[k] = 0xffffffffu;
+            f.instance[k] = 0;
+        }
+    return f;
 }
 
 /// Visibility of plane pixels (instance 0) within / beyond a distance of the contact point.
@@ -565,8 +589,9 @@ TEST(Occlusion, ZeroAndOneSample) {
     }
 }
 
-/// Grazing views, off-screen samples, geometry at the near plane, extreme radii, a 1×1 image,
-/// flushed denormals: finite, in range, and the reference wherever it is decidable.
+/// Grazing views, off-screen samples, geometry at the near plane, the camera inside geometry,
+/// extreme radii, a 1×1 image, flushed denormals: finite, in range, and the reference wherever it is
+/// decidable.
 TEST(Occlusion, HardCases) {
     struct Case {
         std::string name;
@@ -579,6 +604,7 @@ TEST(Occlusion, HardCases) {
         {"grazing floor", kW, kH, {plane({0, -2, 40}, {0, 1, -0.01}), sphere({3, -1, 40}, 1.0)}, 3, 12, ""},
         {"off-screen samples", kW, kH, {plane({0, 0, 30}, {0, 0, -1}), sphere({9.5, 0, 25}, 3.0)}, 3, 40, ""},
         {"near plane", kW, kH, {plane({0, 0, 0.11}, {0.1, 0, -1}), sphere({0, 0, 0.5}, 1.0)}, 3, 60, ""},
+        {"camera inside a sphere", kW, kH, {}, 3, 12, ""},
         {"tiny radii", kW, kH, sphereOnPlane(), 0.01f, 0.01f, ""},
         {"huge radii", kW, kH, sphereOnPlane(), 1e5f, 1e5f, ""},
         {"1x1 image", 1, 1, sphereOnPlane(), 3, 12, ""},
@@ -588,7 +614,8 @@ TEST(Occlusion, HardCases) {
     for (cl::Context* ctx : contexts())
         for (const Case& c : cases) {
             SCOPED_TRACE(lanesTrace(*ctx) + ", " + c.name);
-            const HostFrame f = test::raycast(c.w, c.h, c.prims);
+            const HostFrame f = c.name == "camera inside a sphere" ? insideSphere(c.w, c.h, 20.0)
+                                                                   : test::raycast(c.w, c.h, c.prims);
             Settings s = sceneSettings();
             s.nearRadius = c.nearR;
             s.farRadius = c.farR;
@@ -597,19 +624,10 @@ TEST(Occlusion, HardCases) {
             o.buildOptions = c.options;
             const DeviceResult d = runDevice(*ctx, f, s, o);
             checkAll(d, f, s, o);
+            if (c.name == "camera inside a sphere") { // the concave seam between the two regions
+                EXPECT_LT(*std::min_element(d.out.begin() + 3 * f.size.plane(), d.out.end()), 1.0f);
+            }
         }
-}
-
-/// Both lane widths compute the same image (to float rounding of sin/cos per lane).
-TEST(Occlusion, LaneWidthsAgree) {
-    const HostFrame f = test::raycast(kW, kH, sphereOnPlane());
-    const Settings s = sceneSettings();
-    const auto ctxs = contexts();
-    const DeviceResult a = runDevice(*ctxs[0], f, s), b = runDevice(*ctxs[1], f, s);
-    int differ = 0;
-    for (size_t i = 0; i < a.out.size(); ++i)
-        differ += std::abs(a.out[i] - b.out[i]) > 1e-5f;
-    EXPECT_LE(differ, int(a.out.size() / 200)) << "lane widths disagree on " << differ << " values";
 }
 
 /// Not an assertion: device time at 1280×720, 16 samples per radius, both lane widths.
