@@ -6,8 +6,8 @@ set(SEMSHADE_EMBEDDED_KERNELS ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_ker
 add_custom_command(
   OUTPUT ${SEMSHADE_EMBEDDED_KERNELS}
   COMMAND ${CMAKE_COMMAND} -DSOURCE_ROOT=${CMAKE_SOURCE_DIR} -DOUTPUT=${SEMSHADE_EMBEDDED_KERNELS}
-          -P ${CMAKE_SOURCE_DIR}/cmake/EmbedKernels.cmake
-  DEPENDS ${SEMSHADE_KERNEL_FILES} ${CMAKE_SOURCE_DIR}/cmake/EmbedKernels.cmake
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedKernels.cmake
+  DEPENDS ${SEMSHADE_KERNEL_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedKernels.cmake
   COMMENT "Embedding OpenCL kernel sources")
 
 add_library(semshade_core STATIC
@@ -19,12 +19,14 @@ add_library(semshade_core STATIC
   io/AtomicFile.cpp
   io/Image.cpp
   graph/PassGraph.cpp
+  passes/BilateralBlurPass.cpp
   passes/BouncePass.cpp
   passes/CompositePass.cpp
   passes/FrameInputs.cpp
   passes/LabelRegionsPass.cpp
   passes/GBufferPass.cpp
   passes/OcclusionPass.cpp
+  passes/ShadowMarchPass.cpp
   preset/ParameterTable.cpp
   preset/Preset.cpp
   render/Camera.cpp

@@ -5,12 +5,18 @@
 #include "shared/frame_layout.h"
 #include "shared/gbuffer_types.h"
 
-static float srgb_to_linear(float c) {
-    return c <= 0.04045f ? c / 12.92f : pow((c + 0.055f) / 1.055f, 2.4f);
+/* sRGB conversions through tables the host computes in double (pow per channel dominated
+ * this kernel on PoCL): decode[256] maps a code to linear; encode[k] (k = 0..254) is the
+ * linear value halfway between codes k and k+1, so the code of x is the number of entries
+ * below it — a branchless 8-step binary search that rounds exactly. */
+static uint encode_srgb8(__global const float* encode, float x) {
+    uint code = 0;
+    for (uint step = 128; step > 0; step >>= 1)
+        if (code + step - 1 < 255u && x > encode[code + step - 1]) code += step;
+    return code;
 }
-static float linear_to_srgb(float c) {
-    c = clamp(c, 0.0f, 1.0f);
-    return c <= 0.0031308f ? 12.92f * c : 1.055f * pow(c, 1.0f / 2.4f) - 0.055f;
+static uint pack_display(__global const float* encode, float3 c) {
+    return encode_srgb8(encode, c.x) | encode_srgb8(encode, c.y) << 8 | encode_srgb8(encode, c.z) << 16 | 0xff000000u;
 }
 static float3 lambert(const SemshadeLight* l, float3 n) {
     const float3 d = (float3)(l->direction[0], l->direction[1], l->direction[2]);
@@ -25,7 +31,8 @@ static float tone(uint op, float x) {
 __kernel void composite(const SemshadeCompositeParams P, __global const float* normal,
                         __global const uint* albedo, __global const uint* instanceId,
                         __global const float* occlusion, __global const float* bounce,
-                        __global const float* shadow, __global float* composite, __global uint* display) {
+                        __global const float* shadow, __global const float* srgbDecode,
+                        __global const float* srgbEncode, __global float* composite, __global uint* display) {
     const uint i = get_global_id(0);
     const uint plane = P.plane;
     float3 c;
@@ -35,14 +42,12 @@ __kernel void composite(const SemshadeCompositeParams P, __global const float* n
         composite[i + plane] = c.y;
         composite[i + 2 * plane] = c.z;
         /* The background is a chosen display colour: not exposed or tone mapped. */
-        display[i] = (uint)(linear_to_srgb(c.x) * 255.0f + 0.5f) | (uint)(linear_to_srgb(c.y) * 255.0f + 0.5f) << 8 |
-                     (uint)(linear_to_srgb(c.z) * 255.0f + 0.5f) << 16 | 0xff000000u;
+        display[i] = pack_display(srgbEncode, c);
         return;
     }
     const float3 n = (float3)(normal[i], normal[i + plane], normal[i + 2 * plane]);
     const uint a8 = albedo[i];
-    const float3 a = (float3)(srgb_to_linear((a8 & 255u) / 255.0f), srgb_to_linear((a8 >> 8 & 255u) / 255.0f),
-                              srgb_to_linear((a8 >> 16 & 255u) / 255.0f));
+    const float3 a = (float3)(srgbDecode[a8 & 255u], srgbDecode[a8 >> 8 & 255u], srgbDecode[a8 >> 16 & 255u]);
     const float blocked = (P.inputs & SEMSHADE_HAS_SHADOW) ? shadow[i] : 0.0f;
     const float3 direct = lambert(&P.key, n) * (1.0f - P.shadowStrength * blocked) + lambert(&P.fill, n) +
                           lambert(&P.back, n);
@@ -65,8 +70,6 @@ __kernel void composite(const SemshadeCompositeParams P, __global const float* n
     composite[i + plane] = c.y;
     composite[i + 2 * plane] = c.z;
     const float3 e = c * P.exposureScale;
-    const float r = linear_to_srgb(tone(P.toneMapping, e.x)), g = linear_to_srgb(tone(P.toneMapping, e.y)),
-                b = linear_to_srgb(tone(P.toneMapping, e.z));
-    display[i] = (uint)(r * 255.0f + 0.5f) | (uint)(g * 255.0f + 0.5f) << 8 | (uint)(b * 255.0f + 0.5f) << 16 |
-                 0xff000000u;
+    display[i] = pack_display(srgbEncode, (float3)(tone(P.toneMapping, e.x), tone(P.toneMapping, e.y),
+                                                   tone(P.toneMapping, e.z)));
 }

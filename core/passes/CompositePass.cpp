@@ -3,6 +3,7 @@
 #include "shared/composite_types.h"
 
 #include <cmath>
+#include <vector>
 
 namespace semshade {
 namespace {
@@ -18,7 +19,21 @@ SemshadeLight toLight(const LightSettings& l) {
     return out;
 }
 
+double decodeSrgb(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
+
 } // namespace
+
+CompositePass::CompositePass(cl::Context& ctx) : ctx_(ctx) {
+    std::vector<float> decode(256), encode(255);
+    for (int k = 0; k < 256; ++k) decode[k] = float(decodeSrgb(k / 255.0));
+    // Linear value of the sRGB midpoint between codes k and k+1: exact round-to-nearest in
+    // the encoded domain.
+    for (int k = 0; k < 255; ++k) encode[k] = float(decodeSrgb((k + 0.5) / 255.0));
+    srgbDecode_ = ctx.createBuffer(decode.size() * 4, CL_MEM_READ_ONLY);
+    srgbEncode_ = ctx.createBuffer(encode.size() * 4, CL_MEM_READ_ONLY);
+    ctx.write(srgbDecode_, decode);
+    ctx.write(srgbEncode_, encode);
+}
 
 void CompositePass::run(const GBuffer& g, const Settings& s, const CompositeInputs& in, cl::Buffer& composite,
                         cl::Buffer& display) {
@@ -43,7 +58,8 @@ void CompositePass::run(const GBuffer& g, const Settings& s, const CompositeInpu
     ensureBuffer(ctx_, display, g.size.plane() * 4);
     cl_kernel k = ctx_.kernel("composite.cl", "composite");
     cl::setArgs(k, P, g.normal, g.albedo, g.instanceId, in.occlusion ? *in.occlusion : dummy_,
-                in.bounce ? *in.bounce : dummy_, in.shadow ? *in.shadow : dummy_, composite, display);
+                in.bounce ? *in.bounce : dummy_, in.shadow ? *in.shadow : dummy_, srgbDecode_, srgbEncode_, composite,
+                display);
     ctx_.launch(kName, k, {g.size.plane(), 1}, {64, 1}, 1);
 }
 

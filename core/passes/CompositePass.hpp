@@ -16,7 +16,7 @@ struct CompositeInputs {
 class CompositePass {
   public:
     static constexpr const char* kName = "composite";
-    explicit CompositePass(cl::Context& ctx) : ctx_(ctx) {}
+    explicit CompositePass(cl::Context& ctx);
 
     void run(const GBuffer& gbuffer, const Settings& s, const CompositeInputs& in, cl::Buffer& composite,
              cl::Buffer& display);
@@ -24,6 +24,7 @@ class CompositePass {
   private:
     cl::Context& ctx_;
     cl::Buffer dummy_;
+    cl::Buffer srgbDecode_, srgbEncode_; ///< tables, see kernels/composite.cl
 };
 
 } // namespace semshade

@@ -1,4 +1,4 @@
-# Writes every kernels/*.cl and kernels/shared/*.h into one C++ file as
+# Run by core/CMakeLists.txt. Writes every kernels/*.cl and kernels/shared/*.h into one C++ file as
 # {repository path, text} pairs. Run by the build; see CMakeLists.txt.
 file(GLOB cl_files RELATIVE ${SOURCE_ROOT} ${SOURCE_ROOT}/kernels/*.cl ${SOURCE_ROOT}/kernels/shared/*.h)
 list(SORT cl_files)
