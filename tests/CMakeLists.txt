@@ -1,11 +1,13 @@
 find_package(GTest REQUIRED)
 add_executable(semshade_tests
   test_main.cpp
+  blur_test.cpp
   bounce_test.cpp
   gbuffer_test.cpp
   levels_test.cpp
   occlusion_test.cpp
-  runtime_test.cpp)
+  runtime_test.cpp
+  shadow_test.cpp)
 target_link_libraries(semshade_tests PRIVATE semshade_core GTest::gtest)
 target_compile_definitions(semshade_tests PRIVATE SEMSHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_include_directories(semshade_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/support)
