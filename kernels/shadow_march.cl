@@ -84,7 +84,8 @@ __kernel void shadow_march(const SemshadeShadowParams P, __global const float* p
          * along the pixel's own view ray, the start still projects onto its own pixel, so it can
          * never land on a neighbouring silhouette (a dark fringe around every object with a
          * frontal light); only at grazing angles, where the ray would need more than
-         * kMaxRayOffset footprints to gain that height, does the rest go along the normal. */
+         * SEMSHADE_SHADOW_MAX_RAY_OFFSET footprints to gain that height, does the rest go along
+         * the normal. */
         const floatL fp = P.footprint0 + P.footprintPerZ * z;
         const floatL lift = P.offsetPixels * fp;
         const floatL px0 = LOAD_L(o, position), py0 = LOAD_L(o, position + plane),
