@@ -166,18 +166,21 @@ struct Frame {
 
 /// The pass under test with its output buffers, on the test device.
 struct Rig {
-    explicit Rig(const Scene& scene) : pass(test::device()) { pass.setScene(scene); }
+    explicit Rig(const Scene& scene, cl::Context& context = test::device()) : ctx(context), pass(context) {
+        pass.setScene(scene);
+    }
     GBufferStats render(const Camera& cam, int W, int H) {
         const GBufferStats st = pass.render(cam, FrameSize::of(W, H), out);
-        test::device().finish();
+        ctx.finish();
         return st;
     }
+    cl::Context& ctx;
     GBufferPass pass;
     GBuffer out;
 };
 
 Frame readFrame(Rig& r) {
-    cl::Context& ctx = test::device();
+    cl::Context& ctx = r.ctx;
     const FrameSize& s = r.out.size;
     const size_t plane = s.plane();
     Frame f;
@@ -499,7 +502,7 @@ std::vector<std::vector<uint8_t>> rawBuffers(Rig& r) {
     std::vector<std::vector<uint8_t>> out;
     const GBuffer& g = r.out;
     for (const cl::Buffer* b : {&g.position, &g.normal, &g.depth, &g.instanceId, &g.atomId, &g.albedo})
-        out.push_back(test::device().read<uint8_t>(*b, b->bytes));
+        out.push_back(r.ctx.read<uint8_t>(*b, b->bytes));
     return out;
 }
 
@@ -567,6 +570,30 @@ TEST(GBufferTest, DenseGrazingSceneNeedsTheStableDiscriminant) {
     spec.orthoHeight = 110.0;
     const Camera ortho = makeCamera(scene, spec, W, H);
     renderAndCompare(r, scene, ortho, W, H, tol);
+}
+
+TEST(GBufferTest, ScalarLanesMatchTheReferenceToo) {
+    // The kernels compiled one pixel per work-item (the GPU layout) on the same device: the
+    // per-pixel rectangle test, one-row work-items and scalar stores all get exercised.
+    cl::Context scalar(test::device().device(), cl::SourceSet(), 1);
+    ASSERT_EQ(scalar.lanes(), 1);
+    const Scene spheres = makeSpheresScene(3000, 9);
+    Rig r(spheres, scalar);
+    for (double ortho : {0.0, 2.2 * spheres.bounds().radius()}) {
+        SCOPED_TRACE("ortho " + std::to_string(ortho));
+        const Camera cam = cameraFor(spheres, 97, 61, {0.4, -0.2, -1}, {0, 1, 0}, ortho);
+        const Report rep = renderAndCompare(r, spheres, cam, 97, 61);
+        EXPECT_GT(rep.hits, rep.pixels / 20);
+    }
+    const Scene inside =
+        atomsScene({{0, 0, 0, 10}, {4, 2, -5, 1.5f}, {0.25f, 0, 9.9f, 0.2f}}, {{1.0, 2.0, 3.0}});
+    Rig ri(inside, scalar);
+    CameraSpec spec;
+    spec.distance = 3.0;
+    spec.fovYDegrees = 90.0;
+    const Camera cam = makeCamera(inside, spec, 40, 24);
+    const Report rep = renderAndCompare(ri, inside, cam, 40, 24);
+    EXPECT_EQ(rep.hits + rep.ambiguous, rep.pixels);
 }
 
 } // namespace

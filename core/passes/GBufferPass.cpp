@@ -54,15 +54,113 @@ void GBufferPass::setScene(const Scene& scene) {
         atoms.insert(atoms.end(), t.atoms.begin(), t.atoms.end());
         colors.insert(colors.end(), t.colors.begin(), t.colors.end());
     }
+    // The transform reads whole vectors of SEMSHADE_CHUNK atoms; the last chunk may read past
+    // the end (those lanes are masked).
+    atoms.resize(atoms.size() + SEMSHADE_CHUNK, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
     atoms_ = ctx_.createBuffer(atoms.size() * sizeof(glm::vec4), CL_MEM_READ_ONLY);
     atomColors_ = ctx_.createBuffer(colors.size() * 4, CL_MEM_READ_ONLY);
     ctx_.write(atoms_, atoms);
     ctx_.write(atomColors_, colors);
 }
 
+void GBufferPass::cull(const Camera& cam, GBufferStats& stats) {
+    // Frustum-cull instances by bounding sphere, in double, camera-relative.
+    const Scene& scene = *scene_;
+    const glm::dmat3 view = cam.viewRotation();
+    const double sx = (cam.orthographic ? cam.orthoHalfHeight : cam.tanHalfFovY) * cam.aspect;
+    const double sy = cam.orthographic ? cam.orthoHalfHeight : cam.tanHalfFovY;
+    const double nx = std::sqrt(1.0 + sx * sx), ny = std::sqrt(1.0 + sy * sy);
+    constexpr uint64_t kMaxSlots = uint64_t(1) << 30;
+    visible_.clear();
+    centres_.clear();
+    zmin_ = std::numeric_limits<double>::max();
+    zmax_ = -zmin_;
+    for (size_t i = 0; i < scene.instances.size(); ++i) {
+        const Instance& inst = scene.instances[i];
+        const MoleculeTemplate& t = scene.templates[inst.templateIndex];
+        if (t.atoms.empty()) continue;
+        const glm::dvec3 c = cam.toView(inst.position + inst.rotation * glm::dvec3(t.boundsCentre));
+        const double R = t.boundsRadius;
+        if (c.z + R < cam.nearClip) continue;
+        if (cam.orthographic) {
+            if (std::abs(c.x) > sx + R || std::abs(c.y) > sy + R) continue;
+        } else {
+            if ((c.x - sx * c.z) / nx > R || (-c.x - sx * c.z) / nx > R) continue;
+            if ((c.y - sy * c.z) / ny > R || (-c.y - sy * c.z) / ny > R) continue;
+        }
+        zmin_ = std::min(zmin_, c.z - R);
+        zmax_ = std::max(zmax_, c.z + R);
+
+        SemshadeVisibleInstance vi{};
+        const glm::dmat3 m = view * glm::mat3_cast(inst.rotation);
+        for (int r = 0; r < 3; ++r)
+            for (int col = 0; col < 3; ++col)
+                vi.rot[r * 3 + col] = float(m[col][r]);
+        const glm::dvec3 tr = cam.toView(inst.position);
+        vi.trans[0] = float(tr.x);
+        vi.trans[1] = float(tr.y);
+        vi.trans[2] = float(tr.z);
+        vi.atomOffset = templateAtomOffset_[inst.templateIndex];
+        vi.instanceId = uint32_t(i);
+        vi.color = inst.color;
+        // Slots are dense, in scene order: they are the tie-break between equal depths.
+        vi.firstSlot = uint32_t(stats.visibleAtoms);
+        visible_.push_back(vi);
+        centres_.push_back(c);
+        stats.visibleAtoms += t.atoms.size();
+        if (stats.visibleAtoms > kMaxSlots)
+            throw std::runtime_error("the view holds more than " + std::to_string(kMaxSlots) +
+                                     " visible atoms, the G-buffer's limit (move closer or use LOD)");
+    }
+    stats.visibleInstances = visible_.size();
+}
+
+void GBufferPass::makeChunks(const Camera& cam, const SemshadeGBufferParams& P) {
+    // Chunks go in the order of the (tile, slice) bin their instance's centre falls in, so
+    // consecutive fill work-items append to the same bins and the scattered 32-byte entry
+    // writes share cache lines (fill was bound by those store misses). The visible instances
+    // follow the same order, so each work-item's instance read streams too. Stable counting
+    // sort: deterministic. Only the work order changes; slots keep scene order.
+    const double sx = (cam.orthographic ? cam.orthoHalfHeight : cam.tanHalfFovY) * cam.aspect;
+    const double sy = cam.orthographic ? cam.orthoHalfHeight : cam.tanHalfFovY;
+    const size_t n = visible_.size(), bins = size_t(P.tilesX) * P.tilesY * P.slices;
+    key_.resize(n);
+    order_.resize(n);
+    offset_.assign(bins + 1, 0);
+    for (size_t v = 0; v < n; ++v) {
+        const glm::dvec3& c = centres_[v];
+        double u = 0.0, w = 0.0; // screen position in [-1, 1]
+        if (cam.orthographic || c.z > cam.nearClip) {
+            u = (cam.orthographic ? c.x : c.x / c.z) / sx;
+            w = (cam.orthographic ? c.y : c.y / c.z) / sy;
+        }
+        const double px = std::clamp((u + 1.0) * 0.5 * P.width, 0.0, P.width - 1.0);
+        const double py = std::clamp((1.0 - w) * 0.5 * P.height, 0.0, P.height - 1.0);
+        const double slice = std::clamp(std::floor((c.z - P.sliceZ0) / P.sliceDepth), 0.0, P.slices - 1.0);
+        const size_t tile = size_t(py) / SEMSHADE_TILE * P.tilesX + size_t(px) / SEMSHADE_TILE;
+        key_[v] = uint32_t(tile * P.slices + size_t(slice));
+        offset_[key_[v] + 1]++;
+    }
+    for (size_t b = 0; b < bins; ++b)
+        offset_[b + 1] += offset_[b];
+    for (size_t v = 0; v < n; ++v)
+        order_[offset_[key_[v]]++] = uint32_t(v);
+
+    chunks_.clear();
+    sorted_.clear();
+    for (const uint32_t v : order_) {
+        const SemshadeVisibleInstance& vi = visible_[v];
+        const uint32_t atoms = (v + 1 < n ? visible_[v + 1].firstSlot : P.sphereSlots) - vi.firstSlot;
+        const uint32_t at = uint32_t(sorted_.size());
+        sorted_.push_back(vi);
+        for (uint32_t first = 0; first < atoms; first += SEMSHADE_CHUNK)
+            chunks_.push_back(
+                {at, first, std::min<uint32_t>(SEMSHADE_CHUNK, atoms - first), vi.firstSlot + first});
+    }
+}
+
 GBufferStats GBufferPass::render(const Camera& cam, const FrameSize& size, GBuffer& out) {
     if (!scene_) throw std::logic_error("GBufferPass::render before setScene");
-    const Scene& scene = *scene_;
     out.allocate(ctx_, size);
 
     SemshadeGBufferParams P{};
@@ -78,117 +176,76 @@ GBufferStats GBufferPass::render(const Camera& cam, const FrameSize& size, GBuff
     P.aspect = float(cam.aspect);
     P.nearZ = float(cam.nearClip);
 
-    // Frustum-cull instances by bounding sphere, in double, camera-relative.
-    const glm::dmat3 view = cam.viewRotation();
-    const double sx = (cam.orthographic ? cam.orthoHalfHeight : cam.tanHalfFovY) * cam.aspect;
-    const double sy = cam.orthographic ? cam.orthoHalfHeight : cam.tanHalfFovY;
-    const double nx = std::sqrt(1.0 + sx * sx), ny = std::sqrt(1.0 + sy * sy);
-    std::vector<SemshadeVisibleInstance> visible;
-    std::vector<SemshadeChunk> chunks;
-    double zmin = std::numeric_limits<double>::max(), zmax = -zmin;
     GBufferStats stats;
-    for (size_t i = 0; i < scene.instances.size(); ++i) {
-        const Instance& inst = scene.instances[i];
-        const MoleculeTemplate& t = scene.templates[inst.templateIndex];
-        if (t.atoms.empty()) continue;
-        const glm::dvec3 c = cam.toView(inst.position + inst.rotation * glm::dvec3(t.boundsCentre));
-        const double R = t.boundsRadius;
-        if (c.z + R < cam.nearClip) continue;
-        if (cam.orthographic) {
-            if (std::abs(c.x) > sx + R || std::abs(c.y) > sy + R) continue;
-        } else {
-            if ((c.x - sx * c.z) / nx > R || (-c.x - sx * c.z) / nx > R) continue;
-            if ((c.y - sy * c.z) / ny > R || (-c.y - sy * c.z) / ny > R) continue;
-        }
-        zmin = std::min(zmin, c.z - R);
-        zmax = std::max(zmax, c.z + R);
-
-        SemshadeVisibleInstance vi{};
-        const glm::dmat3 m = view * glm::mat3_cast(inst.rotation);
-        for (int r = 0; r < 3; ++r)
-            for (int col = 0; col < 3; ++col) vi.rot[r * 3 + col] = float(m[col][r]);
-        const glm::dvec3 tr = cam.toView(inst.position);
-        vi.trans[0] = float(tr.x);
-        vi.trans[1] = float(tr.y);
-        vi.trans[2] = float(tr.z);
-        vi.atomOffset = templateAtomOffset_[inst.templateIndex];
-        vi.instanceId = uint32_t(i);
-        vi.color = inst.color;
-        const uint32_t v = uint32_t(visible.size());
-        visible.push_back(vi);
-        const uint32_t n = uint32_t(t.atoms.size());
-        for (uint32_t first = 0; first < n; first += SEMSHADE_CHUNK)
-            chunks.push_back({v, first, std::min<uint32_t>(SEMSHADE_CHUNK, n - first), 0});
-        stats.visibleAtoms += n;
-    }
-    stats.visibleInstances = visible.size();
     stats.slices = kSlices;
-
-    const size_t slots = chunks.size() * SEMSHADE_CHUNK;
-    constexpr size_t kMaxSlots = size_t(1) << 30;
-    if (slots > kMaxSlots)
-        throw std::runtime_error("the view holds " + std::to_string(stats.visibleAtoms) +
-                                 " visible atoms; the G-buffer limit is about 1e9 (move closer or use LOD)");
+    cull(cam, stats);
+    const size_t slots = size_t(stats.visibleAtoms);
     P.sphereSlots = uint32_t(slots);
-    zmin = std::max(zmin, cam.nearClip);
-    const double range = zmax > zmin ? zmax - zmin : 1.0;
+    if (visible_.empty()) zmin_ = zmax_ = cam.nearClip; // nothing to slice; keeps the params finite
+    const double zmin = std::max(zmin_, cam.nearClip);
+    const double range = zmax_ > zmin ? zmax_ - zmin : 1.0;
     P.sliceZ0 = float(zmin);
     P.sliceDepth = float(range / kSlices);
     P.invSliceDepth = 1.0f / P.sliceDepth;
+    makeChunks(cam, P);
+    P.chunks = uint32_t(chunks_.size());
 
     const size_t bins = size_t(P.tilesX) * P.tilesY * kSlices;
-    ensure(instances_, visible.size() * sizeof(SemshadeVisibleInstance));
-    ensure(chunks_, chunks.size() * sizeof(SemshadeChunk));
-    ensure(spheres_, slots * 16);
-    ensure(rects_, slots * 16);
+    ensure(instancesBuf_, sorted_.size() * sizeof(SemshadeVisibleInstance));
+    ensure(chunksBuf_, chunks_.size() * sizeof(SemshadeChunk));
+    ensure(rects_, chunks_.size() * SEMSHADE_CHUNK * 8);
+    ensure(sliceOf_, chunks_.size() * SEMSHADE_CHUNK);
     ensure(binCounts_, bins * 4);
     ensure(binStart_, (bins + 1) * 4);
     ensure(cursor_, bins * 4);
-    ctx_.write(instances_, visible);
-    ctx_.write(chunks_, chunks);
+    ctx_.write(instancesBuf_, sorted_);
+    ctx_.write(chunksBuf_, chunks_);
     ctx_.fill(binCounts_, 0u, bins * 4);
 
     const size_t local1d = 64;
+    const size_t chunkItems = cl::roundUp(chunks_.size(), local1d);
     if (slots > 0) {
         cl_kernel k = ctx_.kernel("gbuffer.cl", "gbuffer_transform_count");
-        cl::setArgs(k, chunks_, instances_, atoms_, P, spheres_, rects_, binCounts_);
-        ctx_.launch(kName, k, {cl::roundUp(slots, local1d), 1}, {local1d, 1}, 1);
+        cl::setArgs(k, chunksBuf_, instancesBuf_, atoms_, P, rects_, sliceOf_, binCounts_);
+        ctx_.launch(kName, k, {chunkItems, 1}, {local1d, 1}, 1);
     }
 
     // Exclusive scan on the host: one small read-back, far below the shading cost.
-    std::vector<uint32_t> start(bins + 1);
-    ctx_.read(binCounts_, start.data(), bins * 4);
+    start_.resize(bins + 1);
+    ctx_.read(binCounts_, start_.data(), bins * 4);
     uint64_t total = 0;
     for (size_t b = 0; b < bins; ++b) {
-        const uint32_t c = start[b];
-        start[b] = uint32_t(total);
+        const uint32_t c = start_[b];
+        start_[b] = uint32_t(total);
         total += c;
     }
     if (total > 0xffffffffull)
         throw std::runtime_error("G-buffer bins overflow (" + std::to_string(total) + " tile entries)");
-    start[bins] = uint32_t(total);
+    start_[bins] = uint32_t(total);
     stats.binEntries = size_t(total);
-    ensure(entries_, size_t(total) * 4);
-    ctx_.write(binStart_, start);
+    ensure(entries_, size_t(total) * sizeof(SemshadeSphere));
+    ctx_.write(binStart_, start_);
     SEMSHADE_CL(clEnqueueCopyBuffer(ctx_.queue(), binStart_.get(), cursor_.get(), 0, 0, bins * 4, 0, nullptr,
                                     nullptr));
     if (total > 0) {
         cl_kernel k = ctx_.kernel("gbuffer.cl", "gbuffer_bin_fill");
-        cl::setArgs(k, P, spheres_, rects_, cursor_, entries_);
-        ctx_.launch(kName, k, {cl::roundUp(slots, local1d), 1}, {local1d, 1}, 1);
+        cl::setArgs(k, chunksBuf_, instancesBuf_, atoms_, P, rects_, sliceOf_, cursor_, entries_);
+        ctx_.launch(kName, k, {chunkItems, 1}, {local1d, 1}, 1);
     }
 
     cl_kernel k = ctx_.kernel("gbuffer.cl", "gbuffer_shade");
     const uint32_t plane = uint32_t(size.plane());
-    cl::setArgs(k, P, spheres_, rects_, binStart_, entries_, chunks_, instances_, atomColors_, plane, out.position,
-                out.normal, out.depth, out.instanceId, out.atomId, out.albedo);
+    cl::setArgs(k, P, binStart_, entries_, instancesBuf_, atomColors_, plane, out.position, out.normal,
+                out.depth, out.instanceId, out.atomId, out.albedo);
     const size_t lanes = size_t(ctx_.lanes());
-    ctx_.launch(kName, k, {size_t(size.pitch) / lanes, size_t(size.paddedHeight)},
-                {SEMSHADE_TILE / lanes, SEMSHADE_TILE}, 2);
+    // One work-item per tile on CPUs (16 lanes × 16 rows), per pixel on GPUs: see SHADE_ROWS.
+    const size_t rows = lanes == SEMSHADE_TILE ? SEMSHADE_TILE : 1;
+    ctx_.launch(kName, k, {size_t(size.pitch) / lanes, size_t(size.paddedHeight) / rows},
+                {SEMSHADE_TILE / lanes, SEMSHADE_TILE / rows}, 2);
 
-    stats.deviceBytes = out.deviceBytes() + atoms_.bytes + atomColors_.bytes + instances_.bytes + chunks_.bytes +
-                        spheres_.bytes + rects_.bytes + binCounts_.bytes + binStart_.bytes + cursor_.bytes +
-                        entries_.bytes;
+    stats.deviceBytes = out.deviceBytes() + atoms_.bytes + atomColors_.bytes + instancesBuf_.bytes +
+                        chunksBuf_.bytes + rects_.bytes + sliceOf_.bytes + binCounts_.bytes +
+                        binStart_.bytes + cursor_.bytes + entries_.bytes;
     return stats;
 }
 

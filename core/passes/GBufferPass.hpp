@@ -6,6 +6,7 @@
 #include "passes/GBuffer.hpp"
 #include "render/Camera.hpp"
 #include "scene/Scene.hpp"
+#include "shared/gbuffer_types.h"
 
 #include <cstdint>
 #include <string>
@@ -35,12 +36,23 @@ class GBufferPass {
 
   private:
     void ensure(cl::Buffer& b, size_t bytes);
+    /// Visible instances (scene order) into visible_ and centres_, their depth range.
+    void cull(const Camera& cam, GBufferStats& stats);
+    /// Work order: sorted_ (visible_ reordered) and chunks_ over it.
+    void makeChunks(const Camera& cam, const SemshadeGBufferParams& P);
 
     cl::Context& ctx_;
     const Scene* scene_ = nullptr;
     std::vector<uint32_t> templateAtomOffset_;
     cl::Buffer atoms_, atomColors_;
-    cl::Buffer instances_, chunks_, spheres_, rects_, binCounts_, binStart_, cursor_, entries_;
+    cl::Buffer instancesBuf_, chunksBuf_, rects_, sliceOf_, binCounts_, binStart_, cursor_, entries_;
+    // Per-frame host scratch, kept so its pages stay mapped (fresh multi-MB vectors every
+    // frame cost page faults comparable to a kernel).
+    std::vector<SemshadeVisibleInstance> visible_, sorted_;
+    std::vector<glm::dvec3> centres_;
+    std::vector<SemshadeChunk> chunks_;
+    std::vector<uint32_t> key_, order_, offset_, start_;
+    double zmin_ = 0.0, zmax_ = 0.0;
 };
 
 } // namespace semshade

@@ -8,8 +8,9 @@
 /* Screen tiles are TILE×TILE pixels; buffers are padded to whole tiles, so every row of a
  * tile is a full LANES-wide vector store. */
 #define SEMSHADE_TILE 16
-/* Atoms of one instance are transformed in chunks of this many work-items. */
-#define SEMSHADE_CHUNK 64
+/* One work-item transforms and bins a chunk of up to this many atoms of one instance: one
+ * float16 vector on CPUs. Chunks feed dense sphere slots, so no slot is left idle. */
+#define SEMSHADE_CHUNK 16
 /* Background pixels carry this id (instance and atom); depth 0, normal and position 0. */
 #define SEMSHADE_BACKGROUND 0xffffffffu
 
@@ -21,25 +22,36 @@ typedef struct {
     ss_uint atomOffset; /* first atom of its template in the packed template atom array */
     ss_uint instanceId; /* index into Scene::instances */
     ss_uint color;      /* 0xAABBGGRR; alpha 0 → per-atom colours */
-    ss_uint pad;
+    ss_uint firstSlot;  /* sphere slot of its atom 0; its atoms' slots follow densely */
 } SemshadeVisibleInstance;
 SEMSHADE_STATIC_ASSERT(sizeof(SemshadeVisibleInstance) == 64, "VisibleInstance layout");
 
-/* SEMSHADE_CHUNK consecutive atoms of one visible instance. */
+/* Up to SEMSHADE_CHUNK consecutive atoms of one visible instance. */
 typedef struct {
     ss_uint visible;   /* index into the visible-instance array */
     ss_uint firstAtom; /* first atom within the template */
     ss_uint count;     /* atoms in this chunk, 1..SEMSHADE_CHUNK */
-    ss_uint pad;
+    ss_uint firstSlot; /* sphere slot of its first atom; slots are dense across chunks */
 } SemshadeChunk;
 SEMSHADE_STATIC_ASSERT(sizeof(SemshadeChunk) == 16, "Chunk layout");
+
+/* A tile bin entry: a camera-space sphere with its conservative pixel rectangle, inclusive
+ * and clamped to the image. The shade loop streams through these, 32 bytes each. */
+typedef struct {
+    ss_float x, y, z, r;
+    ss_uint rectX;   /* x0 | x1 << 16 */
+    ss_uint rectY;   /* y0 | y1 << 16 */
+    ss_uint visible; /* index into the visible-instance array */
+    ss_uint slot;    /* dense sphere index: the tie-break, and atom = slot - firstSlot */
+} SemshadeSphere;
+SEMSHADE_STATIC_ASSERT(sizeof(SemshadeSphere) == 32, "Sphere layout");
 
 typedef struct {
     ss_uint width, height;   /* image size */
     ss_uint pitch;           /* padded row length = tilesX * TILE */
     ss_uint tilesX, tilesY;
     ss_uint slices;          /* depth slices per tile for front-to-back early-out */
-    ss_uint sphereSlots;     /* chunks * SEMSHADE_CHUNK */
+    ss_uint sphereSlots;     /* visible atoms: one dense slot each */
     ss_uint orthographic;    /* 0 perspective, 1 orthographic */
     ss_float tanHalfFovY;    /* perspective: ray y = ndcY * tanHalfFovY */
     ss_float orthoHalfHeight;
@@ -48,7 +60,7 @@ typedef struct {
     ss_float sliceZ0;        /* near depth of slice 0 */
     ss_float sliceDepth;     /* depth extent of one slice */
     ss_float invSliceDepth;
-    ss_float pad;
+    ss_uint chunks;          /* work-items of the transform and fill kernels */
 } SemshadeGBufferParams;
 SEMSHADE_STATIC_ASSERT(sizeof(SemshadeGBufferParams) == 64, "GBufferParams layout");
 
