@@ -13,18 +13,16 @@
  * Chunks run in screen order (the host sorts them by the bin of their instance's centre), so
  * neighbouring work-items append to the same bins.
  *
- * Atoms of a chunk lie close together and fall into few bins, so counting and filling sum a
- * chunk's entries per distinct bin and spend one atomic per bin instead of one per entry
- * (atomics were most of the binning time); bins beyond a short list fall back to per-entry
- * atomics on the same counters, so totals and ranges stay exact.
+ * Atoms of a chunk lie close together and fall into few bins, so counting sums a chunk's
+ * entries per distinct bin and spends one atomic per bin instead of one per entry (atomics
+ * were most of the binning time); its return value is the chunk's range in the bin, so fill
+ * needs no atomics. Bins past a short list are counted per entry in separate overflow
+ * counters, stored after the bin's listed entries, so totals and ranges stay exact.
  *
  * The nearest hit is chosen by (depth, sphere slot), so the result does not depend on the
  * order atomics filled the bins: bit-identical run to run. */
 #include "shared/gbuffer_types.h"
 #include "shared/lanes.h"
-
-/* Distinct bins one chunk sums before falling back to per-entry atomics. */
-#define BIN_LIST 8
 
 /* Loads SEMSHADE_LANES consecutive atoms (xyz, radius), deinterleaved. Reads whole vectors:
  * the host pads the atom array so the last chunk may read past its end. */
@@ -107,28 +105,23 @@ static void chunk_spheres(const SemshadeChunk* ch, const SemshadeVisibleInstance
     *z = vi->rot[6] * ax + vi->rot[7] * ay + vi->rot[8] * az + vi->trans[2];
 }
 
-/* A chunk's list of distinct bins with a count (or, in fill, a write cursor) each. */
-typedef struct {
-    uint bin[BIN_LIST], n[BIN_LIST], size;
-} BinList;
-
 /* Adds one entry to `bin`: true when listed, false when the list is full and the bin is not
  * on it. A bin's entries are either all listed or all not, since lists never shrink. */
-static bool list_add(BinList* L, uint bin) {
+static bool list_add(SemshadeBinList* L, uint bin) {
     uint k = 0;
     while (k < L->size && L->bin[k] != bin) ++k;
     if (k < L->size) {
-        L->n[k]++;
+        L->offset[k]++;
         return true;
     }
-    if (L->size == BIN_LIST) return false;
+    if (L->size == SEMSHADE_BIN_LIST) return false;
     L->bin[k] = bin;
-    L->n[k] = 1;
+    L->offset[k] = 1;
     L->size++;
     return true;
 }
 
-static uint list_find(const BinList* L, uint bin) {
+static uint list_find(const SemshadeBinList* L, uint bin) {
     uint k = 0;
     while (k < L->size && L->bin[k] != bin) ++k;
     return k;
@@ -144,16 +137,19 @@ static uint2 rect_of(__global const uint2* rects, uint at, int* x0, int* y0, int
 }
 
 /* For atom j of chunk c, at c * SEMSHADE_CHUNK + j (in work order, so both kernels stream):
- * rects = (x0 | x1 << 16, y0 | y1 << 16), its pixel rectangle; sliceOf, its depth slice. */
+ * rects = (x0 | x1 << 16, y0 | y1 << 16), its pixel rectangle; sliceOf, its depth slice.
+ * binCounts holds 2 × bins counters: listed entries, then overflow entries. */
 __kernel void gbuffer_transform_count(__global const SemshadeChunk* chunks,
                                       __global const SemshadeVisibleInstance* instances,
                                       __global const float4* atoms, const SemshadeGBufferParams P,
-                                      __global uint2* rects, __global uchar* sliceOf, __global uint* binCounts) {
+                                      __global uint2* rects, __global uchar* sliceOf,
+                                      __global SemshadeBinList* lists, __global uint* binCounts) {
     const uint c = get_global_id(0);
     if (c >= P.chunks) return;
     const SemshadeChunk ch = chunks[c];
     const SemshadeVisibleInstance vi = instances[ch.visible];
-    BinList L;
+    __global uint* overflow = binCounts + P.tilesX * P.tilesY * P.slices;
+    SemshadeBinList L;
     L.size = 0;
     for (uint base = 0; base < ch.count; base += SEMSHADE_LANES) {
         floatL x, y, z, r;
@@ -176,40 +172,31 @@ __kernel void gbuffer_transform_count(__global const SemshadeChunk* chunks,
             for (int ty = by0[l] / SEMSHADE_TILE; ty <= by1[l] / SEMSHADE_TILE; ++ty)
                 for (int tx = bx0[l] / SEMSHADE_TILE; tx <= bx1[l] / SEMSHADE_TILE; ++tx) {
                     const uint bin = (uint)(ty * (int)P.tilesX + tx) * P.slices + (uint)sl[l];
-                    if (!list_add(&L, bin)) atomic_inc(&binCounts[bin]);
+                    if (!list_add(&L, bin)) atomic_inc(&overflow[bin]);
                 }
         }
     }
-    for (uint k = 0; k < L.size; ++k) atomic_add(&binCounts[L.bin[k]], L.n[k]);
+    /* One atomic per listed bin reserves the chunk's range in it: fill needs no atomics there. */
+    for (uint k = 0; k < L.size; ++k) L.offset[k] = atomic_add(&binCounts[L.bin[k]], L.offset[k]);
+    lists[c] = L;
 }
 
 /* Bin entries carry the sphere itself, so the shade loop streams through its bins instead of
- * gathering spheres at random (that gather's cache misses were a third of the shade time). */
+ * gathering spheres at random (that gather's cache misses were a third of the shade time).
+ * A bin holds its listed entries from binStart, then its overflow entries from the cursor
+ * the host set past them. */
 __kernel void gbuffer_bin_fill(__global const SemshadeChunk* chunks,
                                __global const SemshadeVisibleInstance* instances,
                                __global const float4* atoms, const SemshadeGBufferParams P,
                                __global const uint2* rects, __global const uchar* sliceOf,
-                               __global uint* cursor, __global SemshadeSphere* entries) {
+                               __global const SemshadeBinList* lists, __global const uint* binStart,
+                               __global uint* overflowCursor, __global SemshadeSphere* entries) {
     const uint c = get_global_id(0);
     if (c >= P.chunks) return;
     const SemshadeChunk ch = chunks[c];
     const SemshadeVisibleInstance vi = instances[ch.visible];
-    /* Pass 1: the chunk's distinct bins and their sizes. */
-    BinList L;
-    L.size = 0;
-    for (uint i = 0; i < ch.count; ++i) {
-        int x0, y0, x1, y1;
-        const uint at = c * SEMSHADE_CHUNK + i;
-        rect_of(rects, at, &x0, &y0, &x1, &y1);
-        if (x0 > x1) continue;
-        const uint slice = sliceOf[at];
-        for (int ty = y0 / SEMSHADE_TILE; ty <= y1 / SEMSHADE_TILE; ++ty)
-            for (int tx = x0 / SEMSHADE_TILE; tx <= x1 / SEMSHADE_TILE; ++tx)
-                list_add(&L, (uint)(ty * (int)P.tilesX + tx) * P.slices + slice);
-    }
-    /* One atomic per listed bin reserves its range; unlisted bins take one atomic per entry. */
-    for (uint k = 0; k < L.size; ++k) L.n[k] = atomic_add(&cursor[L.bin[k]], L.n[k]);
-    /* Pass 2: the spheres into their ranges. */
+    SemshadeBinList L = lists[c];
+    for (uint k = 0; k < L.size; ++k) L.offset[k] += binStart[L.bin[k]];
     for (uint base = 0; base < ch.count; base += SEMSHADE_LANES) {
         floatL x, y, z, r;
         chunk_spheres(&ch, &vi, atoms, base, &x, &y, &z, &r);
@@ -238,7 +225,7 @@ __kernel void gbuffer_bin_fill(__global const SemshadeChunk* chunks,
                 for (int tx = x0 / SEMSHADE_TILE; tx <= x1 / SEMSHADE_TILE; ++tx) {
                     const uint bin = (uint)(ty * (int)P.tilesX + tx) * P.slices + slice;
                     const uint k = list_find(&L, bin);
-                    entries[k < L.size ? L.n[k]++ : atomic_inc(&cursor[bin])] = e;
+                    entries[k < L.size ? L.offset[k]++ : atomic_inc(&overflowCursor[bin])] = e;
                 }
         }
     }

@@ -195,29 +195,32 @@ GBufferStats GBufferPass::render(const Camera& cam, const FrameSize& size, GBuff
     ensure(chunksBuf_, chunks_.size() * sizeof(SemshadeChunk));
     ensure(rects_, chunks_.size() * SEMSHADE_CHUNK * 8);
     ensure(sliceOf_, chunks_.size() * SEMSHADE_CHUNK);
-    ensure(binCounts_, bins * 4);
+    ensure(lists_, chunks_.size() * sizeof(SemshadeBinList));
+    ensure(binCounts_, 2 * bins * 4); // listed, then overflow counts
     ensure(binStart_, (bins + 1) * 4);
     ensure(cursor_, bins * 4);
     ctx_.write(instancesBuf_, sorted_);
     ctx_.write(chunksBuf_, chunks_);
-    ctx_.fill(binCounts_, 0u, bins * 4);
+    ctx_.fill(binCounts_, 0u, 2 * bins * 4);
 
     const size_t local1d = 64;
     const size_t chunkItems = cl::roundUp(chunks_.size(), local1d);
     if (slots > 0) {
         cl_kernel k = ctx_.kernel("gbuffer.cl", "gbuffer_transform_count");
-        cl::setArgs(k, chunksBuf_, instancesBuf_, atoms_, P, rects_, sliceOf_, binCounts_);
+        cl::setArgs(k, chunksBuf_, instancesBuf_, atoms_, P, rects_, sliceOf_, lists_, binCounts_);
         ctx_.launch(kName, k, {chunkItems, 1}, {local1d, 1}, 1);
     }
 
     // Exclusive scan on the host: one small read-back, far below the shading cost.
+    counts_.resize(2 * bins);
     start_.resize(bins + 1);
-    ctx_.read(binCounts_, start_.data(), bins * 4);
+    overflowStart_.resize(bins);
+    ctx_.read(binCounts_, counts_.data(), 2 * bins * 4);
     uint64_t total = 0;
     for (size_t b = 0; b < bins; ++b) {
-        const uint32_t c = start_[b];
         start_[b] = uint32_t(total);
-        total += c;
+        overflowStart_[b] = uint32_t(total + counts_[b]);
+        total += uint64_t(counts_[b]) + counts_[bins + b];
     }
     if (total > 0xffffffffull)
         throw std::runtime_error("G-buffer bins overflow (" + std::to_string(total) + " tile entries)");
@@ -225,11 +228,11 @@ GBufferStats GBufferPass::render(const Camera& cam, const FrameSize& size, GBuff
     stats.binEntries = size_t(total);
     ensure(entries_, size_t(total) * sizeof(SemshadeSphere));
     ctx_.write(binStart_, start_);
-    SEMSHADE_CL(clEnqueueCopyBuffer(ctx_.queue(), binStart_.get(), cursor_.get(), 0, 0, bins * 4, 0, nullptr,
-                                    nullptr));
+    ctx_.write(cursor_, overflowStart_);
     if (total > 0) {
         cl_kernel k = ctx_.kernel("gbuffer.cl", "gbuffer_bin_fill");
-        cl::setArgs(k, chunksBuf_, instancesBuf_, atoms_, P, rects_, sliceOf_, cursor_, entries_);
+        cl::setArgs(k, chunksBuf_, instancesBuf_, atoms_, P, rects_, sliceOf_, lists_, binStart_, cursor_,
+                    entries_);
         ctx_.launch(kName, k, {chunkItems, 1}, {local1d, 1}, 1);
     }
 
@@ -244,7 +247,7 @@ GBufferStats GBufferPass::render(const Camera& cam, const FrameSize& size, GBuff
                 {SEMSHADE_TILE / lanes, SEMSHADE_TILE / rows}, 2);
 
     stats.deviceBytes = out.deviceBytes() + atoms_.bytes + atomColors_.bytes + instancesBuf_.bytes +
-                        chunksBuf_.bytes + rects_.bytes + sliceOf_.bytes + binCounts_.bytes +
+                        chunksBuf_.bytes + rects_.bytes + sliceOf_.bytes + lists_.bytes + binCounts_.bytes +
                         binStart_.bytes + cursor_.bytes + entries_.bytes;
     return stats;
 }

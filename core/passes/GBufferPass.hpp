@@ -45,13 +45,13 @@ class GBufferPass {
     const Scene* scene_ = nullptr;
     std::vector<uint32_t> templateAtomOffset_;
     cl::Buffer atoms_, atomColors_;
-    cl::Buffer instancesBuf_, chunksBuf_, rects_, sliceOf_, binCounts_, binStart_, cursor_, entries_;
+    cl::Buffer instancesBuf_, chunksBuf_, rects_, sliceOf_, lists_, binCounts_, binStart_, cursor_, entries_;
     // Per-frame host scratch, kept so its pages stay mapped (fresh multi-MB vectors every
     // frame cost page faults comparable to a kernel).
     std::vector<SemshadeVisibleInstance> visible_, sorted_;
     std::vector<glm::dvec3> centres_;
     std::vector<SemshadeChunk> chunks_;
-    std::vector<uint32_t> key_, order_, offset_, start_;
+    std::vector<uint32_t> key_, order_, offset_, counts_, start_, overflowStart_;
     double zmin_ = 0.0, zmax_ = 0.0;
 };
 

@@ -35,6 +35,17 @@ typedef struct {
 } SemshadeChunk;
 SEMSHADE_STATIC_ASSERT(sizeof(SemshadeChunk) == 16, "Chunk layout");
 
+/* The distinct (tile, slice) bins of one chunk's entries, as counting found them: bins past
+ * SEMSHADE_BIN_LIST are counted apart, per entry, in the bins' overflow counters. */
+#define SEMSHADE_BIN_LIST 8
+typedef struct {
+    ss_uint bin[SEMSHADE_BIN_LIST];
+    ss_uint offset[SEMSHADE_BIN_LIST]; /* where this chunk's entries start within the bin */
+    ss_uint size;
+    ss_uint pad[3];
+} SemshadeBinList;
+SEMSHADE_STATIC_ASSERT(sizeof(SemshadeBinList) == 80, "BinList layout");
+
 /* A tile bin entry: a camera-space sphere with its conservative pixel rectangle, inclusive
  * and clamped to the image. The shade loop streams through these, 32 bytes each. */
 typedef struct {
