@@ -5,6 +5,7 @@ add_executable(semshade_tests
   bounce_test.cpp
   gbuffer_test.cpp
   levels_test.cpp
+  pipeline_test.cpp
   occlusion_test.cpp
   runtime_test.cpp
   shadow_test.cpp)

@@ -388,39 +388,5 @@ TEST(Blur, RejectsBadArguments) {
     EXPECT_THROW(blur.run("b", rig.inputs(), small, 1, {}, tmp, dst), std::invalid_argument);
 }
 
-/// Timings for the report (no assertion): 4 planes, radius 4, at 1280×720, best of 5.
-TEST(BlurPerformance, Report1280x720) {
-    std::vector<Primitive> prims(1);
-    prims[0].kind = Primitive::Plane;
-    prims[0].centre = {0, -30, 200};
-    prims[0].normal = glm::normalize(glm::dvec3(0, 1, -0.4));
-    for (int i = 0; i < 40; ++i) {
-        Primitive s;
-        s.centre = {-90.0 + 30 * (i % 8), -20.0 + 12 * (i / 8), 180.0 + 7 * (i % 5)};
-        s.radius = 9;
-        prims.push_back(s);
-    }
-    const HostFrame f = test::raycast(1280, 720, prims);
-    const std::vector<float> src = randomField(f, 4, 2);
-    for (cl::Context* ctx : {&test::device(), &scalarDevice()}) {
-        Rig rig(*ctx, f);
-        cl::Buffer in = ctx->createBuffer(src.size() * 4), tmp, out;
-        ctx->write(in, src);
-        BilateralBlurPass blur(*ctx);
-        double best = 1e9;
-        for (int rep = 0; rep < 6; ++rep) {
-            ctx->finish();
-            ctx->clearLaunches();
-            blur.run("blur-occlusion", rig.inputs(), in, 4, {4, 0.02f, 8.0f}, tmp, out);
-            double ms = 0;
-            for (const cl::LaunchRecord& l : ctx->launches())
-                ms += cl::Context::milliseconds(l);
-            if (rep > 0) best = std::min(best, ms); // rep 0 builds and compiles the launch
-        }
-        std::printf("[ timing ] blur H+V 1280x720, 4 planes, radius 4, lanes %d: %.2f ms\n", ctx->lanes(),
-                    best);
-    }
-}
-
 } // namespace
 } // namespace semshade

@@ -505,44 +505,5 @@ TEST(Shadow, OneLaunchUnderItsPassName) {
     EXPECT_EQ(ctx.launches()[0].kernel, "shadow_march");
 }
 
-/// Timings for the report (no assertion): 32 steps at 1280×720, best of 5.
-TEST(ShadowPerformance, Report1280x720) {
-    Primitive floor;
-    floor.kind = Primitive::Plane;
-    floor.centre = {0, -30, 200};
-    floor.normal = glm::normalize(glm::dvec3(0, 1, -0.4));
-    std::vector<Primitive> prims{floor};
-    for (int i = 0; i < 40; ++i) {
-        Primitive s;
-        s.centre = {-90.0 + 30 * (i % 8), -20.0 + 12 * (i / 8), 180.0 + 7 * (i % 5)};
-        s.radius = 9;
-        s.region = s.regionNext = 2 + i;
-        prims.push_back(s);
-    }
-    const HostFrame f = test::raycast(1280, 720, prims);
-    Settings s;
-    s.shadowSteps = 32;
-    for (cl::Context* ctx : {&test::device(), &scalarDevice()}) {
-        GBuffer g;
-        RegionBuffers r;
-        test::upload(*ctx, f, g, r);
-        for (const float t : {0.0f, 0.5f}) {
-            const FrameInputs in = test::frameInputs(f, g, r, t);
-            cl::Buffer out;
-            ShadowMarchPass pass(*ctx);
-            double best = 1e9;
-            for (int rep = 0; rep < 6; ++rep) {
-                ctx->finish();
-                ctx->clearLaunches();
-                pass.run(in, s, out);
-                if (rep > 0) best = std::min(best, cl::Context::milliseconds(ctx->launches().at(0)));
-            }
-            expectValid(f, ctx->read<float>(out, f.size.plane()), "1280x720");
-            std::printf("[ timing ] shadow march 1280x720, 32 steps, %s, lanes %d: %.2f ms\n",
-                        t == 0.0f ? "one level" : "two levels", ctx->lanes(), best);
-        }
-    }
-}
-
 } // namespace
 } // namespace semshade

@@ -76,7 +76,8 @@ Action addBenchCommand(CLI::App& app) {
     g->add_option("--runs", o->runs, "Timed runs per configuration (>= 5)")->capture_default_str();
     g->add_option("--atoms", o->atoms, "Comma-separated atom counts")->capture_default_str();
     addDeviceOption(*g, o->device);
-    return [o] { return runGBufferBench(*o); };
+    const Action passes = addPassesBenchCommand(*bench);
+    return [o, g, passes] { return g->parsed() ? runGBufferBench(*o) : passes(); };
 }
 
 } // namespace semshade::cli

@@ -13,5 +13,7 @@ using Action = std::function<int()>;
 Action addDevicesCommand(CLI::App& app);
 Action addRenderCommand(CLI::App& app);
 Action addBenchCommand(CLI::App& app);
+/// `bench passes`, registered under the bench subcommand.
+Action addPassesBenchCommand(CLI::App& bench);
 
 } // namespace semshade::cli

@@ -50,7 +50,7 @@ struct Settings {
     bool pixelRotation = true; ///< per-pixel Cranley–Patterson rotation
     Rgb skyColor{0.85f, 0.9f, 1.0f};
     Rgb groundColor{0.35f, 0.3f, 0.28f};
-    float ambientIntensity = 0.6f;
+    float ambientIntensity = 1.0f;
 
     // Bounce.
     float bounceStrength = 0.5f;
@@ -72,9 +72,9 @@ struct Settings {
     float shadowStrength = 0.85f;
 
     // Three-point lighting, view space.
-    LightSettings key{{-0.45f, 0.55f, -0.7f}, {1.0f, 0.97f, 0.92f}, 1.6f};
-    LightSettings fill{{0.6f, 0.1f, -0.8f}, {0.85f, 0.9f, 1.0f}, 0.35f};
-    LightSettings back{{0.1f, 0.45f, 0.9f}, {1.0f, 1.0f, 1.0f}, 0.6f};
+    LightSettings key{{-0.45f, 0.55f, -0.7f}, {1.0f, 0.97f, 0.92f}, 1.0f};
+    LightSettings fill{{0.6f, 0.1f, -0.8f}, {0.85f, 0.9f, 1.0f}, 0.3f};
+    LightSettings back{{0.1f, 0.45f, 0.9f}, {1.0f, 1.0f, 1.0f}, 0.4f};
 
     // Image.
     float exposure = 0.0f; ///< stops

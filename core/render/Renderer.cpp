@@ -1,5 +1,10 @@
 #include "render/Renderer.hpp"
 
+#include "passes/BilateralBlurPass.hpp"
+#include "passes/BouncePass.hpp"
+#include "passes/OcclusionPass.hpp"
+#include "passes/ShadowMarchPass.hpp"
+#include "shared/frame_layout.h"
 #include "shared/gbuffer_types.h"
 
 #include <algorithm>
@@ -19,7 +24,12 @@ float linearToSrgb(float c) {
 // The screen-space effects and their buffers (occlusion, bounce, shadow, blurs).
 class ShadingPasses {
   public:
-    explicit ShadingPasses(cl::Context&) {}
+    explicit ShadingPasses(cl::Context& ctx) : occlusion(ctx), bounce(ctx), shadow(ctx), blur(ctx) {}
+    OcclusionPass occlusion;
+    BouncePass bounce;
+    ShadowMarchPass shadow;
+    BilateralBlurPass blur;
+    cl::Buffer occlusionRaw, occlusionBlurred, bounceRaw, bounceBlurred, shadowRaw, shadowBlurred, blurTemp;
 };
 
 Renderer::Renderer(cl::Context& ctx, const Scene& scene)
@@ -40,16 +50,66 @@ void Renderer::setSettings(const Settings& s) {
 }
 
 namespace {
-// Resource each AOV reads (what the graph must produce).
-std::string resourceOf(const std::string& aov) {
+
+// Resource each AOV reads (what the graph must produce). A blurred buffer whose blur radius
+// is 0 is the unblurred one.
+std::string resourceOf(const std::string& aov, const Settings& s) {
     static const std::map<std::string, std::string> m = {
-        {"position", "gbuffer"},   {"normal", "gbuffer"},        {"depth", "gbuffer"},
-        {"id", "gbuffer"},         {"albedo", "gbuffer"},        {"region", "regions"},
-        {"region-next", "regions"}, {"composite", "composite"},  {"final", "composite"}};
+        {"position", "gbuffer"},     {"normal", "gbuffer"},       {"depth", "gbuffer"},
+        {"id", "gbuffer"},           {"albedo", "gbuffer"},       {"region", "regions"},
+        {"region-next", "regions"},  {"occlusion", "occlusion"},  {"visibility", "occlusion"},
+        {"bounce", "bounce"},        {"shadow", "shadow"},        {"composite", "composite"},
+        {"final", "composite"}};
+    if (aov == "occlusion-blurred") return s.occlusionBlurRadius > 0 ? "occlusion-blurred" : "occlusion";
+    if (aov == "bounce-blurred") return s.bounceBlurRadius > 0 ? "bounce-blurred" : "bounce";
+    if (aov == "shadow-blurred") return s.shadowBlurRadius > 0 ? "shadow-blurred" : "shadow";
     const auto it = m.find(aov);
     if (it == m.end()) throw std::invalid_argument("unknown buffer '" + aov + "'");
     return it->second;
 }
+
+SemshadeView viewOf(const Camera& c, const FrameSize& size) {
+    SemshadeView v{};
+    v.width = uint32_t(size.width);
+    v.height = uint32_t(size.height);
+    v.pitch = uint32_t(size.pitch);
+    v.orthographic = c.orthographic ? 1u : 0u;
+    const double half = c.orthographic ? c.orthoHalfHeight : c.tanHalfFovY;
+    v.sx = float(half * c.aspect);
+    v.sy = float(half);
+    v.nearZ = float(c.nearClip);
+    return v;
+}
+
+// Why an effect contributes nothing with these settings (empty: it is on).
+struct EffectState {
+    std::string occlusion, bounce, shadow;
+};
+
+EffectState effectState(const Settings& s, const std::vector<uint32_t>& nodeFlags) {
+    uint32_t any = 0;
+    for (uint32_t f : nodeFlags) any |= f;
+    const bool castsOcc = any & SEMSHADE_FLAG_CASTS_OCCLUSION, receivesOcc = any & SEMSHADE_FLAG_RECEIVES_OCCLUSION;
+    const bool castsShadow = any & SEMSHADE_FLAG_CASTS_SHADOW, receivesShadow = any & SEMSHADE_FLAG_RECEIVES_SHADOW;
+    EffectState e;
+    const std::string mode = std::string("shading.mode is ") + toString(s.mode);
+    if (s.mode == ShadingMode::Flat) e.occlusion = mode;
+    else if (!(s.occlusionStrength > 0.0f)) e.occlusion = "occlusion.strength is 0";
+    else if (s.samples == 0) e.occlusion = "occlusion.samples is 0";
+    else if (!castsOcc) e.occlusion = "no region casts occlusion";
+    else if (!receivesOcc) e.occlusion = "no region receives occlusion";
+    if (s.mode == ShadingMode::Flat || s.mode == ShadingMode::Ssao) e.bounce = mode;
+    else if (!(s.bounceStrength > 0.0f)) e.bounce = "bounce.strength is 0";
+    else if (!castsOcc) e.bounce = "no region casts occlusion (bounce senders)";
+    else if (!receivesOcc) e.bounce = "no region receives occlusion";
+    if (s.mode == ShadingMode::Flat) e.shadow = mode;
+    else if (!(s.shadowStrength > 0.0f)) e.shadow = "shadow.strength is 0";
+    else if (!(s.key.intensity > 0.0f)) e.shadow = "light.key.intensity is 0";
+    else if (!castsShadow) e.shadow = "no region casts shadow";
+    else if (!receivesShadow) e.shadow = "no region receives shadow";
+    return e;
+}
+
 } // namespace
 
 FrameStats Renderer::render(const Camera& camera, const FrameSize& size, const std::vector<std::string>& aovs) {
@@ -60,15 +120,71 @@ FrameStats Renderer::render(const Camera& camera, const FrameSize& size, const s
     stats.levels = levels_->select(camera.distance);
     const Settings& s = settings_;
 
+    FrameInputs in{gbuffer_, regions_};
+    in.view = viewOf(camera, size);
+    in.semantic = s.mode == ShadingMode::Semantic;
+    // Without the region test both levels give the same answer: evaluate one.
+    in.twoLevels = in.semantic && stats.levels.twoLevels();
+    in.t = in.twoLevels ? stats.levels.t : 0.0f;
+    in.frameIndex = 0;
+
+    const EffectState off = effectState(s, nodeFlags_);
+    ShadingPasses& fx = *shading_;
+    // Each effect's final buffer: blurred, or raw when its blur radius is 0.
+    struct Effect {
+        const char* name;
+        const std::string& idle;
+        int blurRadius;
+        int planes;
+        cl::Buffer& raw;
+        cl::Buffer& blurred;
+    };
+    const Effect effects[] = {
+        {"occlusion", off.occlusion, s.occlusionBlurRadius, 4, fx.occlusionRaw, fx.occlusionBlurred},
+        {"bounce", off.bounce, s.bounceBlurRadius, 3, fx.bounceRaw, fx.bounceBlurred},
+        {"shadow", off.shadow, s.shadowBlurRadius, 1, fx.shadowRaw, fx.shadowBlurred},
+    };
+    const auto finalResource = [](const Effect& e) {
+        return e.blurRadius > 0 ? std::string(e.name) + "-blurred" : std::string(e.name);
+    };
+
     PassGraph graph;
     graph.add({GBufferPass::kName, {}, {"gbuffer"}, [&] { stats.gbuffer = gbufferPass_.render(camera, size, gbuffer_); }, ""});
     graph.add({LabelRegionsPass::kName, {"gbuffer"}, {"regions"},
                [&] { regionsPass_.run(scene_, *levels_, stats.levels, nodeFlags_, gbuffer_, regions_); }, ""});
-    graph.add({CompositePass::kName, {"gbuffer"}, {"composite"},
-               [&] { compositePass_.run(gbuffer_, s, CompositeInputs{}, composite_, display_); }, ""});
+    graph.add({OcclusionPass::kName, {"gbuffer", "regions"}, {"occlusion"},
+               [&] { fx.occlusion.run(in, s, fx.occlusionRaw); }, off.occlusion});
+    graph.add({"bounce", {"gbuffer", "regions"}, {"bounce"}, [&] { fx.bounce.run(in, s, fx.bounceRaw); }, off.bounce});
+    graph.add({ShadowMarchPass::kName, {"gbuffer", "regions"}, {"shadow"}, [&] { fx.shadow.run(in, s, fx.shadowRaw); },
+               off.shadow});
+    for (const Effect& e : effects) {
+        const std::string pass = std::string("blur-") + e.name;
+        const std::string idle = e.blurRadius == 0 ? "blur radius is 0" : e.idle;
+        BlurOptions o;
+        o.radius = e.blurRadius;
+        o.depthSigma = s.blurDepthSigma;
+        o.normalPower = s.blurNormalPower;
+        const Effect* ep = &e;
+        graph.add({pass, {e.name, "gbuffer"}, {std::string(e.name) + "-blurred"},
+                   [&fx, &in, ep, pass, o] { fx.blur.run(pass, in, ep->raw, ep->planes, o, fx.blurTemp, ep->blurred); },
+                   idle});
+    }
+    std::vector<std::string> compositeReads = {"gbuffer"};
+    CompositeInputs ci;
+    for (int i = 0; i < 3; ++i) {
+        const Effect& e = effects[i];
+        if (!e.idle.empty()) continue; // the edge is removed: composite does not read a disabled effect
+        compositeReads.push_back(finalResource(e));
+        const cl::Buffer* b = e.blurRadius > 0 ? &e.blurred : &e.raw;
+        if (i == 0) ci.occlusion = b;
+        if (i == 1) ci.bounce = b;
+        if (i == 2) ci.shadow = b;
+    }
+    graph.add({CompositePass::kName, compositeReads, {"composite"},
+               [&] { compositePass_.run(gbuffer_, s, ci, composite_, display_); }, ""});
 
     std::vector<std::string> requested = {"composite"};
-    for (const auto& a : aovs) requested.push_back(resourceOf(a));
+    for (const auto& a : aovs) requested.push_back(resourceOf(a, s));
     const PassGraph::Result result = graph.execute(requested);
     ctx_.finish();
     producedLastFrame_ = result.produced;
@@ -85,8 +201,10 @@ FrameStats Renderer::render(const Camera& camera, const FrameSize& size, const s
 }
 
 const std::vector<std::string>& Renderer::aovNames() {
-    static const std::vector<std::string> names = {"position", "normal", "depth",  "id",         "albedo",
-                                                   "region",   "region-next", "composite", "final"};
+    static const std::vector<std::string> names = {
+        "position", "normal",  "depth",  "id",     "albedo",           "region",         "region-next",
+        "occlusion", "visibility", "bounce", "shadow", "occlusion-blurred", "bounce-blurred", "shadow-blurred",
+        "composite", "final"};
     return names;
 }
 
@@ -99,11 +217,19 @@ const cl::Buffer* Renderer::bufferOf(const std::string& aov, int& planes, bool& 
     if (aov == "region") return isUint = true, &regions_.regionK;
     if (aov == "region-next") return isUint = true, &regions_.regionK1;
     if (aov == "composite") return planes = 3, &composite_;
+    const ShadingPasses& fx = *shading_;
+    const Settings& s = settings_;
+    if (aov == "occlusion") return planes = 4, &fx.occlusionRaw;
+    if (aov == "occlusion-blurred") return planes = 4, s.occlusionBlurRadius > 0 ? &fx.occlusionBlurred : &fx.occlusionRaw;
+    if (aov == "bounce") return planes = 3, &fx.bounceRaw;
+    if (aov == "bounce-blurred") return planes = 3, s.bounceBlurRadius > 0 ? &fx.bounceBlurred : &fx.bounceRaw;
+    if (aov == "shadow") return &fx.shadowRaw;
+    if (aov == "shadow-blurred") return s.shadowBlurRadius > 0 ? &fx.shadowBlurred : &fx.shadowRaw;
     return nullptr;
 }
 
 io::Image Renderer::readAov(const std::string& name) {
-    const std::string res = resourceOf(name);
+    const std::string res = resourceOf(name, settings_);
     if (std::find(producedLastFrame_.begin(), producedLastFrame_.end(), res) == producedLastFrame_.end())
         throw std::logic_error("buffer '" + name + "' was not rendered in the last frame (request it in render())");
     const FrameSize& fs = gbuffer_.size;
@@ -141,6 +267,13 @@ io::Image Renderer::readAov(const std::string& name) {
             }
         return img;
     }
+    if (name == "visibility") {
+        img.channels = {"Y"};
+        std::vector<float> raw = ctx_.read<float>(shading_->occlusionRaw, plane * 4);
+        raw.erase(raw.begin(), raw.begin() + 3 * plane);
+        unpad(raw, img.floats, 1);
+        return img;
+    }
     int planes = 1;
     bool isUint = false;
     const cl::Buffer* b = bufferOf(name, planes, isUint);
@@ -151,7 +284,10 @@ io::Image Renderer::readAov(const std::string& name) {
         img.channels = {name};
         unpad(ctx_.read<uint32_t>(*b, plane * planes), img.uints, planes);
     } else {
-        img.channels = planes == 3 ? (name == "composite" ? rgb : xyz) : std::vector<std::string>{name == "depth" ? "Z" : "Y"};
+        static const std::vector<std::string> rgbv = {"R", "G", "B", "visibility"};
+        img.channels = planes == 4   ? rgbv
+                       : planes == 3 ? (name == "position" || name == "normal" ? xyz : rgb)
+                                     : std::vector<std::string>{name == "depth" ? "Z" : "Y"};
         unpad(ctx_.read<float>(*b, plane * planes), img.floats, planes);
     }
     return img;

@@ -1,0 +1,120 @@
+// semshade bench passes: what each pass of a full frame costs, as medians of >= 5 frames at
+// 1280×720 and 1920×1080, beside the machine's own copy bandwidth and FMA throughput measured
+// in the same run; and the semantic test's overhead, measured by alternating the semantic
+// and the plain (region test off) occlusion kernel in one run.
+#include "CliUtil.hpp"
+#include "Commands.hpp"
+#include "cl/Context.hpp"
+#include "render/Renderer.hpp"
+#include "render/Roofline.hpp"
+#include "scene/SceneSource.hpp"
+
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <sstream>
+
+namespace semshade::cli {
+namespace {
+
+struct PassesOptions {
+    std::string device;
+    std::string scene = "builtin:spheres?atoms=300000";
+    std::string sizes = "1280x720,1920x1080";
+    int runs = 7;
+    double distance = 0.0;
+};
+
+std::map<std::string, double> medianPassMs(Renderer& r, const Camera& cam, const FrameSize& size, int runs) {
+    std::map<std::string, std::vector<double>> samples;
+    for (int i = 0; i < runs + 1; ++i) {
+        const FrameStats st = r.render(cam, size);
+        if (i == 0) continue; // first frame compiles kernels for their work-group sizes
+        double total = 0.0;
+        for (const auto& p : st.passes) {
+            samples[p.pass].push_back(p.deviceMs);
+            total += p.deviceMs;
+        }
+        samples["(total)"].push_back(total);
+    }
+    std::map<std::string, double> out;
+    for (auto& [k, v] : samples) out[k] = median(v);
+    return out;
+}
+
+int runPassesBench(const PassesOptions& o) {
+    if (o.runs < 5) throw std::invalid_argument("--runs must be at least 5");
+    cl::Context ctx(cl::selectDevice(o.device));
+    const Scene scene = loadScene(o.scene);
+    std::printf("device: %s | %s\nscene: %s (%llu atoms)\n", ctx.device().platformName.c_str(),
+                ctx.device().name.c_str(), o.scene.c_str(), static_cast<unsigned long long>(scene.atomCount()));
+    const Roofline roof = measureRoofline(ctx);
+    std::printf("roofline: copy %.1f GB/s, FP32 FMA %.0f GFLOP/s (medians of 7)\n\n", roof.copyGBs, roof.fmaGflops);
+    Renderer r(ctx, scene);
+    std::stringstream ss(o.sizes);
+    for (std::string item; std::getline(ss, item, ',');) {
+        int w = 0, h = 0;
+        if (std::sscanf(item.c_str(), "%dx%d", &w, &h) != 2 || w < 1 || h < 1 || w > 16384 || h > 16384)
+            throw std::invalid_argument("--sizes: '" + item + "' is not WIDTHxHEIGHT");
+        CameraSpec spec;
+        if (o.distance > 0) spec.distance = o.distance;
+        const Camera cam = makeCamera(scene, spec, w, h);
+        const FrameSize size = FrameSize::of(w, h);
+        r.setSettings(Settings{});
+        const auto ms = medianPassMs(r, cam, size, o.runs);
+        const Settings& s = r.settings();
+        const double pixels = double(w) * h;
+        // Bytes a pass must at least touch once (planar float buffers it reads + writes):
+        // a lower bound, so the bandwidth fraction is an upper bound on efficiency's gap.
+        const std::map<std::string, double> words = {{"regions", 4 + 4},  {"occlusion", 6 + 4}, {"bounce", 6 + 3},
+                                                     {"shadow", 3 + 1},   {"blur-occlusion", 2 * (4 + 4) + 4},
+                                                     {"blur-bounce", 2 * (3 + 3) + 4}, {"blur-shadow", 2 * (1 + 1) + 4},
+                                                     {"composite", 9 + 4}};
+        std::printf("%dx%d, %d runs, median device ms per pass:\n", w, h, o.runs);
+        std::printf("  %-16s %9s %12s %14s\n", "pass", "ms", "GB/s (frac)", "Msamples/s");
+        for (const auto& [pass, t] : ms) {
+            std::string gb = "", rate = "";
+            char buf[64];
+            if (auto it = words.find(pass); it != words.end()) {
+                const double gbs = it->second * 4.0 * pixels / (t * 1e-3) / 1e9;
+                std::snprintf(buf, sizeof buf, "%.1f (%.2f)", gbs, gbs / roof.copyGBs);
+                gb = buf;
+            }
+            if (pass == "occlusion") {
+                std::snprintf(buf, sizeof buf, "%.0f", pixels * s.samples * 2 / (t * 1e-3) / 1e6);
+                rate = buf;
+            }
+            std::printf("  %-16s %9.2f %12s %14s\n", pass.c_str(), t, gb.c_str(), rate.c_str());
+        }
+        // Semantic overhead: the occlusion kernel with and without the region test, alternated.
+        std::vector<double> semantic, plain;
+        for (int i = 0; i < 2 * o.runs + 2; ++i) {
+            Settings t;
+            t.mode = i % 2 ? ShadingMode::Ssdo : ShadingMode::Semantic;
+            r.setSettings(t);
+            const FrameStats st = r.render(cam, size);
+            if (i < 2) continue;
+            for (const auto& p : st.passes)
+                if (p.pass == "occlusion") (i % 2 ? plain : semantic).push_back(p.deviceMs);
+        }
+        std::printf("  semantic overhead (occlusion semantic / region test off): %.3f  (%.2f / %.2f ms)\n\n",
+                    median(semantic) / median(plain), median(semantic), median(plain));
+    }
+    std::printf("peak host memory: %.1f MB\n", double(peakHostBytes()) / 1e6);
+    return 0;
+}
+
+} // namespace
+
+Action addPassesBenchCommand(CLI::App& bench) {
+    auto o = std::make_shared<PassesOptions>();
+    CLI::App* p = bench.add_subcommand("passes", "Per-pass median ms of full frames, roofline, semantic overhead");
+    p->add_option("--scene", o->scene, "Scene to render")->capture_default_str();
+    p->add_option("--sizes", o->sizes, "Comma-separated WIDTHxHEIGHT list")->capture_default_str();
+    p->add_option("--runs", o->runs, "Timed frames per size (>= 5)")->capture_default_str();
+    p->add_option("--distance", o->distance, "Camera distance in Å (default: frame the scene)");
+    addDeviceOption(*p, o->device);
+    return [o] { return runPassesBench(*o); };
+}
+
+} // namespace semshade::cli
