@@ -1,23 +1,23 @@
 /* Sphere G-buffer: exact ray–sphere intersection per pixel over tile bins.
  *
  *  1. gbuffer_transform_count: one work-item per chunk of up to SEMSHADE_CHUNK atoms of one
- *     instance (a float16 vector on CPUs) → camera-space spheres, their conservative pixel
- *     rectangles and depth slices, and per (tile, depth slice) counts.
+ *     instance (a float16 vector on CPUs) → camera-space spheres with conservative pixel
+ *     rectangles, stored per chunk, and one place in the (tile, depth slice) bin of every
+ *     tile the chunk's rectangles span.
  *  2. (host) exclusive scan of the counts → bin start offsets.
- *  3. gbuffer_bin_fill: the spheres again, copied into their bins as 32-byte entries.
+ *  3. gbuffer_bin_fill: the chunk's index into those places.
  *  4. gbuffer_shade: one work-item per tile on CPUs (16 lanes × 16 rows; one pixel on GPUs)
- *     streams through the tile's bins front to back, intersecting each sphere only with the
- *     rows its rectangle covers; a row stops once every lane has a hit nearer than the next
- *     slice, the tile once every row has.
+ *     walks the tile's bins front to back, reads each binned chunk's spheres in a row and
+ *     intersects each only with the rows its rectangle covers; a row stops once every lane has
+ *     a hit nearer than the next slice, the tile once every row has.
  *
- * Chunks run in screen order (the host sorts them by the bin of their instance's centre), so
- * neighbouring work-items append to the same bins.
- *
- * Atoms of a chunk lie close together and fall into few bins, so counting sums a chunk's
- * entries per distinct bin and spends one atomic per bin instead of one per entry (atomics
- * were most of the binning time); its return value is the chunk's range in the bin, so fill
- * needs no atomics. Bins past a short list are counted per entry in separate overflow
- * counters, stored after the bin's listed entries, so totals and ranges stay exact.
+ * Bins hold chunks, not spheres: an instance's atoms are close together, so a chunk spans few
+ * tiles, and binning it costs one atomic and one 4-byte entry per tile instead of one per
+ * (sphere, tile) with the sphere copied in. Scattering 32-byte sphere entries into bins was
+ * most of the binning time; spheres now stay where the transform wrote them, in the order
+ * shade reads them. The atomic's return value is the chunk's place, so fill needs none, except
+ * for the rare chunk spanning more than SEMSHADE_BIN_LIST tiles (overflow counters). Chunks
+ * run in screen order (the host sorts them by the bin of their instance's centre).
  *
  * The nearest hit is chosen by (depth, sphere slot), so the result does not depend on the
  * order atomics filled the bins: bit-identical run to run. */
@@ -43,8 +43,8 @@ static void load_atoms(__global const float4* p, floatL* x, floatL* y, floatL* z
 #endif
 }
 
-/* Pixel rectangles of LANES camera-space spheres, inclusive, clamped to the image; x0 > x1
- * means not on screen. */
+/* Pixel rectangles of LANES camera-space spheres, inclusive, clamped to the image; off screen:
+ * x0 = 0xffff > x1, which every column test rejects. */
 static void sphere_rects(const SemshadeGBufferParams* P, floatL x, floatL y, floatL z, floatL r, intL* x0,
                          intL* y0, intL* x1, intL* y1) {
     const float W = (float)P->width, H = (float)P->height;
@@ -80,8 +80,9 @@ static void sphere_rects(const SemshadeGBufferParams* P, floatL x, floatL y, flo
     fx1 = LANE_SEL(fx1, (floatL)(W - 1.0f), cut);
     fy1 = LANE_SEL(fy1, (floatL)(H - 1.0f), cut);
     /* Comparisons are false on NaN: such a lane is off screen. */
-    const intL on = (z + r >= P->nearZ) & (fx1 >= 0.0f) & (fy1 >= 0.0f) & (fx0 <= W - 1.0f) & (fy0 <= H - 1.0f);
-    *x0 = LANE_SEL((intL)(1), CONVERT_INTL(fmax(fx0, 0.0f)), on);
+    const intL on =
+        (z + r >= P->nearZ) & (fx1 >= 0.0f) & (fy1 >= 0.0f) & (fx0 <= W - 1.0f) & (fy0 <= H - 1.0f);
+    *x0 = LANE_SEL((intL)(0xffff), CONVERT_INTL(fmax(fx0, 0.0f)), on);
     *y0 = LANE_SEL((intL)(0), CONVERT_INTL(fmax(fy0, 0.0f)), on);
     *x1 = LANE_SEL((intL)(0), CONVERT_INTL(fmin(fx1, W - 1.0f)), on);
     *y1 = LANE_SEL((intL)(0), CONVERT_INTL(fmin(fy1, H - 1.0f)), on);
@@ -105,130 +106,91 @@ static void chunk_spheres(const SemshadeChunk* ch, const SemshadeVisibleInstance
     *z = vi->rot[6] * ax + vi->rot[7] * ay + vi->rot[8] * az + vi->trans[2];
 }
 
-/* Adds one entry to `bin`: true when listed, false when the list is full and the bin is not
- * on it. A bin's entries are either all listed or all not, since lists never shrink. */
-static bool list_add(SemshadeBinList* L, uint bin) {
-    uint k = 0;
-    while (k < L->size && L->bin[k] != bin) ++k;
-    if (k < L->size) {
-        L->offset[k]++;
-        return true;
-    }
-    if (L->size == SEMSHADE_BIN_LIST) return false;
-    L->bin[k] = bin;
-    L->offset[k] = 1;
-    L->size++;
-    return true;
-}
-
-static uint list_find(const SemshadeBinList* L, uint bin) {
-    uint k = 0;
-    while (k < L->size && L->bin[k] != bin) ++k;
-    return k;
-}
-
-static uint2 rect_of(__global const uint2* rects, uint at, int* x0, int* y0, int* x1, int* y1) {
-    const uint2 rc = rects[at];
-    *x0 = (int)(rc.x & 0xffffu);
-    *x1 = (int)(rc.x >> 16);
-    *y0 = (int)(rc.y & 0xffffu);
-    *y1 = (int)(rc.y >> 16);
-    return rc;
-}
-
-/* For atom j of chunk c, at c * SEMSHADE_CHUNK + j (in work order, so both kernels stream):
- * rects = (x0 | x1 << 16, y0 | y1 << 16), its pixel rectangle; sliceOf, its depth slice.
- * binCounts holds 2 × bins counters: listed entries, then overflow entries. */
+/* Sphere j of chunk c goes to [c * SEMSHADE_CHUNK + j] of spheres (camera-space centre and
+ * radius) and rects (x0 | x1 << 16, y0 | y1 << 16: its conservative pixel rectangle,
+ * inclusive, clamped to the image; x0 > x1 off screen), in work order: written and read as
+ * streams. Shade reads a rectangle first, the sphere only where it overlaps; slot and ids
+ * come from the chunk. binCounts holds 2 × bins counters: listed places, then overflow. */
 __kernel void gbuffer_transform_count(__global const SemshadeChunk* chunks,
                                       __global const SemshadeVisibleInstance* instances,
                                       __global const float4* atoms, const SemshadeGBufferParams P,
-                                      __global uint2* rects, __global uchar* sliceOf,
+                                      __global float4* spheres, __global uint2* rects,
                                       __global SemshadeBinList* lists, __global uint* binCounts) {
     const uint c = get_global_id(0);
     if (c >= P.chunks) return;
     const SemshadeChunk ch = chunks[c];
     const SemshadeVisibleInstance vi = instances[ch.visible];
-    __global uint* overflow = binCounts + P.tilesX * P.tilesY * P.slices;
-    SemshadeBinList L;
-    L.size = 0;
+    int bx0 = 0xffff, by0 = 0xffff, bx1 = -1, by1 = -1, slice = (int)P.slices - 1;
     for (uint base = 0; base < ch.count; base += SEMSHADE_LANES) {
         floatL x, y, z, r;
         chunk_spheres(&ch, &vi, atoms, base, &x, &y, &z, &r);
         intL rx0, ry0, rx1, ry1;
         sphere_rects(&P, x, y, z, r, &rx0, &ry0, &rx1, &ry1);
-        int bx0[SEMSHADE_LANES], by0[SEMSHADE_LANES], bx1[SEMSHADE_LANES], by1[SEMSHADE_LANES];
-        int sl[SEMSHADE_LANES];
-        STORE_L(rx0, 0, bx0);
-        STORE_L(ry0, 0, by0);
-        STORE_L(rx1, 0, bx1);
-        STORE_L(ry1, 0, by1);
-        STORE_L(depth_slices(&P, z, r), 0, sl);
-        const uint n = min((uint)SEMSHADE_LANES, ch.count - base);
-        for (uint l = 0; l < n; ++l) {
-            const uint at = c * SEMSHADE_CHUNK + base + l;
-            rects[at] = (uint2)((uint)bx0[l] | (uint)bx1[l] << 16, (uint)by0[l] | (uint)by1[l] << 16);
-            sliceOf[at] = (uchar)sl[l];
-            if (bx0[l] > bx1[l]) continue;
-            for (int ty = by0[l] / SEMSHADE_TILE; ty <= by1[l] / SEMSHADE_TILE; ++ty)
-                for (int tx = bx0[l] / SEMSHADE_TILE; tx <= bx1[l] / SEMSHADE_TILE; ++tx) {
-                    const uint bin = (uint)(ty * (int)P.tilesX + tx) * P.slices + (uint)sl[l];
-                    if (!list_add(&L, bin)) atomic_inc(&overflow[bin]);
-                }
-        }
-    }
-    /* One atomic per listed bin reserves the chunk's range in it: fill needs no atomics there. */
-    for (uint k = 0; k < L.size; ++k) L.offset[k] = atomic_add(&binCounts[L.bin[k]], L.offset[k]);
-    lists[c] = L;
-}
-
-/* Bin entries carry the sphere itself, so the shade loop streams through its bins instead of
- * gathering spheres at random (that gather's cache misses were a third of the shade time).
- * A bin holds its listed entries from binStart, then its overflow entries from the cursor
- * the host set past them. */
-__kernel void gbuffer_bin_fill(__global const SemshadeChunk* chunks,
-                               __global const SemshadeVisibleInstance* instances,
-                               __global const float4* atoms, const SemshadeGBufferParams P,
-                               __global const uint2* rects, __global const uchar* sliceOf,
-                               __global const SemshadeBinList* lists, __global const uint* binStart,
-                               __global uint* overflowCursor, __global SemshadeSphere* entries) {
-    const uint c = get_global_id(0);
-    if (c >= P.chunks) return;
-    const SemshadeChunk ch = chunks[c];
-    const SemshadeVisibleInstance vi = instances[ch.visible];
-    SemshadeBinList L = lists[c];
-    for (uint k = 0; k < L.size; ++k) L.offset[k] += binStart[L.bin[k]];
-    for (uint base = 0; base < ch.count; base += SEMSHADE_LANES) {
-        floatL x, y, z, r;
-        chunk_spheres(&ch, &vi, atoms, base, &x, &y, &z, &r);
         float sx[SEMSHADE_LANES], sy[SEMSHADE_LANES], sz[SEMSHADE_LANES], sr[SEMSHADE_LANES];
+        int lx0[SEMSHADE_LANES], ly0[SEMSHADE_LANES], lx1[SEMSHADE_LANES], ly1[SEMSHADE_LANES];
+        int sl[SEMSHADE_LANES];
         STORE_L(x, 0, sx);
         STORE_L(y, 0, sy);
         STORE_L(z, 0, sz);
         STORE_L(r, 0, sr);
+        STORE_L(rx0, 0, lx0);
+        STORE_L(ry0, 0, ly0);
+        STORE_L(rx1, 0, lx1);
+        STORE_L(ry1, 0, ly1);
+        STORE_L(depth_slices(&P, z, r), 0, sl);
         const uint n = min((uint)SEMSHADE_LANES, ch.count - base);
         for (uint l = 0; l < n; ++l) {
-            int x0, y0, x1, y1;
             const uint at = c * SEMSHADE_CHUNK + base + l;
-            const uint2 rc = rect_of(rects, at, &x0, &y0, &x1, &y1);
-            if (x0 > x1) continue;
-            SemshadeSphere e;
-            e.x = sx[l];
-            e.y = sy[l];
-            e.z = sz[l];
-            e.r = sr[l];
-            e.rectX = rc.x;
-            e.rectY = rc.y;
-            e.visible = ch.visible;
-            e.slot = ch.firstSlot + base + l;
-            const uint slice = sliceOf[at];
-            for (int ty = y0 / SEMSHADE_TILE; ty <= y1 / SEMSHADE_TILE; ++ty)
-                for (int tx = x0 / SEMSHADE_TILE; tx <= x1 / SEMSHADE_TILE; ++tx) {
-                    const uint bin = (uint)(ty * (int)P.tilesX + tx) * P.slices + slice;
-                    const uint k = list_find(&L, bin);
-                    entries[k < L.size ? L.offset[k]++ : atomic_inc(&overflowCursor[bin])] = e;
-                }
+            spheres[at] = (float4)(sx[l], sy[l], sz[l], sr[l]);
+            rects[at] = (uint2)((uint)lx0[l] | (uint)lx1[l] << 16, (uint)ly0[l] | (uint)ly1[l] << 16);
+            if (lx0[l] > lx1[l]) continue;
+            /* The chunk's box, and the slice of its nearest sphere: every sphere of the chunk
+             * starts at or beyond that slice, which keeps the early-out exact. */
+            bx0 = min(bx0, lx0[l]);
+            by0 = min(by0, ly0[l]);
+            bx1 = max(bx1, lx1[l]);
+            by1 = max(by1, ly1[l]);
+            slice = min(slice, sl[l]);
         }
     }
+    SemshadeBinList L;
+    L.size = 0;
+    if (bx1 >= 0) {
+        const int tx0 = bx0 / SEMSHADE_TILE, tx1 = bx1 / SEMSHADE_TILE;
+        const int ty0 = by0 / SEMSHADE_TILE, ty1 = by1 / SEMSHADE_TILE;
+        L.tilesX = (uint)tx0 | (uint)tx1 << 16;
+        L.tilesY = (uint)ty0 | (uint)ty1 << 16;
+        L.slice = (uint)slice;
+        __global uint* overflow = binCounts + P.tilesX * P.tilesY * P.slices;
+        for (int ty = ty0; ty <= ty1; ++ty)
+            for (int tx = tx0; tx <= tx1; ++tx) {
+                const uint bin = (uint)(ty * (int)P.tilesX + tx) * P.slices + (uint)slice;
+                if (L.size < SEMSHADE_BIN_LIST)
+                    L.offset[L.size] = atomic_inc(&binCounts[bin]);
+                else
+                    atomic_inc(&overflow[bin]);
+                L.size++;
+            }
+    }
+    lists[c] = L;
+}
+
+/* A bin holds its listed places from binStart, then its overflow places from the cursor the
+ * host set past them. */
+__kernel void gbuffer_bin_fill(const SemshadeGBufferParams P, __global const SemshadeBinList* lists,
+                               __global const uint* binStart, __global uint* overflowCursor,
+                               __global uint* entries) {
+    const uint c = get_global_id(0);
+    if (c >= P.chunks) return;
+    const SemshadeBinList L = lists[c];
+    if (L.size == 0) return;
+    uint k = 0;
+    for (int ty = (int)(L.tilesY & 0xffffu); ty <= (int)(L.tilesY >> 16); ++ty)
+        for (int tx = (int)(L.tilesX & 0xffffu); tx <= (int)(L.tilesX >> 16); ++tx, ++k) {
+            const uint bin = (uint)(ty * (int)P.tilesX + tx) * P.slices + L.slice;
+            entries[k < SEMSHADE_BIN_LIST ? binStart[bin] + L.offset[k] : atomic_inc(&overflowCursor[bin])] =
+                c;
+        }
 }
 
 /* Rows one shade work-item owns: a whole tile on CPUs, so each bin entry is read once per
@@ -240,14 +202,15 @@ __kernel void gbuffer_bin_fill(__global const SemshadeChunk* chunks,
 #define SHADE_ROWS 1
 #endif
 
-/* Writes one row's LANES pixels from their nearest hits (entry indices, BACKGROUND if none):
+/* Writes one row's LANES pixels from their nearest hits (sphere indices, BACKGROUND if none):
  * per-lane gathers of the winners, then whole-vector math and one vector store per plane
  * (scalar stores into ten planes were a fifth of the shade time). */
-static void write_row(const SemshadeGBufferParams* P, __global const SemshadeSphere* entries,
-                      __global const SemshadeVisibleInstance* instances, __global const uint* atomColors,
-                      uint plane, int x0, int y, floatL u, float v, floatL bestT, uintL bestIdx,
-                      __global float* position, __global float* normal, __global float* depth,
-                      __global uint* instanceId, __global uint* atomId, __global uint* albedo) {
+static void write_row(const SemshadeGBufferParams* P, __global const SemshadeChunk* chunks,
+                      __global const float4* spheres, __global const SemshadeVisibleInstance* instances,
+                      __global const uint* atomColors, uint plane, int x0, int y, floatL u, float v,
+                      floatL bestT, uintL bestIdx, __global float* position, __global float* normal,
+                      __global float* depth, __global uint* instanceId, __global uint* atomId,
+                      __global uint* albedo) {
     uint bi[SEMSHADE_LANES], inst[SEMSHADE_LANES], atom[SEMSHADE_LANES], col[SEMSHADE_LANES];
     float cx[SEMSHADE_LANES], cy[SEMSHADE_LANES], cz[SEMSHADE_LANES];
     STORE_L(bestIdx, 0, bi);
@@ -257,13 +220,14 @@ static void write_row(const SemshadeGBufferParams* P, __global const SemshadeSph
         col[l] = 0u;
         cx[l] = cy[l] = cz[l] = 0.0f;
         if (idx == SEMSHADE_BACKGROUND) continue;
-        __global const SemshadeSphere* e = entries + idx;
-        const SemshadeVisibleInstance vi = instances[e->visible];
-        cx[l] = e->x;
-        cy[l] = e->y;
-        cz[l] = e->z;
+        const SemshadeChunk ch = chunks[idx / SEMSHADE_CHUNK];
+        const SemshadeVisibleInstance vi = instances[ch.visible];
+        const float4 sp = spheres[idx];
+        cx[l] = sp.x;
+        cy[l] = sp.y;
+        cz[l] = sp.z;
         inst[l] = vi.instanceId;
-        atom[l] = e->slot - vi.firstSlot;
+        atom[l] = ch.firstAtom + idx % SEMSHADE_CHUNK;
         col[l] = (vi.color >> 24) != 0u ? vi.color : atomColors[vi.atomOffset + atom[l]];
     }
     /* Padding lanes and rows stay background: rectangles are clamped to the image. */
@@ -296,7 +260,8 @@ static void write_row(const SemshadeGBufferParams* P, __global const SemshadeSph
 
 /* Output planes are `plane` floats/uints apart: position and normal hold x, y, z planes. */
 __kernel void gbuffer_shade(const SemshadeGBufferParams P, __global const uint* binStart,
-                            __global const SemshadeSphere* entries,
+                            __global const uint* entries, __global const SemshadeChunk* chunks,
+                            __global const float4* spheres, __global const uint2* rects,
                             __global const SemshadeVisibleInstance* instances,
                             __global const uint* atomColors, const uint plane, __global float* position,
                             __global float* normal, __global float* depth, __global uint* instanceId,
@@ -330,55 +295,59 @@ __kernel void gbuffer_shade(const SemshadeGBufferParams P, __global const uint* 
     for (uint s = 0; s < P.slices && done != allRows; ++s) {
         const uint end = binStart[base + s + 1];
         for (uint i = binStart[base + s]; i < end; ++i) {
-            __global const SemshadeSphere* e = entries + i;
-#if SEMSHADE_LANES < SEMSHADE_TILE
-            /* A tile's entries overlap the tile, not necessarily this work-item's columns. */
-            const uint rx = e->rectX;
-            if (x0 + SEMSHADE_LANES - 1 < (int)(rx & 0xffffu) || x0 > (int)(rx >> 16)) continue;
-#endif
-            const uint ry = e->rectY;
-            const int r0 = max((int)(ry & 0xffffu), y0) - y0;
-            const int r1 = min((int)(ry >> 16), y0 + SHADE_ROWS - 1) - y0;
-            const float4 sp = vload4(0, (__global const float*)e);
-            const float r2 = sp.w * sp.w;
-            const float c = (sp.x * sp.x + sp.y * sp.y + sp.z * sp.z) - r2;
-            const uintL slotL = (uintL)(e->slot), entryL = (uintL)(i);
-            for (int row = r0; row <= r1; ++row) {
-                if ((done >> row) & 1u) continue;
-                const float v = vRow[row];
-                floatL t;
-                intL valid;
-                if (P.orthographic) {
-                    const floatL dx = u - sp.x;
-                    const float dy = v - sp.y;
-                    const floatL disc = (r2 - dy * dy) - dx * dx;
-                    const floatL h = sqrt(fmax(disc, 0.0f));
-                    const floatL tn = sp.z - h;
-                    t = LANE_SEL(sp.z + h, tn, tn >= P.nearZ);
-                    valid = (disc >= 0.0f) & (t >= P.nearZ);
-                } else {
-                    /* Stable form: the discriminant is r² − |f|², f the offset from the ray's
-                     * closest approach to the centre, not b² − a·c, which cancels at grazing
-                     * angles; the near root comes from c/q, not (b − h)/a. */
-                    const floatL a = aRow[row];
-                    const floatL b = u * sp.x + (v * sp.y + sp.z);
-                    const floatL k = b * invARow[row];
-                    const floatL fx = sp.x - k * u, fy = sp.y - k * v, fz = sp.z - k;
-                    const floatL disc = r2 - (fx * fx + fy * fy + fz * fz);
-                    const floatL h = sqrt(fmax(disc, 0.0f) * a);
-                    const floatL q = b + copysign(h, b);
-                    const floatL t1 = q * invARow[row];
-                    const floatL t2 = c / q;
-                    const floatL tn = fmin(t1, t2), tf = fmax(t1, t2);
-                    t = LANE_SEL(tf, tn, tn >= P.nearZ);
-                    valid = (disc >= 0.0f) & (q != 0.0f) & (t >= P.nearZ);
+            const uint c = entries[i];
+            const SemshadeChunk ch = chunks[c];
+            for (uint j = 0; j < ch.count; ++j) {
+                /* The chunk overlaps the tile; each of its spheres may or may not. */
+                const uint at = c * SEMSHADE_CHUNK + j;
+                const uint2 rc = rects[at];
+                if (x0 + SEMSHADE_LANES - 1 < (int)(rc.x & 0xffffu) || x0 > (int)(rc.x >> 16)) continue;
+                const int r0 = max((int)(rc.y & 0xffffu), y0) - y0;
+                const int r1 = min((int)(rc.y >> 16), y0 + SHADE_ROWS - 1) - y0;
+                const float4 sp = spheres[at];
+                const float r2 = sp.w * sp.w;
+                const float cc = (sp.x * sp.x + sp.y * sp.y + sp.z * sp.z) - r2;
+                const uintL slotL = (uintL)(ch.firstSlot + j), entryL = (uintL)(at);
+                for (int row = r0; row <= r1; ++row) {
+                    if ((done >> row) & 1u) continue;
+                    const floatL bt = bestT[row];
+                    const float v = vRow[row];
+                    floatL t;
+                    intL valid;
+                    /* Branch-free on purpose: skipping the square root and division for
+                     * rows that miss, or whose lanes all have nearer hits, made shade 1.5-2×
+                     * slower on PoCL (the any/all tests mispredict). */
+                    if (P.orthographic) {
+                        const floatL dx = u - sp.x;
+                        const float dy = v - sp.y;
+                        const floatL disc = (r2 - dy * dy) - dx * dx;
+                        const floatL h = sqrt(fmax(disc, 0.0f));
+                        const floatL tn = sp.z - h;
+                        t = LANE_SEL(sp.z + h, tn, tn >= P.nearZ);
+                        valid = (disc >= 0.0f) & (t >= P.nearZ);
+                    } else {
+                        /* Stable form: the discriminant is r² − |f|², f the offset from the ray's
+                         * closest approach to the centre, not b² − a·c, which cancels at grazing
+                         * angles; the near root comes from c/q, not (b − h)/a. */
+                        const floatL a = aRow[row];
+                        const floatL b = u * sp.x + (v * sp.y + sp.z);
+                        const floatL k = b * invARow[row];
+                        const floatL fx = sp.x - k * u, fy = sp.y - k * v, fz = sp.z - k;
+                        const floatL disc = r2 - (fx * fx + fy * fy + fz * fz);
+                        const floatL h = sqrt(fmax(disc, 0.0f) * a);
+                        const floatL q = b + copysign(h, b);
+                        const floatL t1 = q * invARow[row];
+                        const floatL t2 = cc / q;
+                        const floatL tn = fmin(t1, t2), tf = fmax(t1, t2);
+                        t = LANE_SEL(tf, tn, tn >= P.nearZ);
+                        valid = (disc >= 0.0f) & (q != 0.0f) & (t >= P.nearZ);
+                    }
+                    const uintL bs = bestSlot[row];
+                    const intL better = valid & ((t < bt) | ((t == bt) & (slotL < bs)));
+                    bestT[row] = LANE_SEL(bt, t, better);
+                    bestSlot[row] = LANE_SEL(bs, slotL, better);
+                    bestEntry[row] = LANE_SEL(bestEntry[row], entryL, better);
                 }
-                const floatL bt = bestT[row];
-                const uintL bs = bestSlot[row];
-                const intL better = valid & ((t < bt) | ((t == bt) & (slotL < bs)));
-                bestT[row] = LANE_SEL(bt, t, better);
-                bestSlot[row] = LANE_SEL(bs, slotL, better);
-                bestEntry[row] = LANE_SEL(bestEntry[row], entryL, better);
             }
         }
         /* Every sphere of later slices starts at least at the next slice's near depth, up to
@@ -391,6 +360,6 @@ __kernel void gbuffer_shade(const SemshadeGBufferParams P, __global const uint* 
     }
 
     for (int row = 0; row < SHADE_ROWS; ++row)
-        write_row(&P, entries, instances, atomColors, plane, x0, y0 + row, u, vRow[row], bestT[row], bestEntry[row],
-                  position, normal, depth, instanceId, atomId, albedo);
+        write_row(&P, chunks, spheres, instances, atomColors, plane, x0, y0 + row, u, vRow[row], bestT[row],
+                  bestEntry[row], position, normal, depth, instanceId, atomId, albedo);
 }

@@ -193,8 +193,8 @@ GBufferStats GBufferPass::render(const Camera& cam, const FrameSize& size, GBuff
     const size_t bins = size_t(P.tilesX) * P.tilesY * kSlices;
     ensure(instancesBuf_, sorted_.size() * sizeof(SemshadeVisibleInstance));
     ensure(chunksBuf_, chunks_.size() * sizeof(SemshadeChunk));
-    ensure(rects_, chunks_.size() * SEMSHADE_CHUNK * 8);
-    ensure(sliceOf_, chunks_.size() * SEMSHADE_CHUNK);
+    ensure(spheres_, chunks_.size() * SEMSHADE_CHUNK * 16); // float4 centre, radius
+    ensure(rects_, chunks_.size() * SEMSHADE_CHUNK * 8);    // uint2 pixel rectangle
     ensure(lists_, chunks_.size() * sizeof(SemshadeBinList));
     ensure(binCounts_, 2 * bins * 4); // listed, then overflow counts
     ensure(binStart_, (bins + 1) * 4);
@@ -207,7 +207,7 @@ GBufferStats GBufferPass::render(const Camera& cam, const FrameSize& size, GBuff
     const size_t chunkItems = cl::roundUp(chunks_.size(), local1d);
     if (slots > 0) {
         cl_kernel k = ctx_.kernel("gbuffer.cl", "gbuffer_transform_count");
-        cl::setArgs(k, chunksBuf_, instancesBuf_, atoms_, P, rects_, sliceOf_, lists_, binCounts_);
+        cl::setArgs(k, chunksBuf_, instancesBuf_, atoms_, P, spheres_, rects_, lists_, binCounts_);
         ctx_.launch(kName, k, {chunkItems, 1}, {local1d, 1}, 1);
     }
 
@@ -226,20 +226,19 @@ GBufferStats GBufferPass::render(const Camera& cam, const FrameSize& size, GBuff
         throw std::runtime_error("G-buffer bins overflow (" + std::to_string(total) + " tile entries)");
     start_[bins] = uint32_t(total);
     stats.binEntries = size_t(total);
-    ensure(entries_, size_t(total) * sizeof(SemshadeSphere));
+    ensure(entries_, size_t(total) * 4);
     ctx_.write(binStart_, start_);
     ctx_.write(cursor_, overflowStart_);
     if (total > 0) {
         cl_kernel k = ctx_.kernel("gbuffer.cl", "gbuffer_bin_fill");
-        cl::setArgs(k, chunksBuf_, instancesBuf_, atoms_, P, rects_, sliceOf_, lists_, binStart_, cursor_,
-                    entries_);
+        cl::setArgs(k, P, lists_, binStart_, cursor_, entries_);
         ctx_.launch(kName, k, {chunkItems, 1}, {local1d, 1}, 1);
     }
 
     cl_kernel k = ctx_.kernel("gbuffer.cl", "gbuffer_shade");
     const uint32_t plane = uint32_t(size.plane());
-    cl::setArgs(k, P, binStart_, entries_, instancesBuf_, atomColors_, plane, out.position, out.normal,
-                out.depth, out.instanceId, out.atomId, out.albedo);
+    cl::setArgs(k, P, binStart_, entries_, chunksBuf_, spheres_, rects_, instancesBuf_, atomColors_, plane,
+                out.position, out.normal, out.depth, out.instanceId, out.atomId, out.albedo);
     const size_t lanes = size_t(ctx_.lanes());
     // One work-item per tile on CPUs (16 lanes × 16 rows), per pixel on GPUs: see SHADE_ROWS.
     const size_t rows = lanes == SEMSHADE_TILE ? SEMSHADE_TILE : 1;
@@ -247,7 +246,7 @@ GBufferStats GBufferPass::render(const Camera& cam, const FrameSize& size, GBuff
                 {SEMSHADE_TILE / lanes, SEMSHADE_TILE / rows}, 2);
 
     stats.deviceBytes = out.deviceBytes() + atoms_.bytes + atomColors_.bytes + instancesBuf_.bytes +
-                        chunksBuf_.bytes + rects_.bytes + sliceOf_.bytes + lists_.bytes + binCounts_.bytes +
+                        chunksBuf_.bytes + spheres_.bytes + rects_.bytes + lists_.bytes + binCounts_.bytes +
                         binStart_.bytes + cursor_.bytes + entries_.bytes;
     return stats;
 }

@@ -16,7 +16,7 @@ namespace semshade {
 struct GBufferStats {
     size_t visibleInstances = 0;
     uint64_t visibleAtoms = 0;
-    size_t binEntries = 0;
+    size_t binEntries = 0;  ///< (chunk, tile) pairs in the bins
     size_t deviceBytes = 0; ///< scratch + output buffers this pass holds
     int slices = 0;
 };
@@ -45,7 +45,7 @@ class GBufferPass {
     const Scene* scene_ = nullptr;
     std::vector<uint32_t> templateAtomOffset_;
     cl::Buffer atoms_, atomColors_;
-    cl::Buffer instancesBuf_, chunksBuf_, rects_, sliceOf_, lists_, binCounts_, binStart_, cursor_, entries_;
+    cl::Buffer instancesBuf_, chunksBuf_, spheres_, rects_, lists_, binCounts_, binStart_, cursor_, entries_;
     // Per-frame host scratch, kept so its pages stay mapped (fresh multi-MB vectors every
     // frame cost page faults comparable to a kernel).
     std::vector<SemshadeVisibleInstance> visible_, sorted_;

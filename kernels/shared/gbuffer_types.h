@@ -35,27 +35,19 @@ typedef struct {
 } SemshadeChunk;
 SEMSHADE_STATIC_ASSERT(sizeof(SemshadeChunk) == 16, "Chunk layout");
 
-/* The distinct (tile, slice) bins of one chunk's entries, as counting found them: bins past
- * SEMSHADE_BIN_LIST are counted apart, per entry, in the bins' overflow counters. */
+/* Where one chunk went: the tiles its spheres' rectangles span (a box, in raster order) in
+ * the depth slice of its nearest sphere. Counting takes a place in each tile's bin and keeps
+ * the first SEMSHADE_BIN_LIST of them here; tiles past those are counted apart, in the bins'
+ * overflow counters. */
 #define SEMSHADE_BIN_LIST 8
 typedef struct {
-    ss_uint bin[SEMSHADE_BIN_LIST];
-    ss_uint offset[SEMSHADE_BIN_LIST]; /* where this chunk's entries start within the bin */
-    ss_uint size;
-    ss_uint pad[3];
+    ss_uint offset[SEMSHADE_BIN_LIST]; /* place within the bin of the k-th tile */
+    ss_uint tilesX;                    /* tx0 | tx1 << 16 */
+    ss_uint tilesY;                    /* ty0 | ty1 << 16 */
+    ss_uint slice;
+    ss_uint size; /* tiles in the box; 0: nothing on screen */
 } SemshadeBinList;
-SEMSHADE_STATIC_ASSERT(sizeof(SemshadeBinList) == 80, "BinList layout");
-
-/* A tile bin entry: a camera-space sphere with its conservative pixel rectangle, inclusive
- * and clamped to the image. The shade loop streams through these, 32 bytes each. */
-typedef struct {
-    ss_float x, y, z, r;
-    ss_uint rectX;   /* x0 | x1 << 16 */
-    ss_uint rectY;   /* y0 | y1 << 16 */
-    ss_uint visible; /* index into the visible-instance array */
-    ss_uint slot;    /* dense sphere index: the tie-break, and atom = slot - firstSlot */
-} SemshadeSphere;
-SEMSHADE_STATIC_ASSERT(sizeof(SemshadeSphere) == 32, "Sphere layout");
+SEMSHADE_STATIC_ASSERT(sizeof(SemshadeBinList) == 48, "BinList layout");
 
 typedef struct {
     ss_uint width, height;   /* image size */
