@@ -117,15 +117,14 @@ void GBufferPass::cull(const Camera& cam, GBufferStats& stats) {
 
 void GBufferPass::makeChunks(const Camera& cam, const SemshadeGBufferParams& P) {
     // Chunks go in the order of the (tile, slice) bin their instance's centre falls in, so
-    // consecutive fill work-items append to the same bins and the scattered 32-byte entry
-    // writes share cache lines (fill was bound by those store misses). The visible instances
-    // follow the same order, so each work-item's instance read streams too. Stable counting
-    // sort: deterministic. Only the work order changes; slots keep scene order.
+    // neighbouring count work-items hit the same bin counters and a bin's chunks lie close
+    // together for shade (unsorted, transform and shade took 1.5-2x longer). The visible
+    // instances follow the same order, so each work-item's instance read streams too. Stable
+    // counting sort: deterministic. Only the work order changes; slots keep scene order.
     const double sx = (cam.orthographic ? cam.orthoHalfHeight : cam.tanHalfFovY) * cam.aspect;
     const double sy = cam.orthographic ? cam.orthoHalfHeight : cam.tanHalfFovY;
     const size_t n = visible_.size(), bins = size_t(P.tilesX) * P.tilesY * P.slices;
     key_.resize(n);
-    order_.resize(n);
     offset_.assign(bins + 1, 0);
     for (size_t v = 0; v < n; ++v) {
         const glm::dvec3& c = centres_[v];
@@ -143,19 +142,21 @@ void GBufferPass::makeChunks(const Camera& cam, const SemshadeGBufferParams& P) 
     }
     for (size_t b = 0; b < bins; ++b)
         offset_[b + 1] += offset_[b];
-    for (size_t v = 0; v < n; ++v)
-        order_[offset_[key_[v]]++] = uint32_t(v);
-
+    // Scatter in scene order (sequential reads, random writes: far cheaper than gathering
+    // 64-byte instances at random), with each instance's atom count beside it.
+    sorted_.resize(n);
+    order_.resize(n);
+    for (size_t v = 0; v < n; ++v) {
+        const uint32_t at = offset_[key_[v]]++;
+        sorted_[at] = visible_[v];
+        order_[at] = (v + 1 < n ? visible_[v + 1].firstSlot : P.sphereSlots) - visible_[v].firstSlot;
+    }
     chunks_.clear();
-    sorted_.clear();
-    for (const uint32_t v : order_) {
-        const SemshadeVisibleInstance& vi = visible_[v];
-        const uint32_t atoms = (v + 1 < n ? visible_[v + 1].firstSlot : P.sphereSlots) - vi.firstSlot;
-        const uint32_t at = uint32_t(sorted_.size());
-        sorted_.push_back(vi);
+    for (uint32_t at = 0; at < n; ++at) {
+        const uint32_t atoms = order_[at], firstSlot = sorted_[at].firstSlot;
         for (uint32_t first = 0; first < atoms; first += SEMSHADE_CHUNK)
             chunks_.push_back(
-                {at, first, std::min<uint32_t>(SEMSHADE_CHUNK, atoms - first), vi.firstSlot + first});
+                {at, first, std::min<uint32_t>(SEMSHADE_CHUNK, atoms - first), firstSlot + first});
     }
 }
 

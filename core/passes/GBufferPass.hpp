@@ -51,7 +51,8 @@ class GBufferPass {
     std::vector<SemshadeVisibleInstance> visible_, sorted_;
     std::vector<glm::dvec3> centres_;
     std::vector<SemshadeChunk> chunks_;
-    std::vector<uint32_t> key_, order_, offset_, counts_, start_, overflowStart_;
+    std::vector<uint32_t> key_, offset_, counts_, start_, overflowStart_;
+    std::vector<uint32_t> order_; ///< atoms of each sorted_ instance
     double zmin_ = 0.0, zmax_ = 0.0;
 };
 
