@@ -202,6 +202,10 @@ __kernel void gbuffer_bin_fill(const SemshadeGBufferParams P, __global const Sem
 #define SHADE_ROWS 1
 #endif
 
+/* A whole row segment at once. `o` is a multiple of SEMSHADE_LANES (pitch and x0 are), so a
+ * vector-typed store is aligned: one 64-byte store, where vstore16 became four. */
+#define ROW_STORE(T, v, o, p) (*(__global T*)((p) + (o)) = (v))
+
 /* Writes one row's LANES pixels from their nearest hits (sphere indices, BACKGROUND if none):
  * per-lane gathers of the winners, then whole-vector math and one vector store per plane
  * (scalar stores into ten planes were a fifth of the shade time). */
@@ -211,6 +215,24 @@ static void write_row(const SemshadeGBufferParams* P, __global const SemshadeChu
                       floatL bestT, uintL bestIdx, __global float* position, __global float* normal,
                       __global float* depth, __global uint* instanceId, __global uint* atomId,
                       __global uint* albedo) {
+    const uint o = (uint)y * P->pitch + (uint)x0;
+    const floatL zero = (floatL)(0.0f);
+    const uintL bg = (uintL)(SEMSHADE_BACKGROUND);
+    /* Padding lanes and rows stay background: rectangles are clamped to the image. */
+    const intL hit = bestIdx != bg;
+    if (!LANE_ANY(hit)) { /* a background row: most rows of most frames */
+        ROW_STORE(floatL, zero, o, position);
+        ROW_STORE(floatL, zero, o + plane, position);
+        ROW_STORE(floatL, zero, o + 2 * plane, position);
+        ROW_STORE(floatL, zero, o, normal);
+        ROW_STORE(floatL, zero, o + plane, normal);
+        ROW_STORE(floatL, zero, o + 2 * plane, normal);
+        ROW_STORE(floatL, zero, o, depth);
+        ROW_STORE(uintL, bg, o, instanceId);
+        ROW_STORE(uintL, bg, o, atomId);
+        ROW_STORE(uintL, (uintL)(0u), o, albedo);
+        return;
+    }
     uint bi[SEMSHADE_LANES], inst[SEMSHADE_LANES], atom[SEMSHADE_LANES], col[SEMSHADE_LANES];
     float cx[SEMSHADE_LANES], cy[SEMSHADE_LANES], cz[SEMSHADE_LANES];
     STORE_L(bestIdx, 0, bi);
@@ -230,8 +252,6 @@ static void write_row(const SemshadeGBufferParams* P, __global const SemshadeChu
         atom[l] = ch.firstAtom + idx % SEMSHADE_CHUNK;
         col[l] = (vi.color >> 24) != 0u ? vi.color : atomColors[vi.atomOffset + atom[l]];
     }
-    /* Padding lanes and rows stay background: rectangles are clamped to the image. */
-    const intL hit = bestIdx != (uintL)(SEMSHADE_BACKGROUND);
     const floatL t = bestT;
     const floatL px = P->orthographic ? u : u * t, py = P->orthographic ? (floatL)(v) : v * t;
     const floatL dx = px - LOAD_L(0, cx), dy = py - LOAD_L(0, cy), dz = t - LOAD_L(0, cz);
@@ -243,19 +263,16 @@ static void write_row(const SemshadeGBufferParams* P, __global const SemshadeChu
     nx *= flip;
     ny *= flip;
     nz *= flip;
-    const floatL zero = (floatL)(0.0f);
-    const uint o = (uint)y * P->pitch + (uint)x0;
-    STORE_L(LANE_SEL(zero, px, hit), o, position);
-    STORE_L(LANE_SEL(zero, py, hit), o + plane, position);
-    STORE_L(LANE_SEL(zero, t, hit), o + 2 * plane, position);
-    STORE_L(LANE_SEL(zero, nx, hit), o, normal);
-    STORE_L(LANE_SEL(zero, ny, hit), o + plane, normal);
-    STORE_L(LANE_SEL(zero, nz, hit), o + 2 * plane, normal);
-    STORE_L(LANE_SEL(zero, t, hit), o, depth);
-    const uintL bg = (uintL)(SEMSHADE_BACKGROUND);
-    STORE_L(LANE_SEL(bg, LOAD_L(0, inst), hit), o, instanceId);
-    STORE_L(LANE_SEL(bg, LOAD_L(0, atom), hit), o, atomId);
-    STORE_L(LANE_SEL((uintL)(0u), LOAD_L(0, col), hit), o, albedo);
+    ROW_STORE(floatL, LANE_SEL(zero, px, hit), o, position);
+    ROW_STORE(floatL, LANE_SEL(zero, py, hit), o + plane, position);
+    ROW_STORE(floatL, LANE_SEL(zero, t, hit), o + 2 * plane, position);
+    ROW_STORE(floatL, LANE_SEL(zero, nx, hit), o, normal);
+    ROW_STORE(floatL, LANE_SEL(zero, ny, hit), o + plane, normal);
+    ROW_STORE(floatL, LANE_SEL(zero, nz, hit), o + 2 * plane, normal);
+    ROW_STORE(floatL, LANE_SEL(zero, t, hit), o, depth);
+    ROW_STORE(uintL, LANE_SEL(bg, LOAD_L(0, inst), hit), o, instanceId);
+    ROW_STORE(uintL, LANE_SEL(bg, LOAD_L(0, atom), hit), o, atomId);
+    ROW_STORE(uintL, LANE_SEL((uintL)(0u), LOAD_L(0, col), hit), o, albedo);
 }
 
 /* Output planes are `plane` floats/uints apart: position and normal hold x, y, z planes. */
