@@ -19,3 +19,14 @@ include(GoogleTest)
 gtest_discover_tests(semshade_tests PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 add_test(NAME cli_errors COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_errors.sh $<TARGET_FILE:semshade>)
 set_tests_properties(cli_errors PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}")
+
+# Studio: the UI-free logic under GoogleTest; the executable under Xvfb (when it is built).
+add_executable(semshade_studio_tests test_main.cpp studio_logic_test.cpp)
+target_link_libraries(semshade_studio_tests PRIVATE semshade_studio_logic GTest::gtest)
+gtest_discover_tests(semshade_studio_tests TEST_PREFIX "studio." PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}"
+  DISCOVERY_TIMEOUT 60)
+find_program(SEMSHADE_XVFB_RUN xvfb-run)
+if(TARGET semshade-studio AND SEMSHADE_XVFB_RUN)
+  add_test(NAME studio_smoke COMMAND ${CMAKE_SOURCE_DIR}/tests/studio_smoke.sh $<TARGET_FILE:semshade-studio>)
+  set_tests_properties(studio_smoke PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}" TIMEOUT 600)
+endif()

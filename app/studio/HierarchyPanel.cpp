@@ -1,0 +1,129 @@
+// The hierarchy: every compartment with its instance count and its four region flags. A flag
+// set on the node itself is drawn bright; an inherited one dim (its value comes from the
+// parent). Clicking sets it here; right-click resets it to inherit. Selecting a row highlights
+// the compartment in the viewport.
+#include "Panels.hpp"
+#include "StudioApp.hpp"
+
+#include <imgui.h>
+
+#include <string>
+
+namespace semshade::studio {
+namespace {
+
+const char* shortFlag(RegionFlag f) {
+    switch (f) {
+    case RegionFlag::CastsOcclusion: return "CO";
+    case RegionFlag::ReceivesOcclusion: return "RO";
+    case RegionFlag::CastsShadow: return "CS";
+    case RegionFlag::ReceivesShadow: return "RS";
+    }
+    return "";
+}
+
+void setFlag(StudioApp& app, int node, RegionFlag f, std::optional<bool> value) {
+    Settings next = app.settings();
+    const std::string path = app.scene().path(node);
+    if (!setOwnFlag(next, path, f, value)) return;
+    const std::string what = value ? (*value ? "on" : "off") : "inherit";
+    app.applyEdit(std::string(flagLabel(f)) + " " + what + ": " + path, next);
+}
+
+void flagCell(StudioApp& app, const ResolvedFlags& resolved, int node, RegionFlag f) {
+    const std::string path = app.scene().path(node);
+    const std::optional<bool> own = ownFlag(app.settings(), path, f);
+    bool value = resolved.get(node, f);
+    ImGui::PushID(int(f));
+    if (!own) ImGui::PushStyleVar(ImGuiStyleVar_Alpha, 0.38f);
+    if (ImGui::Checkbox("##f", &value)) setFlag(app, node, f, value);
+    if (!own) ImGui::PopStyleVar();
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("%s: %s, %s\nclick: set here; right-click: options", flagLabel(f), resolved.get(node, f) ? "on" : "off",
+                          own ? "set on this compartment" : "inherited from the parent");
+    if (ImGui::BeginPopupContextItem("##flagmenu")) {
+        if (ImGui::MenuItem("Inherit from parent", nullptr, false, own.has_value())) setFlag(app, node, f, std::nullopt);
+        if (ImGui::MenuItem("Set on here")) setFlag(app, node, f, true);
+        if (ImGui::MenuItem("Set off here")) setFlag(app, node, f, false);
+        ImGui::EndPopup();
+    }
+    ImGui::PopID();
+}
+
+void nodeRow(StudioApp& app, const ResolvedFlags& resolved, const std::vector<size_t>& counts, int node) {
+    const Scene& scene = app.scene();
+    const HierarchyNode& n = scene.nodes[size_t(node)];
+    ImGui::TableNextRow();
+    ImGui::TableNextColumn();
+    ImGui::PushID(node);
+    ImGuiTreeNodeFlags tf = ImGuiTreeNodeFlags_DefaultOpen | ImGuiTreeNodeFlags_SpanFullWidth |
+                            ImGuiTreeNodeFlags_OpenOnArrow;
+    if (n.children.empty()) tf |= ImGuiTreeNodeFlags_Leaf;
+    if (app.selectedNode == node) tf |= ImGuiTreeNodeFlags_Selected;
+    const bool open = ImGui::TreeNodeEx("##node", tf, "%s", n.name.c_str());
+    if (ImGui::IsItemClicked() && !ImGui::IsItemToggledOpen()) app.selectedNode = app.selectedNode == node ? -1 : node;
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s (depth %d)", scene.path(node).c_str(), n.depth);
+    ImGui::TableNextColumn();
+    ImGui::Text("%zu", counts[size_t(node)]);
+    for (RegionFlag f : kRegionFlags) {
+        ImGui::TableNextColumn();
+        flagCell(app, resolved, node, f);
+    }
+    ImGui::TableNextColumn();
+    const auto it = app.settings().regionFlags.find(scene.path(node));
+    if (it != app.settings().regionFlags.end()) {
+        if (ImGui::SmallButton("x")) {
+            Settings next = app.settings();
+            next.regionFlags.erase(scene.path(node));
+            app.applyEdit("reset flags: " + scene.path(node), next);
+        }
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("reset all four flags of %s to inherit", scene.path(node).c_str());
+    }
+    if (open) {
+        for (int c : n.children) nodeRow(app, resolved, counts, c);
+        ImGui::TreePop();
+    }
+    ImGui::PopID();
+}
+
+} // namespace
+
+void drawHierarchyPanel(StudioApp& app) {
+    const Scene& scene = app.scene();
+    ImGui::TextDisabled("%s: %zu compartments, %zu instances", scene.name.c_str(), scene.nodes.size(),
+                        scene.instances.size());
+    ImGui::TextDisabled("bright: set here, dim: inherited; right-click a box");
+    const ResolvedFlags resolved = resolveFlags(scene, app.settings());
+    const std::vector<size_t> counts = instancesPerNode(scene, true);
+    const ImGuiTableFlags tf = ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_ScrollY |
+                               ImGuiTableFlags_SizingFixedFit;
+    const float h = ImGui::GetContentRegionAvail().y - (app.unknownRegionPaths().empty() ? 0.0f : 80.0f);
+    if (ImGui::BeginTable("##hierarchy", 7, tf, ImVec2(0, std::max(h, 60.0f)))) {
+        ImGui::TableSetupScrollFreeze(0, 1);
+        ImGui::TableSetupColumn("compartment", ImGuiTableColumnFlags_WidthStretch);
+        ImGui::TableSetupColumn("n");
+        for (RegionFlag f : kRegionFlags) ImGui::TableSetupColumn(shortFlag(f));
+        ImGui::TableSetupColumn("");
+        ImGui::TableHeadersRow();
+        for (size_t i = 0; i < scene.nodes.size(); ++i)
+            if (scene.nodes[i].parent < 0) nodeRow(app, resolved, counts, int(i));
+        ImGui::EndTable();
+    }
+    if (!app.unknownRegionPaths().empty()) {
+        ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1.0f), "Flags for paths not in this scene (kept):");
+        const std::vector<std::string> unknown = app.unknownRegionPaths(); // edits below replace the list
+        for (const auto& p : unknown) {
+            ImGui::PushID(p.c_str());
+            ImGui::BulletText("%s", p.c_str());
+            ImGui::SameLine();
+            if (ImGui::SmallButton("remove")) {
+                Settings next = app.settings();
+                next.regionFlags.erase(p);
+                app.applyEdit("remove flags: " + p, next);
+            }
+            ImGui::PopID();
+        }
+    }
+}
+
+} // namespace semshade::studio

@@ -1,0 +1,86 @@
+// Presets: the shipped presets/ folder listed, load (confirming before unsaved changes are
+// discarded), save (Ctrl+S, atomic through savePreset), save as, revert, the dirty marker,
+// the undo history's next steps, and the error line.
+#include "Panels.hpp"
+#include "StudioApp.hpp"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace semshade::studio {
+namespace {
+
+std::vector<std::filesystem::path> listPresets() {
+    std::vector<std::filesystem::path> files;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(SEMSHADE_PRESET_DIR, ec))
+        if (e.is_regular_file() && e.path().extension() == ".json") files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    return files;
+}
+
+} // namespace
+
+void drawPresetsPanel(StudioApp& app) {
+    const bool dirty = app.dirty();
+    const std::string current = app.presetPath().empty() ? "untitled" : app.presetPath().filename().string();
+    ImGui::Text("%s%s", current.c_str(), dirty ? " *" : "");
+    if (dirty) {
+        ImGui::SameLine();
+        ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1.0f), "(unsaved)");
+    }
+    if (!app.presetPath().empty() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", app.presetPath().c_str());
+    if (ImGui::Button("Save (Ctrl+S)")) app.save();
+    ImGui::SameLine();
+    if (ImGui::Button("Save as...")) {
+        app.saveAsOpen = true;
+        if (app.saveAsPath.empty()) app.saveAsPath = app.presetPath().empty() ? "untitled.json" : app.presetPath().string();
+    }
+    ImGui::SameLine();
+    ImGui::BeginDisabled(!dirty);
+    if (ImGui::Button("Revert")) app.confirmDiscard("Revert", [&app] { app.revert(); });
+    ImGui::EndDisabled();
+
+    ImGui::BeginDisabled(!app.history().canUndo());
+    if (ImGui::SmallButton("undo")) app.undo();
+    ImGui::EndDisabled();
+    if (app.history().canUndo() && ImGui::IsItemHovered()) ImGui::SetTooltip("Ctrl+Z: %s", app.history().undoLabel().c_str());
+    ImGui::SameLine();
+    ImGui::BeginDisabled(!app.history().canRedo());
+    if (ImGui::SmallButton("redo")) app.redo();
+    ImGui::EndDisabled();
+    if (app.history().canRedo() && ImGui::IsItemHovered())
+        ImGui::SetTooltip("Ctrl+Shift+Z: %s", app.history().redoLabel().c_str());
+    ImGui::SameLine();
+    ImGui::TextDisabled("%zu/%zu %s", app.history().position(), app.history().size(),
+                        app.history().canUndo() ? app.history().undoLabel().c_str() : "");
+
+    ImGui::Separator();
+    ImGui::TextDisabled("presets/ (double-click to load)");
+    const float errorH = app.error.empty() ? 0.0f : ImGui::GetTextLineHeightWithSpacing() * 3.0f;
+    if (ImGui::BeginChild("##presetlist", ImVec2(0, std::max(ImGui::GetContentRegionAvail().y - errorH, 40.0f)), true)) {
+        for (const auto& p : listPresets()) {
+            const bool selected = std::filesystem::exists(app.presetPath()) && std::filesystem::exists(p) &&
+                                  std::filesystem::equivalent(p, app.presetPath());
+            if (ImGui::Selectable(p.stem().string().c_str(), selected, ImGuiSelectableFlags_AllowDoubleClick) &&
+                ImGui::IsMouseDoubleClicked(0)) {
+                const std::filesystem::path path = p;
+                app.confirmDiscard("Load " + p.filename().string(), [&app, path] { app.loadPresetFile(path); });
+            }
+            if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", p.c_str());
+        }
+    }
+    ImGui::EndChild();
+    if (!app.error.empty()) {
+        ImGui::PushTextWrapPos(0.0f);
+        ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", app.error.c_str());
+        ImGui::PopTextWrapPos();
+        if (ImGui::SmallButton("dismiss")) app.error.clear();
+    }
+}
+
+} // namespace semshade::studio

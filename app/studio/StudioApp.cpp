@@ -1,0 +1,635 @@
+#include "StudioApp.hpp"
+
+#include "Panels.hpp"
+#include "io/Image.hpp"
+#include "preset/ParameterTable.hpp"
+#include "preset/Preset.hpp"
+#include "scene/SceneSource.hpp"
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <algorithm>
+#include <chrono>
+#include <climits>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace semshade::studio {
+namespace {
+
+double now() { return glfwGetTime(); }
+
+std::filesystem::path userConfigDir() {
+    if (const char* x = std::getenv("XDG_CONFIG_HOME"); x && *x) return std::filesystem::path(x) / "semshade";
+    if (const char* h = std::getenv("HOME"); h && *h) return std::filesystem::path(h) / ".config" / "semshade";
+    return std::filesystem::temp_directory_path() / "semshade-config";
+}
+
+std::string readText(const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+// A preset argument is a path, or the name of a shipped preset ("ssao-baseline").
+std::filesystem::path resolvePreset(const std::string& arg) {
+    const std::filesystem::path p = arg;
+    if (std::filesystem::exists(p)) return p;
+    const std::filesystem::path shipped = std::filesystem::path(SEMSHADE_PRESET_DIR) / (arg + ".json");
+    if (p.extension().empty() && std::filesystem::exists(shipped)) return shipped;
+    return p; // loading reports the missing file
+}
+
+void glfwErrorCallback(int code, const char* text) { std::fprintf(stderr, "semshade-studio: GLFW error %d: %s\n", code, text); }
+
+} // namespace
+
+StudioApp::StudioApp(StudioOptions options) : options_(std::move(options)) {
+    viewAov = options_.view;
+    renderScale = std::clamp(options_.renderScale, 0.1, 2.0);
+    deviceSpec = options_.device;
+    if (options_.paint) mode = ViewportMode::Paint;
+    configDir_ = userConfigDir();
+
+    // Scene: a broken scene file is reported in the UI; a single sphere keeps the studio usable.
+    try {
+        Scene s = loadScene(options_.scene);
+        s.validate();
+        scene_ = std::make_shared<const Scene>(std::move(s));
+    } catch (const std::exception& e) {
+        error = std::string("scene: ") + e.what();
+        scene_ = std::make_shared<const Scene>(makeSphereScene());
+    }
+    camera_ = std::make_unique<CameraController>(*scene_, double(options_.width) / std::max(options_.height, 1));
+    levels_ = std::make_unique<RegionLevels>(*scene_, settings_);
+    savedJson_ = presetToJson(settings_);
+    if (!options_.preset.empty()) loadPresetFile(resolvePreset(options_.preset));
+
+    // A recovery file left by a session that did not end cleanly.
+    const auto recovery = configDir_ / "recovery.json";
+    if (options_.frames == 0 && std::filesystem::exists(recovery)) recoveryText_ = readText(recovery);
+}
+
+StudioApp::~StudioApp() { shutdownWindow(); }
+
+void StudioApp::addMessage(const std::string& m) {
+    std::printf("studio: %s\n", m.c_str());
+    std::fflush(stdout);
+    messages.push_back(m);
+    if (messages.size() > 50) messages.erase(messages.begin());
+}
+
+// ---- document ----------------------------------------------------------------------------
+
+bool StudioApp::applyEdit(const std::string& label, const Settings& next, const std::string& mergeKey) {
+    try {
+        // Every table parameter must survive its own validation (ranges, non-zero directions);
+        // levels and thresholds are checked by RegionLevels exactly as the Renderer will.
+        Settings scratch = next;
+        for (const auto& def : parameterTable()) def.set(scratch, def.get(next));
+        auto lv = std::make_unique<RegionLevels>(*scene_, next);
+        history_.record(label, settings_, next, mergeKey);
+        settings_ = next;
+        levels_ = std::move(lv);
+        unknownPaths_.clear();
+        resolveRegionFlags(*scene_, settings_, &unknownPaths_);
+        ++settingsVersion_;
+        updateTitle();
+        return true;
+    } catch (const std::invalid_argument& e) {
+        error = e.what();
+        return false;
+    }
+}
+
+void StudioApp::setDocument(const Settings& s, const std::filesystem::path& path, bool clearHistory) {
+    levels_ = std::make_unique<RegionLevels>(*scene_, s); // validates first
+    settings_ = s;
+    presetPath_ = path;
+    savedJson_ = presetToJson(s);
+    unknownPaths_.clear();
+    resolveRegionFlags(*scene_, settings_, &unknownPaths_);
+    if (clearHistory) history_.clear();
+    ++settingsVersion_;
+    updateTitle();
+}
+
+void StudioApp::undo() {
+    if (auto s = history_.undo()) {
+        levels_ = std::make_unique<RegionLevels>(*scene_, *s);
+        settings_ = *s;
+        ++settingsVersion_;
+        unknownPaths_.clear();
+        resolveRegionFlags(*scene_, settings_, &unknownPaths_);
+        updateTitle();
+    }
+}
+
+void StudioApp::redo() {
+    if (auto s = history_.redo()) {
+        levels_ = std::make_unique<RegionLevels>(*scene_, *s);
+        settings_ = *s;
+        ++settingsVersion_;
+        unknownPaths_.clear();
+        resolveRegionFlags(*scene_, settings_, &unknownPaths_);
+        updateTitle();
+    }
+}
+
+bool StudioApp::dirty() const { return presetToJson(settings_) != savedJson_; }
+
+bool StudioApp::loadPresetFile(const std::filesystem::path& path) {
+    try {
+        const Settings s = loadPreset(path);
+        (void)RegionLevels(*scene_, s); // thresholds/levels must fit this scene
+        setDocument(s, path, true);
+        addMessage("loaded " + path.string());
+        for (const auto& p : unknownPaths_)
+            addMessage("region flags for '" + p + "' name no node of " + scene_->name + " (kept, written back)");
+        return true;
+    } catch (const std::exception& e) {
+        error = e.what();
+        return false;
+    }
+}
+
+bool StudioApp::savePresetTo(const std::filesystem::path& path) {
+    try {
+        savePreset(path, settings_);
+        presetPath_ = path;
+        savedJson_ = presetToJson(settings_);
+        std::error_code ec;
+        std::filesystem::remove(configDir_ / "recovery.json", ec);
+        autosavedJson_.clear();
+        updateTitle();
+        addMessage("saved " + path.string());
+        return true;
+    } catch (const std::exception& e) {
+        error = e.what();
+        return false;
+    }
+}
+
+void StudioApp::save() {
+    if (presetPath_.empty()) {
+        saveAsOpen = true;
+        if (saveAsPath.empty()) saveAsPath = "untitled.json";
+        return;
+    }
+    savePresetTo(presetPath_);
+}
+
+void StudioApp::revert() {
+    if (presetPath_.empty()) {
+        setDocument(Settings{}, {}, false);
+        return;
+    }
+    const auto path = presetPath_;
+    loadPresetFile(path);
+}
+
+void StudioApp::confirmDiscard(const std::string& what, std::function<void()> action) {
+    if (!dirty()) {
+        action();
+        return;
+    }
+    confirmWhat_ = what;
+    confirmAction_ = std::move(action);
+    confirmOpen_ = true;
+}
+
+void StudioApp::rebuildLevels() { levels_ = std::make_unique<RegionLevels>(*scene_, settings_); }
+
+void StudioApp::updateTitle() {
+    if (!window_) return;
+    const std::string name = presetPath_.empty() ? "untitled" : presetPath_.filename().string();
+    const std::string title = "semshade studio - " + name + (dirty() ? " *" : "") + " - " + scene_->name;
+    glfwSetWindowTitle(window_, title.c_str());
+}
+
+// ---- frames ------------------------------------------------------------------------------
+
+void StudioApp::setHighlight(int node) {
+    if (!frame_ || !frame_->ok) return;
+    if (node == highlighted_ && viewTexture_.valid()) return;
+    highlighted_ = node;
+    const DisplayImage& d = frame_->display;
+    if (node < 0 || pixelNodes_.size() != size_t(d.width) * size_t(d.height)) {
+        viewTexture_.upload(d.width, d.height, d.rgba);
+        return;
+    }
+    // Node and its descendants (nodes are stored parents first).
+    std::vector<char> under(scene_->nodes.size(), 0);
+    for (size_t i = 0; i < under.size(); ++i)
+        under[i] = int(i) == node || (scene_->nodes[i].parent >= 0 && under[size_t(scene_->nodes[i].parent)]);
+    std::vector<uint8_t> rgba = d.rgba;
+    for (size_t p = 0; p < pixelNodes_.size(); ++p) {
+        const int n = pixelNodes_[p];
+        if (n < 0 || !under[size_t(n)]) continue;
+        uint8_t* px = &rgba[p * 4];
+        px[0] = uint8_t((px[0] * 5 + 255 * 5) / 10);
+        px[1] = uint8_t((px[1] * 5 + 200 * 5) / 10);
+        px[2] = uint8_t((px[2] * 5 + 40 * 5) / 10);
+    }
+    viewTexture_.upload(d.width, d.height, rgba);
+}
+
+void StudioApp::pollWorker() {
+    for (auto& m : worker_->takeMessages()) addMessage(m);
+    auto r = worker_->take();
+    if (!r) return;
+    if (!r->ok) {
+        error = r->error;
+        addMessage("frame " + std::to_string(r->id) + " failed: " + r->error);
+        return;
+    }
+    frame_ = std::move(r);
+    pixelNodes_ = paintNodeImage(*scene_, frame_->ids, INT_MAX);
+    paintLevel_ = dominantLevel(frame_->stats.levels);
+    const int h = highlighted_;
+    highlighted_ = -2; // force the upload
+    setHighlight(h);
+    char line[160];
+    std::snprintf(line, sizeof line, "frame %llu %dx%d %.1f ms %s", static_cast<unsigned long long>(frame_->id),
+                  frame_->display.width, frame_->display.height, frame_->renderMs, frame_->viewAov.c_str());
+    std::printf("studio: %s\n", line);
+    std::fflush(stdout);
+}
+
+void StudioApp::submitIfChanged() {
+    if (viewportWidth <= 0 || viewportHeight <= 0) return; // minimised or too small
+    // ImGui settles fixed window sizes over its first frames: no request until then. The
+    // first request frames the scene for the viewport's real aspect.
+    if (++layoutFrames_ < 3) return;
+    if (!framed_) {
+        camera_->reset(double(viewportWidth) / double(viewportHeight));
+        framed_ = true;
+    }
+    const int w = std::max(1, int(viewportWidth * renderScale));
+    const int h = std::max(1, int(viewportHeight * renderScale));
+    Submitted now{settingsVersion_, camera_->viewDir(), camera_->up(), camera_->pan(), camera_->orbitDistance(),
+                  w, h, viewAov, deviceSpec};
+    if (now == submitted_) return;
+    RenderRequest r;
+    r.settings = settings_;
+    try {
+        r.camera = camera_->camera(w, h);
+    } catch (const std::exception& e) {
+        error = e.what();
+        submitted_ = now;
+        return;
+    }
+    r.width = w;
+    r.height = h;
+    r.viewAov = viewAov;
+    r.device = deviceSpec;
+    lastSubmittedId_ = worker_->submit(std::move(r));
+    submitted_ = now;
+}
+
+// ---- autosave / recovery -----------------------------------------------------------------
+
+void StudioApp::autosave() {
+    if (options_.frames > 0) return;
+    const double t = now();
+    if (t - lastAutosave_ < 5.0) return;
+    lastAutosave_ = t;
+    const auto path = configDir_ / "recovery.json";
+    std::error_code ec;
+    if (!dirty()) {
+        if (!autosavedJson_.empty()) std::filesystem::remove(path, ec);
+        autosavedJson_.clear();
+        return;
+    }
+    const std::string json = presetToJson(settings_);
+    if (json == autosavedJson_) return;
+    try {
+        std::filesystem::create_directories(configDir_);
+        savePreset(path, settings_);
+        autosavedJson_ = json;
+    } catch (const std::exception& e) {
+        error = std::string("autosave: ") + e.what();
+    }
+}
+
+// ---- window ------------------------------------------------------------------------------
+
+void StudioApp::initWindow() {
+    glfwSetErrorCallback(glfwErrorCallback);
+    if (!glfwInit()) throw std::runtime_error("cannot initialise GLFW (is DISPLAY set? run under xvfb-run for tests)");
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+    window_ = glfwCreateWindow(options_.width, options_.height, "semshade studio", nullptr, nullptr);
+    if (!window_) {
+        glfwTerminate();
+        throw std::runtime_error("cannot open a window with OpenGL 3.3 core");
+    }
+    glfwMakeContextCurrent(window_);
+    glfwSwapInterval(0); // the loop paces itself (Xvfb has no vsync)
+
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGuiIO& io = ImGui::GetIO();
+    if (options_.noIni) {
+        io.IniFilename = nullptr;
+    } else {
+        // Layout lives in the user's config dir, never in the working directory.
+        std::error_code ec;
+        std::filesystem::create_directories(configDir_, ec);
+        iniPath_ = (configDir_ / "studio-imgui.ini").string();
+        io.IniFilename = ec ? nullptr : iniPath_.c_str();
+    }
+    ImGui::StyleColorsDark();
+    ImGui::GetStyle().WindowRounding = 0.0f;
+    ImGui_ImplGlfw_InitForOpenGL(window_, true);
+    ImGui_ImplOpenGL3_Init("#version 330 core");
+    updateTitle();
+}
+
+void StudioApp::shutdownWindow() {
+    if (!window_) return;
+    worker_.reset(); // joins before the GL context goes
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+    viewTexture_.release();
+    glfwDestroyWindow(window_);
+    glfwTerminate();
+    window_ = nullptr;
+}
+
+void StudioApp::handleShortcuts() {
+    ImGuiIO& io = ImGui::GetIO();
+    if (io.WantTextInput) return;
+    const bool ctrl = io.KeyCtrl, shift = io.KeyShift;
+    if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Z, false)) shift ? redo() : undo();
+    if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Y, false)) redo();
+    if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_S, false)) {
+        if (shift) {
+            saveAsOpen = true;
+            if (saveAsPath.empty()) saveAsPath = presetPath_.empty() ? "untitled.json" : presetPath_.string();
+        } else {
+            save();
+        }
+    }
+    if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Q, false)) glfwSetWindowShouldClose(window_, GLFW_TRUE);
+    if (ctrl) return;
+    if (ImGui::IsKeyPressed(GLFW_KEY_P, false))
+        mode = mode == ViewportMode::Paint ? ViewportMode::Navigate : ViewportMode::Paint;
+    if (ImGui::IsKeyPressed(GLFW_KEY_R, false)) camera_->reset(double(std::max(viewportWidth, 1)) / std::max(viewportHeight, 1));
+    // Arrows orbit 5 degrees, as a drag in the arrow's direction would.
+    const double step = glm::radians(5.0);
+    if (ImGui::IsKeyPressed(GLFW_KEY_LEFT)) camera_->orbitPixels(-1.0, 0.0, step);
+    if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) camera_->orbitPixels(1.0, 0.0, step);
+    if (ImGui::IsKeyPressed(GLFW_KEY_UP)) camera_->orbitPixels(0.0, -1.0, step);
+    if (ImGui::IsKeyPressed(GLFW_KEY_DOWN)) camera_->orbitPixels(0.0, 1.0, step);
+    if (ImGui::IsKeyPressed(GLFW_KEY_EQUAL) || ImGui::IsKeyPressed(GLFW_KEY_KP_ADD)) camera_->zoom(1.0);
+    if (ImGui::IsKeyPressed(GLFW_KEY_MINUS) || ImGui::IsKeyPressed(GLFW_KEY_KP_SUBTRACT)) camera_->zoom(-1.0);
+    if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) selectedNode = -1;
+}
+
+void StudioApp::drawModals() {
+    if (confirmOpen_) {
+        ImGui::OpenPopup("Discard unsaved changes?");
+        confirmOpen_ = false;
+    }
+    if (ImGui::BeginPopupModal("Discard unsaved changes?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+        ImGui::Text("The preset has unsaved changes. %s anyway?", confirmWhat_.c_str());
+        if (ImGui::Button("Save first")) {
+            save();
+            if (!dirty() && confirmAction_) confirmAction_();
+            confirmAction_ = nullptr;
+            quitRequested_ = false;
+            ImGui::CloseCurrentPopup();
+        }
+        ImGui::SameLine();
+        if (ImGui::Button("Discard changes")) {
+            if (confirmAction_) confirmAction_();
+            confirmAction_ = nullptr;
+            ImGui::CloseCurrentPopup();
+        }
+        ImGui::SameLine();
+        if (ImGui::Button("Cancel")) {
+            confirmAction_ = nullptr;
+            quitRequested_ = false;
+            ImGui::CloseCurrentPopup();
+        }
+        ImGui::EndPopup();
+    }
+    if (recoveryText_ && !recoveryOffered_) {
+        ImGui::OpenPopup("Recover unsaved changes?");
+        recoveryOffered_ = true;
+    }
+    if (ImGui::BeginPopupModal("Recover unsaved changes?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+        ImGui::TextUnformatted("A previous session ended with unsaved preset changes.");
+        ImGui::TextDisabled("%s", (configDir_ / "recovery.json").string().c_str());
+        std::error_code ec;
+        if (ImGui::Button("Recover")) {
+            try {
+                const Settings s = parsePreset(*recoveryText_, (configDir_ / "recovery.json").string());
+                if (applyEdit("recover autosave", s)) addMessage("recovered unsaved changes");
+            } catch (const std::exception& e) {
+                error = e.what();
+            }
+            recoveryText_.reset();
+            ImGui::CloseCurrentPopup();
+        }
+        ImGui::SameLine();
+        if (ImGui::Button("Discard")) {
+            std::filesystem::remove(configDir_ / "recovery.json", ec);
+            recoveryText_.reset();
+            ImGui::CloseCurrentPopup();
+        }
+        ImGui::EndPopup();
+    }
+    if (saveAsOpen) {
+        ImGui::OpenPopup("Save preset as");
+        saveAsOpen = false;
+    }
+    if (ImGui::BeginPopupModal("Save preset as", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+        ImGui::TextUnformatted("File (a bare name goes into the shipped presets folder):");
+        ImGui::SetNextItemWidth(480);
+        if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
+        char buf[1024];
+        std::snprintf(buf, sizeof buf, "%s", saveAsPath.c_str());
+        const bool enter = ImGui::InputText("##saveas", buf, sizeof buf, ImGuiInputTextFlags_EnterReturnsTrue);
+        saveAsPath = buf;
+        if (ImGui::Button("Save") || enter) {
+            std::filesystem::path p = saveAsPath;
+            if (!p.has_parent_path()) p = std::filesystem::path(SEMSHADE_PRESET_DIR) / p;
+            if (p.extension().empty()) p += ".json";
+            if (savePresetTo(p)) ImGui::CloseCurrentPopup();
+        }
+        ImGui::SameLine();
+        if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+        ImGui::EndPopup();
+    }
+}
+
+void StudioApp::layoutAndDraw() {
+    const ImVec2 ds = ImGui::GetIO().DisplaySize;
+    const float W = std::max(ds.x, 1.0f), H = std::max(ds.y, 1.0f);
+    // Fixed columns (deterministic for scripted tests): hierarchy + presets | viewport +
+    // inspector | parameters + timing. Side columns shrink on small windows.
+    const float left = std::min(340.0f, W * 0.22f), right = std::min(420.0f, W * 0.26f);
+    const float centre = std::max(W - left - right, 1.0f);
+    const float strip = std::min(210.0f, H * 0.25f);
+    const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse;
+    const auto place = [](float x, float y, float w, float h) {
+        ImGui::SetNextWindowPos(ImVec2(x, y), ImGuiCond_Always);
+        ImGui::SetNextWindowSize(ImVec2(std::max(w, 1.0f), std::max(h, 1.0f)), ImGuiCond_Always);
+    };
+    place(0, 0, left, H * 0.58f);
+    if (ImGui::Begin("Hierarchy", nullptr, fixed)) drawHierarchyPanel(*this);
+    ImGui::End();
+    place(0, H * 0.58f, left, H * 0.42f);
+    if (ImGui::Begin("Presets", nullptr, fixed)) drawPresetsPanel(*this);
+    ImGui::End();
+    place(left, 0, centre, H - strip);
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(4, 4));
+    if (ImGui::Begin("Viewport", nullptr, fixed | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse))
+        drawViewportPanel(*this);
+    else
+        viewportWidth = viewportHeight = 0;
+    ImGui::End();
+    ImGui::PopStyleVar();
+    place(left, H - strip, centre, strip);
+    if (ImGui::Begin("Inspector", nullptr, fixed)) {
+        if (ImGui::BeginTabBar("##strip")) {
+            if (ImGui::BeginTabItem("Buffers")) {
+                drawInspectorPanel(*this);
+                ImGui::EndTabItem();
+            }
+            if (ImGui::BeginTabItem("Export")) {
+                drawExportPanel(*this);
+                ImGui::EndTabItem();
+            }
+            ImGui::EndTabBar();
+        }
+    }
+    ImGui::End();
+    place(W - right, 0, right, H * 0.62f);
+    if (ImGui::Begin("Parameters", nullptr, fixed)) drawParametersPanel(*this);
+    ImGui::End();
+    place(W - right, H * 0.62f, right, H * 0.38f);
+    if (ImGui::Begin("Timing", nullptr, fixed)) drawTimingPanel(*this);
+    ImGui::End();
+    drawModals();
+}
+
+bool StudioApp::takeScreenshot(const std::string& path, int w, int h) {
+    try {
+        io::Image img;
+        img.width = w;
+        img.height = h;
+        img.channels = {"R", "G", "B"};
+        img.floats = readBackBuffer(w, h);
+        io::writeImage(path, img);
+        addMessage("screenshot " + path);
+        return true;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "semshade-studio: error: screenshot: %s\n", e.what());
+        return false;
+    }
+}
+
+int StudioApp::run() {
+    initWindow();
+    worker_ = std::make_unique<RenderWorker>(scene_, deviceSpec, [] { glfwPostEmptyEvent(); });
+
+    long uiFrames = 0;
+    bool screenshotNow = false;
+    int status = 0;
+    const double start = now();
+    double last = start;
+    while (true) {
+        const bool busy = worker_->busy();
+        // Pace: ~60 frames/s while something moves or renders, ~10 while idle.
+        const bool active = busy || ImGui::GetIO().MouseDown[0] || ImGui::GetIO().MouseDown[1] ||
+                            ImGui::GetIO().MouseDown[2] || options_.frames > 0;
+        const double frameStart = now();
+        const double budget = active ? 1.0 / 60.0 : 0.1;
+        const double sinceLast = frameStart - last;
+        if (sinceLast < budget) glfwWaitEventsTimeout(budget - sinceLast);
+        else glfwPollEvents();
+        const double t = now();
+        if (busy) {
+            busyTime_ += t - last;
+            ++busyFrames_;
+        }
+        if (t > last) uiFps = 0.9 * uiFps + 0.1 / std::max(t - last, 1e-4);
+        last = t;
+
+        if (glfwWindowShouldClose(window_)) {
+            if (options_.frames > 0 || !dirty() || quitRequested_) break;
+            glfwSetWindowShouldClose(window_, GLFW_FALSE);
+            quitRequested_ = true;
+            confirmDiscard("Quit", [this] { glfwSetWindowShouldClose(window_, GLFW_TRUE); });
+        }
+        pollWorker();
+        if (glfwGetWindowAttrib(window_, GLFW_ICONIFIED)) continue; // minimised: nothing to draw
+
+        ImGui_ImplOpenGL3_NewFrame();
+        ImGui_ImplGlfw_NewFrame();
+        ImGui::NewFrame();
+        handleShortcuts();
+        layoutAndDraw();
+        submitIfChanged();
+        autosave();
+        ImGui::Render();
+        int fbw = 0, fbh = 0;
+        glfwGetFramebufferSize(window_, &fbw, &fbh);
+        if (fbw > 0 && fbh > 0) {
+            glViewport(0, 0, fbw, fbh);
+            glClearColor(0.08f, 0.08f, 0.09f, 1.0f);
+            glClear(GL_COLOR_BUFFER_BIT);
+            ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+            if (screenshotNow) {
+                if (!options_.screenshot.empty() && !takeScreenshot(options_.screenshot, fbw, fbh)) status = 1;
+                break;
+            }
+            glfwSwapBuffers(window_);
+        }
+        ++uiFrames;
+
+        if (options_.frames > 0) {
+            // Scripted runs: exit once N frames ran and the newest request is on screen.
+            if (worker_->deviceFailed()) {
+                std::fprintf(stderr, "semshade-studio: error: no OpenCL device: %s\n", worker_->deviceStatus().c_str());
+                status = 1;
+                if (!options_.screenshot.empty()) screenshotNow = true;
+                else break;
+            }
+            const bool shown = frame_ && frame_->id == lastSubmittedId_ && worker_->idle();
+            if (uiFrames >= options_.frames && shown) screenshotNow = true;
+            if (now() - start > 600.0) {
+                std::fprintf(stderr, "semshade-studio: error: no frame within 600 s\n");
+                status = 1;
+                break;
+            }
+        }
+    }
+    if (busyFrames_ > 0 && busyTime_ > 0.0)
+        std::printf("studio: ui %.1f frames/s while rendering (%ld frames in %.2f s)\n", double(busyFrames_) / busyTime_,
+                    busyFrames_, busyTime_);
+    // A clean exit (saved, or changes discarded on purpose) leaves nothing to recover; only a
+    // crash leaves the autosave behind.
+    if (options_.frames == 0) {
+        std::error_code ec;
+        std::filesystem::remove(configDir_ / "recovery.json", ec);
+    }
+    std::fflush(stdout);
+    shutdownWindow();
+    return status;
+}
+
+} // namespace semshade::studio

@@ -1,0 +1,176 @@
+// The studio: one window, the document being edited (a preset's Settings with undo/redo and
+// a dirty marker), the orbit camera, the render worker and the last frame. Panels (one file
+// each) draw from and edit this state; every edit goes through applyEdit(), every pixel
+// through the Renderer on the worker thread.
+#pragma once
+
+#include "CameraController.hpp"
+#include "EditHistory.hpp"
+#include "GlTexture.hpp"
+#include "RegionFlags.hpp"
+#include "RenderWorker.hpp"
+#include "preset/Settings.hpp"
+#include "scene/RegionLevels.hpp"
+#include "scene/Scene.hpp"
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+struct GLFWwindow;
+
+namespace semshade::studio {
+
+struct StudioOptions {
+    std::string scene = "builtin:spheres";
+    std::string preset; ///< file, or the name of a shipped preset
+    std::string device;
+    int width = 1600, height = 1000;
+    int frames = 0;         ///< > 0: exit once this many UI frames ran and the latest frame is shown
+    std::string screenshot; ///< with frames: write the window as PNG before exiting
+    bool noIni = false;     ///< no ImGui layout file (tests)
+    bool paint = false;     ///< start in paint mode
+    std::string view = "final";
+    double renderScale = 1.0;
+};
+
+enum class ViewportMode { Navigate, Paint };
+
+/// Paint value: explicitly off, explicitly on, or back to inherit.
+enum class PaintValue { Off, On, Inherit };
+
+class StudioApp {
+  public:
+    explicit StudioApp(StudioOptions options);
+    ~StudioApp();
+    /// Runs until the window closes; returns the exit status.
+    int run();
+
+    // ---- the document -------------------------------------------------------------------
+    const Settings& settings() const { return settings_; }
+    /// Validates `next` (levels and thresholds, every table parameter) and makes it current,
+    /// recorded for undo. Returns false and sets the error line when invalid (state kept).
+    bool applyEdit(const std::string& label, const Settings& next, const std::string& mergeKey = {});
+    void endGesture() { history_.endGesture(); }
+    void undo();
+    void redo();
+    const EditHistory& history() const { return history_; }
+    bool dirty() const;
+    const std::filesystem::path& presetPath() const { return presetPath_; }
+    /// Loads a preset (replacing the document); errors go to the error line, state kept.
+    bool loadPresetFile(const std::filesystem::path& path);
+    bool savePresetTo(const std::filesystem::path& path);
+    void save(); ///< to presetPath(), or opens "save as" when there is none
+    void revert();
+    /// Runs `action` now, or after the user confirms discarding unsaved changes.
+    void confirmDiscard(const std::string& what, std::function<void()> action);
+    /// Semantic levels of the current settings (thresholds, names, select()).
+    const RegionLevels& levels() const { return *levels_; }
+    const std::vector<std::string>& unknownRegionPaths() const { return unknownPaths_; }
+
+    // ---- scene, camera, frame -----------------------------------------------------------
+    const Scene& scene() const { return *scene_; }
+    CameraController& camera() { return *camera_; }
+    RenderWorker& worker() { return *worker_; }
+    /// The last finished frame (nullopt before the first).
+    const std::optional<RenderResult>& frame() const { return frame_; }
+    GlTexture& viewTexture() { return viewTexture_; }
+    /// Compartment holding the molecule of every pixel of the last frame (-1: background).
+    const std::vector<int>& pixelNodes() const { return pixelNodes_; }
+    /// Semantic level paint mode works at (from the last frame).
+    int paintLevel() const { return paintLevel_; }
+    /// Level used for painting: the dominant one of k, k+1 at the last frame's distance.
+    static int dominantLevel(const LevelSelection& s) { return s.t < 0.5f ? s.levelK : s.levelK1; }
+    /// Highlights `node` and its descendants in the viewport texture (-1: none).
+    void setHighlight(int node);
+    int highlighted() const { return highlighted_; }
+
+    // ---- viewport and tool state (panels read and write these) --------------------------
+    ViewportMode mode = ViewportMode::Navigate;
+    RegionFlag paintFlag = RegionFlag::CastsShadow;
+    PaintValue paintValue = PaintValue::Off;
+    int brushRadius = 0; ///< pixels; 0 = the region under the cursor only
+    std::string viewAov = "final";
+    double renderScale = 1.0;
+    std::string deviceSpec;
+    int viewportWidth = 0, viewportHeight = 0; ///< size of the image area in window pixels
+    int selectedNode = -1;                     ///< hierarchy selection, highlighted in the viewport
+    int probeX = -1, probeY = -1;              ///< frame pixel under the cursor (last hovered)
+    bool saveAsOpen = false;
+    std::string saveAsPath;
+    std::string error;                 ///< last user error, shown until dismissed or replaced
+    std::vector<std::string> messages; ///< export / save messages, newest last
+    double uiFps = 0.0;
+
+    void addMessage(const std::string& m);
+
+  private:
+    void initWindow();
+    void shutdownWindow();
+    void frameBegin();
+    void layoutAndDraw();
+    void handleShortcuts();
+    void pollWorker();
+    void submitIfChanged();
+    void drawModals();
+    void autosave();
+    void setDocument(const Settings& s, const std::filesystem::path& path, bool clearHistory);
+    void rebuildLevels();
+    void updateTitle();
+    bool takeScreenshot(const std::string& path, int w, int h);
+
+    StudioOptions options_;
+    GLFWwindow* window_ = nullptr;
+    std::string iniPath_;
+    std::filesystem::path configDir_;
+
+    std::shared_ptr<const Scene> scene_;
+    std::unique_ptr<CameraController> camera_;
+    std::unique_ptr<RenderWorker> worker_;
+
+    Settings settings_;
+    std::string savedJson_; ///< presetToJson of the file as loaded / saved: dirty = differs
+    std::filesystem::path presetPath_;
+    EditHistory history_;
+    uint64_t settingsVersion_ = 1;
+    std::unique_ptr<RegionLevels> levels_;
+    std::vector<std::string> unknownPaths_;
+
+    // Last submitted request, to submit only on change.
+    struct Submitted {
+        uint64_t settingsVersion = 0;
+        glm::dvec3 viewDir{0.0}, up{0.0}, pan{0.0};
+        double distance = 0.0;
+        int width = 0, height = 0;
+        std::string viewAov, device;
+        bool operator==(const Submitted&) const = default;
+    } submitted_;
+    uint64_t lastSubmittedId_ = 0;
+    int layoutFrames_ = 0;
+    bool framed_ = false;
+
+    std::optional<RenderResult> frame_;
+    GlTexture viewTexture_;
+    std::vector<int> pixelNodes_;
+    int paintLevel_ = 0;
+    int highlighted_ = -1;
+
+    // Confirm-discard modal.
+    std::string confirmWhat_;
+    std::function<void()> confirmAction_;
+    bool confirmOpen_ = false;
+    bool quitRequested_ = false;
+    bool recoveryOffered_ = false;
+    std::optional<std::string> recoveryText_;
+    std::string autosavedJson_;
+    double lastAutosave_ = 0.0;
+
+    // UI rate while the worker renders (the responsiveness requirement).
+    long busyFrames_ = 0;
+    double busyTime_ = 0.0;
+};
+
+} // namespace semshade::studio
