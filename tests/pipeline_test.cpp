@@ -245,3 +245,37 @@ TEST(PipelineHardCases, BlendSweepChangesVisibilityContinuously) {
 
 } // namespace
 } // namespace semshade
+
+namespace semshade {
+namespace {
+
+// The display image is the composite, exposed, tone mapped (ACES fit) and sRGB-encoded with
+// exact rounding: check every pixel against the host's double-precision encoding.
+TEST(PipelineComposite, DisplayIsExactlyRoundedEncodingOfComposite) {
+    const Scene scene = makeSpheresScene(1500, 4);
+    Renderer r(test::device(), scene);
+    Settings s;
+    s.exposure = 0.5f;
+    r.setSettings(s);
+    r.render(makeCamera(scene, CameraSpec{}, 80, 56), FrameSize::of(80, 56), {"composite", "id"});
+    const io::Image lin = r.readAov("composite"), disp = r.readAov("final"), id = r.readAov("id");
+    int checked = 0;
+    for (size_t p = 0; p < lin.pixelCount(); ++p) {
+        if (id.uints[2 * p] == 0xffffffffu) continue;
+        for (int c = 0; c < 3; ++c) {
+            const double x = double(lin.floats[3 * p + c]) * std::exp2(0.5);
+            const double y = (x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14);
+            const double t = std::clamp(y, 0.0, 1.0);
+            const double e = t <= 0.0031308 ? 12.92 * t : 1.055 * std::pow(t, 1 / 2.4) - 0.055;
+            const double code = e * 255.0;
+            if (std::abs(code - std::floor(code) - 0.5) < 2e-3) continue; // a float-rounding tie
+            ASSERT_EQ(int(std::lround(disp.floats[3 * p + c] * 255.0f)), int(std::lround(code)))
+                << "pixel " << p << " channel " << c << " linear " << lin.floats[3 * p + c];
+            ++checked;
+        }
+    }
+    EXPECT_GT(checked, 1000);
+}
+
+} // namespace
+} // namespace semshade

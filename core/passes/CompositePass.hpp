@@ -24,7 +24,7 @@ class CompositePass {
   private:
     cl::Context& ctx_;
     cl::Buffer dummy_;
-    cl::Buffer srgbDecode_, srgbEncode_; ///< tables, see kernels/composite.cl
+    cl::Buffer srgbDecode_, srgbEncode_, srgbBucket_; ///< tables, see kernels/composite.cl
 };
 
 } // namespace semshade
