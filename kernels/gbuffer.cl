@@ -94,8 +94,7 @@ static intL depth_slices(const SemshadeGBufferParams* P, floatL z, floatL r) {
     return CONVERT_INTL(clamp(f, 0.0f, (float)(P->slices - 1)));
 }
 
-/* Camera-space spheres of atoms [base, base + LANES) of a chunk. Count and fill both call
- * this; fill bins by the rectangles count stored, so the two agree by construction. */
+/* Camera-space spheres of atoms [base, base + LANES) of a chunk. */
 static void chunk_spheres(const SemshadeChunk* ch, const SemshadeVisibleInstance* vi,
                           __global const float4* atoms, uint base, floatL* x, floatL* y, floatL* z,
                           floatL* r) {
