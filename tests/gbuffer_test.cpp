@@ -585,8 +585,11 @@ TEST(GBufferTest, ScalarLanesMatchTheReferenceToo) {
         const Report rep = renderAndCompare(r, spheres, cam, 97, 61);
         EXPECT_GT(rep.hits, rep.pixels / 20);
     }
-    const Scene inside =
-        atomsScene({{0, 0, 0, 10}, {4, 2, -5, 1.5f}, {0.25f, 0, 9.9f, 0.2f}}, {{1.0, 2.0, 3.0}});
+    // Camera inside a sphere holding 40 small ones: one template of three chunks (16+16+9).
+    std::vector<glm::vec4> atoms = {{0, 0, 0, 10}};
+    for (int i = 0; i < 40; ++i)
+        atoms.push_back({float(i % 5) - 2.0f, float(i / 5 % 4) - 1.5f, -4.0f - i / 20, 0.4f});
+    const Scene inside = atomsScene(atoms, {{1.0, 2.0, 3.0}});
     Rig ri(inside, scalar);
     CameraSpec spec;
     spec.distance = 3.0;
