@@ -33,8 +33,12 @@ add_library(semshade_core STATIC
   render/Roofline.cpp
   render/Renderer.cpp
   scene/BuiltinScenes.cpp
+  scene/HivScene.cpp
+  scene/Packer.cpp
+  scene/ProceduralMolecule.cpp
   scene/RegionLevels.cpp
   scene/Scene.cpp
+  scene/SceneFile.cpp
   ${SEMSHADE_EMBEDDED_KERNELS})
 target_include_directories(semshade_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}

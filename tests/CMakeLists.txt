@@ -8,6 +8,7 @@ add_executable(semshade_tests
   pipeline_test.cpp
   occlusion_test.cpp
   runtime_test.cpp
+  scene_test.cpp
   shadow_test.cpp)
 target_link_libraries(semshade_tests PRIVATE semshade_core GTest::gtest)
 target_compile_definitions(semshade_tests PRIVATE SEMSHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

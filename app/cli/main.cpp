@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
     add(semshade::cli::addDevicesCommand(app));
     add(semshade::cli::addRenderCommand(app));
     add(semshade::cli::addBenchCommand(app));
+    add(semshade::cli::addInfoCommand(app));
+    add(semshade::cli::addExportSceneCommand(app));
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -1,5 +1,8 @@
 #include "scene/SceneSource.hpp"
 
+#include "scene/HivScene.hpp"
+#include "scene/SceneFile.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -135,16 +138,28 @@ Scene loadScene(const std::string& text) {
         return makeSpheresScene(parseNumber(spec, "atoms", 3000, 1, 50'000'000),
                                 parseNumber<uint32_t>(spec, "seed", 1u, 0u, 0xffffffffu));
     }
+    if (spec.name == "builtin:hiv") {
+        rejectUnknown(spec, {"scale", "seed", "cut", "plasma_atom_volume"});
+        HivParams p;
+        p.scale = parseNumber(spec, "scale", 1.0, 0.2, 2.0);
+        p.seed = parseNumber<uint32_t>(spec, "seed", 1u, 0u, 0xffffffffu);
+        p.cutaway = parseNumber(spec, "cut", 1, 0, 1) == 1;
+        p.plasmaAtomVolume = parseNumber(spec, "plasma_atom_volume", p.plasmaAtomVolume, 10.0, 5000.0);
+        return makeHivScene(p);
+    }
     if (spec.name.rfind("builtin:", 0) == 0)
         throw std::invalid_argument("unknown built-in scene '" + spec.name +
-                                    "' (available: builtin:sphere, builtin:spheres)");
+                                    "' (available: builtin:sphere, builtin:spheres, builtin:hiv)");
+    if (isSceneFilePath(spec.name)) {
+        if (!spec.params.empty()) throw std::invalid_argument("scene file " + spec.name + ": takes no ?parameters");
+        return readSceneFile(spec.name);
+    }
     std::error_code ec;
     if (!std::filesystem::exists(spec.name, ec))
         throw std::invalid_argument("scene file " + spec.name +
-                                    ": no such file (built-in scenes: builtin:sphere, builtin:spheres)");
+                                    ": no such file (built-in scenes: builtin:sphere, builtin:spheres, builtin:hiv)");
     throw std::invalid_argument("scene file " + spec.name +
-                                ": reading scene files arrives in a later version of semshade (use "
-                                "builtin:sphere or builtin:spheres for now)");
+                                ": structure files are read by a later version of semshade (scene files: .json)");
 }
 
 } // namespace semshade
