@@ -33,6 +33,7 @@ add_library(semshade_core STATIC
   render/Roofline.cpp
   render/Renderer.cpp
   scene/BuiltinScenes.cpp
+  scene/CellpackRecipe.cpp
   scene/HivScene.cpp
   scene/Packer.cpp
   scene/ProceduralMolecule.cpp

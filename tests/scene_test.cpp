@@ -2,6 +2,7 @@
 #include "TestDevice.hpp"
 #include "render/Camera.hpp"
 #include "render/Renderer.hpp"
+#include "scene/CellpackRecipe.hpp"
 #include "scene/HivScene.hpp"
 #include "scene/Packer.hpp"
 #include "scene/ProceduralMolecule.hpp"
@@ -577,5 +578,79 @@ TEST(SceneFile, BadFilesNameFileAndJsonPath) {
     EXPECT_NE(errorOf([] { parseSceneJson("[]", "a.json"); }).find("a.json: /: expected an object"), std::string::npos);
     EXPECT_NE(errorOf([] { parseSceneJson(R"({"version":1,"compartments":[],"templates":[],"instances":[]})", "e.json"); })
                   .find("at least one compartment"),
+              std::string::npos);
+}
+
+// ---- cellPACK recipes ----
+
+TEST(SceneRecipe, SmallRecipePacksWithInheritanceAndKnownIngredients) {
+    const auto dir = std::filesystem::path(SEMSHADE_SOURCE_DIR) / "tests/data/recipes";
+    const Scene s = loadScene((dir / "small-recipe.json").string());
+    EXPECT_EQ(s.name, "small test recipe");
+    ASSERT_EQ(s.nodes.size(), 1u);
+    EXPECT_EQ(s.nodes[0].name, "space");
+    std::map<std::string, int> count;
+    for (const auto& inst : s.instances) count[s.templates[inst.templateIndex].name]++;
+    EXPECT_EQ(count["big"], 6);
+    EXPECT_EQ(count["small"], 40);
+    EXPECT_EQ(count["SerumAlbumin"], 10);
+    for (const auto& t : s.templates) {
+        if (t.name == "small") { // inherits base: radius 20, blue
+            EXPECT_NEAR(t.boundsRadius, 20.0 * 1.3, 20.0 * 0.5);
+            EXPECT_NEAR(double(t.colors[0] & 0xff), 0.2 * 255, 0.1 * 255);
+        }
+        if (t.name == "big") {
+            EXPECT_NEAR(double(t.colors[0] & 0xff), 0.9 * 255, 0.1 * 255);
+        }
+    }
+    for (const auto& inst : s.instances)
+        EXPECT_LE(glm::length(glm::max(glm::abs(inst.position) - 200.0, glm::dvec3(0.0))), 1e-9);
+    EXPECT_LE(worstOverlap(worldAtoms(s)), 2.0); // the plasma's packing tolerance
+    // Deterministic.
+    std::string why;
+    EXPECT_TRUE(sameScene(s, loadScene((dir / "small-recipe.json").string()), &why)) << why;
+}
+
+TEST(SceneRecipe, BloodPlasmaRecipeLoadsAndPacks) {
+    const auto path = std::filesystem::path(SEMSHADE_SOURCE_DIR) / "tests/data/recipes/BloodPlasma-no-HIV_fv2.1.json";
+    std::ifstream in(path);
+    const nlohmann::json root = nlohmann::json::parse(in);
+    ASSERT_TRUE(isCellpackRecipe(root));
+    std::vector<RecipeCount> counts;
+    const Scene s = packCellpackRecipe(root, path.filename().string(), {}, &counts);
+    EXPECT_EQ(s.name, "BloodPlasma-no-HIV");
+    EXPECT_EQ(s.templates.size(), 18u);
+    ASSERT_EQ(counts.size(), 18u);
+    int requested = 0, placed = 0;
+    for (const auto& c : counts) {
+        requested += c.requested;
+        placed += c.placed;
+        EXPECT_GE(c.placed, int(0.85 * c.requested)) << c.object;
+        if (c.object == "SerumAlbumin") {
+            EXPECT_EQ(c.requested, 805);
+        }
+    }
+    EXPECT_EQ(requested, 1227);
+    EXPECT_GE(placed, int(0.95 * requested));
+    // Heavy-atom stand-ins: millions of atoms from 18 templates.
+    EXPECT_GT(s.atomCount(), 3'000'000u);
+    EXPECT_LT(s.hostBytes(), 50'000'000u);
+}
+
+TEST(SceneRecipe, BadRecipesNameTheJsonPath) {
+    const auto dir = std::filesystem::path(SEMSHADE_SOURCE_DIR) / "tests/data/recipes";
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"bad-unknown-object.json", "/composition/space/regions/interior/1/object: unknown object 'nope'"},
+        {"bad-no-size.json", "/objects/mystery: no size for a stand-in: give 'radius'"},
+        {"bad-compartment.json", "/composition/space/regions/interior/0: compartment 'cell'"},
+        {"bad-count.json", "/composition/space/regions/interior/0/count: the recipe asks for more than the limit"},
+    };
+    for (const auto& [file, expected] : cases) {
+        const std::string what = errorOf([&] { loadScene((dir / file).string()); });
+        EXPECT_NE(what.find(expected), std::string::npos) << file << ": " << what;
+        EXPECT_NE(what.find(file), std::string::npos) << file << ": " << what;
+    }
+    EXPECT_NE(errorOf([] { parseSceneJson(R"({"format_version": "3.0", "objects": {}, "composition": {}})", "r.json"); })
+                  .find("r.json: /format_version: unsupported cellPACK format '3.0'"),
               std::string::npos);
 }

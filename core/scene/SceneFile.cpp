@@ -1,6 +1,7 @@
 #include "scene/SceneFile.hpp"
 
 #include "io/AtomicFile.hpp"
+#include "scene/CellpackRecipe.hpp"
 #include "scene/ProceduralMolecule.hpp"
 
 #include <nlohmann/json.hpp>
@@ -300,6 +301,7 @@ Scene parseSceneJson(const std::string& text, const std::string& label) {
                                     "; numbers must be finite)");
     }
     rd.expectObject(root, "");
+    if (isCellpackRecipe(root)) return packCellpackRecipe(root, label);
     rd.checkKeys(root, "", {"version", "name", "compartments", "templates", "instances"});
     if (!root.contains("version")) rd.fail("", "missing required key 'version' (this reader knows version 1)");
     if (!root["version"].is_number_integer() || root["version"].get<int64_t>() != kSceneFileVersion)

@@ -66,7 +66,8 @@ constexpr uint64_t kMaxSceneAtoms = 10'000'000'000ull;
 /// True when the path names a scene file (extension .json, any case).
 bool isSceneFilePath(const std::filesystem::path& path);
 
-/// Parses scene-file text; `label` names the file in error messages. Throws
+/// Parses scene-file text (or a cellPACK 2.x recipe, which it packs: CellpackRecipe.hpp);
+/// `label` names the file in error messages. Throws
 /// std::invalid_argument("label: /json/path: what") or ("label:line:column: ...") for syntax.
 Scene parseSceneJson(const std::string& text, const std::string& label);
 
