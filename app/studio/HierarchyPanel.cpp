@@ -35,9 +35,17 @@ void flagCell(StudioApp& app, const ResolvedFlags& resolved, int node, RegionFla
     const std::optional<bool> own = ownFlag(app.settings(), path, f);
     bool value = resolved.get(node, f);
     ImGui::PushID(int(f));
-    if (!own) ImGui::PushStyleVar(ImGuiStyleVar_Alpha, 0.38f);
-    if (ImGui::Checkbox("##f", &value)) setFlag(app, node, f, value);
-    if (!own) ImGui::PopStyleVar();
+    // Set here: full strength with an amber frame; inherited: dim, no frame.
+    if (own) {
+        ImGui::PushStyleVar(ImGuiStyleVar_FrameBorderSize, 1.5f);
+        ImGui::PushStyleColor(ImGuiCol_Border, ImVec4(1.0f, 0.7f, 0.25f, 1.0f));
+    } else {
+        ImGui::PushStyleVar(ImGuiStyleVar_Alpha, 0.38f);
+    }
+    const bool clicked = ImGui::Checkbox("##f", &value);
+    if (own) ImGui::PopStyleColor();
+    ImGui::PopStyleVar();
+    if (clicked) setFlag(app, node, f, value);
     if (ImGui::IsItemHovered())
         ImGui::SetTooltip("%s: %s, %s\nclick: set here; right-click: options", flagLabel(f), resolved.get(node, f) ? "on" : "off",
                           own ? "set on this compartment" : "inherited from the parent");

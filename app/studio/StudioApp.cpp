@@ -19,6 +19,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace semshade::studio {
 namespace {
@@ -216,27 +217,36 @@ void StudioApp::updateTitle() {
 
 // ---- frames ------------------------------------------------------------------------------
 
-void StudioApp::setHighlight(int node) {
+void StudioApp::setHighlight(int node, bool withDescendants) {
     if (!frame_ || !frame_->ok) return;
-    if (node == highlighted_ && viewTexture_.valid()) return;
+    if (node == highlighted_ && withDescendants == highlightDescendants_ && viewTexture_.valid()) return;
     highlighted_ = node;
+    highlightDescendants_ = withDescendants;
     const DisplayImage& d = frame_->display;
     if (node < 0 || pixelNodes_.size() != size_t(d.width) * size_t(d.height)) {
         viewTexture_.upload(d.width, d.height, d.rgba);
         return;
     }
-    // Node and its descendants (nodes are stored parents first).
+    // Which compartments light up (nodes are stored parents first): the node and everything
+    // below it, or exactly the pixels whose region at the paint level is this node.
     std::vector<char> under(scene_->nodes.size(), 0);
-    for (size_t i = 0; i < under.size(); ++i)
-        under[i] = int(i) == node || (scene_->nodes[i].parent >= 0 && under[size_t(scene_->nodes[i].parent)]);
+    for (size_t i = 0; i < under.size(); ++i) {
+        if (withDescendants) {
+            under[i] = int(i) == node || (scene_->nodes[i].parent >= 0 && under[size_t(scene_->nodes[i].parent)]);
+        } else {
+            int a = int(i);
+            while (a >= 0 && scene_->nodes[size_t(a)].depth > paintLevel_) a = scene_->nodes[size_t(a)].parent;
+            under[i] = a == node;
+        }
+    }
+    // Whatever the scene's colours, the region stands out: everything else is dimmed, the
+    // region itself is lifted toward white.
     std::vector<uint8_t> rgba = d.rgba;
     for (size_t p = 0; p < pixelNodes_.size(); ++p) {
         const int n = pixelNodes_[p];
-        if (n < 0 || !under[size_t(n)]) continue;
         uint8_t* px = &rgba[p * 4];
-        px[0] = uint8_t((px[0] * 5 + 255 * 5) / 10);
-        px[1] = uint8_t((px[1] * 5 + 200 * 5) / 10);
-        px[2] = uint8_t((px[2] * 5 + 40 * 5) / 10);
+        const bool in = n >= 0 && under[size_t(n)];
+        for (int c = 0; c < 3; ++c) px[c] = in ? uint8_t((px[c] * 3 + 255) / 4) : uint8_t(px[c] * 2 / 5);
     }
     viewTexture_.upload(d.width, d.height, rgba);
 }
@@ -255,7 +265,7 @@ void StudioApp::pollWorker() {
     paintLevel_ = dominantLevel(frame_->stats.levels);
     const int h = highlighted_;
     highlighted_ = -2; // force the upload
-    setHighlight(h);
+    setHighlight(h, highlightDescendants_);
     char line[160];
     std::snprintf(line, sizeof line, "frame %llu %dx%d %.1f ms %s", static_cast<unsigned long long>(frame_->id),
                   frame_->display.width, frame_->display.height, frame_->renderMs, frame_->viewAov.c_str());
@@ -265,9 +275,13 @@ void StudioApp::pollWorker() {
 
 void StudioApp::submitIfChanged() {
     if (viewportWidth <= 0 || viewportHeight <= 0) return; // minimised or too small
-    // ImGui settles fixed window sizes over its first frames: no request until then. The
-    // first request frames the scene for the viewport's real aspect.
-    if (++layoutFrames_ < 3) return;
+    // ImGui settles window sizes over its first frames, and a resize drags through many
+    // sizes: request only sizes that held for two frames. The first request frames the scene
+    // for the viewport's real aspect.
+    const bool stable = viewportWidth == lastViewportW_ && viewportHeight == lastViewportH_;
+    lastViewportW_ = viewportWidth;
+    lastViewportH_ = viewportHeight;
+    if (!stable) return;
     if (!framed_) {
         camera_->reset(double(viewportWidth) / double(viewportHeight));
         framed_ = true;
@@ -350,6 +364,9 @@ void StudioApp::initWindow() {
     }
     ImGui::StyleColorsDark();
     ImGui::GetStyle().WindowRounding = 0.0f;
+    // Ours first: ImGui's backend chains to callbacks installed before it.
+    glfwSetWindowUserPointer(window_, this);
+    glfwSetKeyCallback(window_, &StudioApp::keyCallback);
     ImGui_ImplGlfw_InitForOpenGL(window_, true);
     ImGui_ImplOpenGL3_Init("#version 330 core");
     updateTitle();
@@ -367,34 +384,45 @@ void StudioApp::shutdownWindow() {
     window_ = nullptr;
 }
 
+void StudioApp::keyCallback(GLFWwindow* w, int key, int /*scancode*/, int action, int mods) {
+    auto* app = static_cast<StudioApp*>(glfwGetWindowUserPointer(w));
+    if (app && (action == GLFW_PRESS || action == GLFW_REPEAT)) app->keyPresses_.push_back({key, mods});
+}
+
 void StudioApp::handleShortcuts() {
+    const std::vector<KeyPress> presses = std::exchange(keyPresses_, {});
     ImGuiIO& io = ImGui::GetIO();
-    if (io.WantTextInput) return;
-    const bool ctrl = io.KeyCtrl, shift = io.KeyShift;
-    if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Z, false)) shift ? redo() : undo();
-    if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Y, false)) redo();
-    if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_S, false)) {
-        if (shift) {
-            saveAsOpen = true;
-            if (saveAsPath.empty()) saveAsPath = presetPath_.empty() ? "untitled.json" : presetPath_.string();
-        } else {
-            save();
+    if (io.WantTextInput || ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) return;
+    for (const KeyPress& k : presses) {
+        const bool ctrl = (k.mods & GLFW_MOD_CONTROL) != 0, shift = (k.mods & GLFW_MOD_SHIFT) != 0;
+        if (ctrl) {
+            if (k.key == GLFW_KEY_Z) shift ? redo() : undo();
+            if (k.key == GLFW_KEY_Y) redo();
+            if (k.key == GLFW_KEY_S && !shift) save();
+            if (k.key == GLFW_KEY_S && shift) {
+                saveAsOpen = true;
+                if (saveAsPath.empty()) saveAsPath = presetPath_.empty() ? "untitled.json" : presetPath_.string();
+            }
+            if (k.key == GLFW_KEY_Q) glfwSetWindowShouldClose(window_, GLFW_TRUE);
+            continue;
+        }
+        // Arrows orbit 5 degrees, as a drag in the arrow's direction would.
+        const double step = glm::radians(5.0);
+        switch (k.key) {
+        case GLFW_KEY_P: mode = mode == ViewportMode::Paint ? ViewportMode::Navigate : ViewportMode::Paint; break;
+        case GLFW_KEY_R: camera_->reset(double(std::max(viewportWidth, 1)) / std::max(viewportHeight, 1)); break;
+        case GLFW_KEY_LEFT: camera_->orbitPixels(-1.0, 0.0, step); break;
+        case GLFW_KEY_RIGHT: camera_->orbitPixels(1.0, 0.0, step); break;
+        case GLFW_KEY_UP: camera_->orbitPixels(0.0, -1.0, step); break;
+        case GLFW_KEY_DOWN: camera_->orbitPixels(0.0, 1.0, step); break;
+        case GLFW_KEY_EQUAL:
+        case GLFW_KEY_KP_ADD: camera_->zoom(1.0); break;
+        case GLFW_KEY_MINUS:
+        case GLFW_KEY_KP_SUBTRACT: camera_->zoom(-1.0); break;
+        case GLFW_KEY_ESCAPE: selectedNode = -1; break;
+        default: break;
         }
     }
-    if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Q, false)) glfwSetWindowShouldClose(window_, GLFW_TRUE);
-    if (ctrl) return;
-    if (ImGui::IsKeyPressed(GLFW_KEY_P, false))
-        mode = mode == ViewportMode::Paint ? ViewportMode::Navigate : ViewportMode::Paint;
-    if (ImGui::IsKeyPressed(GLFW_KEY_R, false)) camera_->reset(double(std::max(viewportWidth, 1)) / std::max(viewportHeight, 1));
-    // Arrows orbit 5 degrees, as a drag in the arrow's direction would.
-    const double step = glm::radians(5.0);
-    if (ImGui::IsKeyPressed(GLFW_KEY_LEFT)) camera_->orbitPixels(-1.0, 0.0, step);
-    if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) camera_->orbitPixels(1.0, 0.0, step);
-    if (ImGui::IsKeyPressed(GLFW_KEY_UP)) camera_->orbitPixels(0.0, -1.0, step);
-    if (ImGui::IsKeyPressed(GLFW_KEY_DOWN)) camera_->orbitPixels(0.0, 1.0, step);
-    if (ImGui::IsKeyPressed(GLFW_KEY_EQUAL) || ImGui::IsKeyPressed(GLFW_KEY_KP_ADD)) camera_->zoom(1.0);
-    if (ImGui::IsKeyPressed(GLFW_KEY_MINUS) || ImGui::IsKeyPressed(GLFW_KEY_KP_SUBTRACT)) camera_->zoom(-1.0);
-    if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) selectedNode = -1;
 }
 
 void StudioApp::drawModals() {

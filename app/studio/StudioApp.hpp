@@ -84,8 +84,9 @@ class StudioApp {
     int paintLevel() const { return paintLevel_; }
     /// Level used for painting: the dominant one of k, k+1 at the last frame's distance.
     static int dominantLevel(const LevelSelection& s) { return s.t < 0.5f ? s.levelK : s.levelK1; }
-    /// Highlights `node` and its descendants in the viewport texture (-1: none).
-    void setHighlight(int node);
+    /// Highlights `node` in the viewport texture (-1: none): with its descendants (a hierarchy
+    /// selection), or only where it is the region at the paint level (paint hover).
+    void setHighlight(int node, bool withDescendants);
     int highlighted() const { return highlighted_; }
 
     // ---- viewport and tool state (panels read and write these) --------------------------
@@ -104,6 +105,8 @@ class StudioApp {
     std::string error;                 ///< last user error, shown until dismissed or replaced
     std::vector<std::string> messages; ///< export / save messages, newest last
     double uiFps = 0.0;
+    /// UI frames per second while the worker rendered (the responsiveness requirement).
+    double uiFpsWhileRendering() const { return busyTime_ > 0.0 ? double(busyFrames_) / busyTime_ : 0.0; }
 
     void addMessage(const std::string& m);
 
@@ -149,7 +152,7 @@ class StudioApp {
         bool operator==(const Submitted&) const = default;
     } submitted_;
     uint64_t lastSubmittedId_ = 0;
-    int layoutFrames_ = 0;
+    int lastViewportW_ = -1, lastViewportH_ = -1;
     bool framed_ = false;
 
     std::optional<RenderResult> frame_;
@@ -157,6 +160,7 @@ class StudioApp {
     std::vector<int> pixelNodes_;
     int paintLevel_ = 0;
     int highlighted_ = -1;
+    bool highlightDescendants_ = true;
 
     // Confirm-discard modal.
     std::string confirmWhat_;
@@ -167,6 +171,14 @@ class StudioApp {
     std::optional<std::string> recoveryText_;
     std::string autosavedJson_;
     double lastAutosave_ = 0.0;
+
+    // Key presses as GLFW delivered them. ImGui 1.86 keeps only key state per frame, so a
+    // press and release inside one frame (xdotool, fast typists) would be lost.
+    struct KeyPress {
+        int key, mods;
+    };
+    std::vector<KeyPress> keyPresses_;
+    static void keyCallback(GLFWwindow* w, int key, int scancode, int action, int mods);
 
     // UI rate while the worker renders (the responsiveness requirement).
     long busyFrames_ = 0;

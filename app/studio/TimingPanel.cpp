@@ -8,7 +8,8 @@
 namespace semshade::studio {
 
 void drawTimingPanel(StudioApp& app) {
-    ImGui::Text("UI %.0f frames/s", app.uiFps);
+    ImGui::Text("UI %.0f frames/s (%.0f while rendering)", app.uiFps, app.uiFpsWhileRendering());
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("The UI paces itself to ~60 frames/s while busy, ~10 while idle");
     ImGui::SameLine();
     ImGui::TextDisabled("| %s", app.worker().deviceName().empty() ? app.worker().deviceStatus().c_str()
                                                                    : app.worker().deviceName().c_str());

@@ -68,6 +68,8 @@ void drawToolbar(StudioApp& app) {
     } else if (app.frame()) {
         ImGui::TextDisabled("%dx%d  %.0f ms", app.frame()->display.width, app.frame()->display.height,
                             app.frame()->renderMs);
+    } else {
+        ImGui::TextDisabled("starting..."); // the line must end in an item, or the image starts beside it
     }
 }
 
@@ -194,7 +196,8 @@ void drawViewportPanel(StudioApp& app) {
         if (const auto inst = instanceAt(frame->ids, px, py)) hoverNode = paintNode(app.scene(), *inst, app.paintLevel());
     }
     if (paint) {
-        app.setHighlight(hovered ? hoverNode : app.selectedNode);
+        if (hovered) app.setHighlight(hoverNode, false);
+        else app.setHighlight(app.selectedNode, true);
         if (onImage && active && ImGui::IsMouseDown(ImGuiMouseButton_Left) && !io.KeyShift)
             paintAt(app, *frame, px, py, float(frame->display.width) / areaSize.x);
         if (ImGui::IsMouseReleased(ImGuiMouseButton_Left)) app.endGesture();
@@ -208,7 +211,7 @@ void drawViewportPanel(StudioApp& app) {
                               own ? "set here" : "inherited", paintValueName(app.paintValue));
         }
     } else {
-        app.setHighlight(app.selectedNode);
+        app.setHighlight(app.selectedNode, true);
     }
 
     // Readout and threshold bar under the image.
