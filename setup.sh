@@ -33,14 +33,15 @@ cd "$(dirname "$(readlink -f "$0")")"
 # Debian 12 packages (README "Dependencies"). Build: cmake, g++, pkg-config. OpenCL: PoCL's CPU
 # device, the ICD loader, C and C++ headers, clinfo. Libraries: GLFW, glm, Dear ImGui 1.86,
 # OpenImageIO (+ opencv-core, which its CMake config names), gemmi, nlohmann-json, CLI11.
-# Tests: GoogleTest, Google Benchmark, Xvfb + xdotool + Mesa for the studio, matplotlib for plots.
+# Tests: GoogleTest, Google Benchmark, Xvfb + xdotool + Mesa + ImageMagick (screenshots) for the
+# studio, matplotlib for plots.
 packages=(
     cmake g++ pkg-config
     pocl-opencl-icd ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers clinfo
     libglfw3-dev libglm-dev libimgui-dev libopenimageio-dev openimageio-tools libopencv-core-dev
     gemmi-dev nlohmann-json3-dev libcli11-dev
     libgtest-dev libbenchmark-dev
-    xvfb xauth xdotool libgl1-mesa-dri libgl-dev
+    xvfb xauth xdotool libgl1-mesa-dri libgl-dev imagemagick
     python3-matplotlib
 )
 

@@ -30,4 +30,7 @@ find_program(SEMSHADE_XVFB_RUN xvfb-run)
 if(TARGET semshade-studio AND SEMSHADE_XVFB_RUN)
   add_test(NAME studio_smoke COMMAND ${CMAKE_SOURCE_DIR}/tests/studio_smoke.sh $<TARGET_FILE:semshade-studio>)
   set_tests_properties(studio_smoke PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}" TIMEOUT 600)
+  # Real X events: paint a region in the viewport, Ctrl+S, check the saved preset and a screenshot.
+  add_test(NAME studio_e2e COMMAND ${CMAKE_SOURCE_DIR}/tests/studio_e2e.sh $<TARGET_FILE:semshade-studio> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(studio_e2e PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}" TIMEOUT 600)
 endif()

@@ -37,4 +37,6 @@ if [ -n "$fps" ]; then
     echo "studio_smoke: UI $fps frames/s while rendering"
     awk -v f="$fps" -v m="$min_fps" 'BEGIN { exit !(f >= m) }' || fail "UI only $fps frames/s while rendering (need $min_fps)"
 fi
+# SEMSHADE_STUDIO_SHOTS=DIR keeps the screenshot for a person to look at.
+[ -n "${SEMSHADE_STUDIO_SHOTS:-}" ] && cp "$tmp/shot.png" "$SEMSHADE_STUDIO_SHOTS/studio_smoke.png"
 echo "studio_smoke: ok"

@@ -96,7 +96,13 @@ bool StudioApp::applyEdit(const std::string& label, const Settings& next, const 
         Settings scratch = next;
         for (const auto& def : parameterTable()) def.set(scratch, def.get(next));
         auto lv = std::make_unique<RegionLevels>(*scene_, next);
+        const size_t entries = history_.size(), position = history_.position();
         history_.record(label, settings_, next, mergeKey);
+        // Each new undo step is logged (scripted tests read which region a click painted).
+        if (history_.size() != entries || history_.position() != position) {
+            std::printf("studio: edit %s\n", label.c_str());
+            std::fflush(stdout);
+        }
         settings_ = next;
         levels_ = std::move(lv);
         unknownPaths_.clear();
