@@ -83,8 +83,9 @@ if [ "$mode" = test ]; then
     exit 0
 fi
 
-build/bin/semshade render --scene builtin:spheres --out build/semshade.png --aov depth,normal,id \
-    --stats build/semshade-stats.json
+# The main job: the embedded HIV-in-plasma scene with the paper's illustration preset.
+build/bin/semshade render --scene builtin:hiv --preset hiv-illustration --out build/semshade.png \
+    --aov depth,normal,id,region,visibility --stats build/semshade-stats.json
 echo
 echo "semshade: image written to $PWD/build/semshade.png"
-echo "          buffers: $PWD/build/semshade.{depth,normal,id}.exr, stats: $PWD/build/semshade-stats.json"
+echo "          buffers: $PWD/build/semshade.{depth,normal,id,region,visibility}.exr, stats: $PWD/build/semshade-stats.json"

@@ -34,7 +34,7 @@ constexpr int kMaxSide = 16384;
 constexpr long long kMaxPixels = 8192LL * 8192LL;
 
 struct RenderOptions {
-    std::string scene = "builtin:spheres";
+    std::string scene = "builtin:hiv";
     std::string out;
     int width = 1280, height = 720;
     double distance = 0.0;
@@ -184,7 +184,7 @@ int runRender(const RenderOptions& o) {
 Action addRenderCommand(CLI::App& app) {
     auto o = std::make_shared<RenderOptions>();
     CLI::App* cmd = app.add_subcommand("render", "Render a still image (and any buffer as EXR)");
-    cmd->add_option("--scene", o->scene, "Scene: builtin:sphere, builtin:spheres[?atoms=N&seed=S]")
+    cmd->add_option("--scene", o->scene, "Scene: builtin:hiv[?scale=S&seed=N&cut=0|1], builtin:sphere[?radius=R], builtin:spheres[?atoms=N&seed=S], a scene .json or a cellPACK recipe .json")
         ->capture_default_str();
     cmd->add_option("--out", o->out, "Output image, .png (display) or .exr (float)")->required();
     cmd->add_option("--width", o->width, "Image width in pixels")->capture_default_str();
