@@ -397,6 +397,8 @@ void StudioApp::keyCallback(GLFWwindow* w, int key, int /*scancode*/, int action
 
 void StudioApp::handleShortcuts() {
     const std::vector<KeyPress> presses = std::exchange(keyPresses_, {});
+    enterPressed_ = false;
+    for (const KeyPress& k : presses) enterPressed_ |= k.key == GLFW_KEY_ENTER || k.key == GLFW_KEY_KP_ENTER;
     ImGuiIO& io = ImGui::GetIO();
     if (io.WantTextInput || ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) return;
     for (const KeyPress& k : presses) {
@@ -497,7 +499,7 @@ void StudioApp::drawModals() {
         std::snprintf(buf, sizeof buf, "%s", saveAsPath.c_str());
         const bool enter = ImGui::InputText("##saveas", buf, sizeof buf, ImGuiInputTextFlags_EnterReturnsTrue);
         saveAsPath = buf;
-        if (ImGui::Button("Save") || enter) {
+        if (ImGui::Button("Save") || enter || enterPressed_) {
             std::filesystem::path p = saveAsPath;
             if (!p.has_parent_path()) p = std::filesystem::path(SEMSHADE_PRESET_DIR) / p;
             if (p.extension().empty()) p += ".json";
@@ -585,16 +587,22 @@ int StudioApp::run() {
     int status = 0;
     const double start = now();
     double last = start;
+    double lastEvent = start;
     while (true) {
         const bool busy = worker_->busy();
-        // Pace: ~60 frames/s while something moves or renders, ~10 while idle.
+        // Pace: ~60 frames/s while something moves, renders or input just arrived (ImGui 1.86
+        // needs a frame between two clicks to see a double-click), ~10 while idle.
         const bool active = busy || ImGui::GetIO().MouseDown[0] || ImGui::GetIO().MouseDown[1] ||
-                            ImGui::GetIO().MouseDown[2] || options_.frames > 0;
+                            ImGui::GetIO().MouseDown[2] || options_.frames > 0 || now() - lastEvent < 0.5;
         const double frameStart = now();
         const double budget = active ? 1.0 / 60.0 : 0.1;
         const double sinceLast = frameStart - last;
-        if (sinceLast < budget) glfwWaitEventsTimeout(budget - sinceLast);
-        else glfwPollEvents();
+        if (sinceLast < budget) {
+            glfwWaitEventsTimeout(budget - sinceLast);
+            if (now() - frameStart < 0.95 * (budget - sinceLast)) lastEvent = now(); // woken by an event
+        } else {
+            glfwPollEvents();
+        }
         const double t = now();
         if (busy) {
             busyTime_ += t - last;
@@ -643,7 +651,9 @@ int StudioApp::run() {
                 if (!options_.screenshot.empty()) screenshotNow = true;
                 else break;
             }
-            const bool shown = frame_ && frame_->id == lastSubmittedId_ && worker_->idle();
+            // (A window too small for a viewport has nothing to wait for.)
+            const bool noViewport = viewportWidth <= 0 || viewportHeight <= 0;
+            const bool shown = noViewport || (frame_ && frame_->id == lastSubmittedId_ && worker_->idle());
             if (uiFrames >= options_.frames && shown) screenshotNow = true;
             if (now() - start > 600.0) {
                 std::fprintf(stderr, "semshade-studio: error: no frame within 600 s\n");

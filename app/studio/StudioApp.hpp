@@ -178,6 +178,7 @@ class StudioApp {
         int key, mods;
     };
     std::vector<KeyPress> keyPresses_;
+    bool enterPressed_ = false; ///< this frame (modal dialogs)
     static void keyCallback(GLFWwindow* w, int key, int scancode, int action, int mods);
 
     // UI rate while the worker renders (the responsiveness requirement).

@@ -103,20 +103,26 @@ void drawStatus(StudioApp& app, ImVec2 areaMin, ImVec2 areaSize) {
     ImDrawList* dl = ImGui::GetWindowDrawList();
     dl->AddRectFilled(areaMin, ImVec2(areaMin.x + areaSize.x, areaMin.y + areaSize.y), IM_COL32(12, 12, 14, 255));
     RenderWorker& w = app.worker();
+    const ImVec2 after = ImGui::GetCursorScreenPos();
     ImGui::SetCursorScreenPos(ImVec2(areaMin.x + 20, areaMin.y + 20));
-    ImGui::PushTextWrapPos(areaMin.x + areaSize.x - 20);
-    if (w.deviceFailed()) {
-        ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "No OpenCL device");
-        ImGui::TextWrapped("%s", w.deviceStatus().c_str());
-        ImGui::Spacing();
-        ImGui::TextWrapped("semshade renders through OpenCL. On Debian/Ubuntu install the portable CPU driver:\n\n"
-                           "    sudo apt-get install pocl-opencl-icd ocl-icd-libopencl1 clinfo\n\n"
-                           "then check with `clinfo -l` (or `semshade devices`) and restart the studio.");
-    } else {
-        ImGui::TextUnformatted(w.deviceStatus() == "ready" ? "rendering the first frame..."
-                                                           : (w.deviceStatus() + " (building kernels)...").c_str());
+    // A child keeps wrapped lines inside the image area.
+    if (ImGui::BeginChild("##status", ImVec2(std::max(areaSize.x - 40, 1.0f), std::max(areaSize.y - 40, 1.0f)), false,
+                          ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoBackground)) {
+        if (w.deviceFailed()) {
+            ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "No OpenCL device");
+            ImGui::Spacing();
+            ImGui::TextWrapped("%s", w.deviceStatus().c_str());
+            ImGui::Spacing();
+            ImGui::TextWrapped("semshade renders through OpenCL. On Debian/Ubuntu install the portable CPU driver:");
+            ImGui::TextUnformatted("    sudo apt-get install pocl-opencl-icd ocl-icd-libopencl1 clinfo");
+            ImGui::TextWrapped("then check with `clinfo -l` (or `semshade devices`) and restart the studio.");
+        } else {
+            ImGui::TextUnformatted(w.deviceStatus() == "ready" ? "rendering the first frame..."
+                                                               : (w.deviceStatus() + " (building kernels)...").c_str());
+        }
     }
-    ImGui::PopTextWrapPos();
+    ImGui::EndChild();
+    ImGui::SetCursorScreenPos(after);
 }
 
 void drawReadout(StudioApp& app) {
