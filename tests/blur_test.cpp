@@ -25,15 +25,8 @@ namespace {
 using test::HostFrame;
 using test::Primitive;
 
-/// The test device again, compiled for one lane per work-item (GPU-style code on PoCL).
-cl::Context& scalarDevice() {
-    static std::unique_ptr<cl::Context> ctx = [] {
-        const char* spec = std::getenv("SEMSHADE_TEST_DEVICE");
-        return std::make_unique<cl::Context>(
-            cl::selectDevice(spec && *spec ? spec : "Portable Computing Language"), cl::SourceSet(), 1);
-    }();
-    return *ctx;
-}
+/// The test device compiled for one lane per work-item (GPU-style code on PoCL).
+cl::Context& scalarDevice() { return test::deviceWithLanes(1); }
 
 /// Device buffers of one synthetic frame.
 struct Rig {

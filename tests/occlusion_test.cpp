@@ -25,15 +25,7 @@ namespace {
 using test::HostFrame;
 using test::Primitive;
 
-/// The test device at both lane widths.
-std::vector<cl::Context*> contexts() {
-    static std::unique_ptr<cl::Context> wide, narrow;
-    if (!wide) {
-        wide = std::make_unique<cl::Context>(test::device().device(), cl::SourceSet(), 16);
-        narrow = std::make_unique<cl::Context>(test::device().device(), cl::SourceSet(), 1);
-    }
-    return {wide.get(), narrow.get()};
-}
+std::vector<cl::Context*> contexts() { return test::bothLaneWidths(); }
 
 struct Options {
     float t = 0.0f;

@@ -25,14 +25,8 @@ namespace {
 using test::HostFrame;
 using test::Primitive;
 
-cl::Context& scalarDevice() {
-    static std::unique_ptr<cl::Context> ctx = [] {
-        const char* spec = std::getenv("SEMSHADE_TEST_DEVICE");
-        return std::make_unique<cl::Context>(
-            cl::selectDevice(spec && *spec ? spec : "Portable Computing Language"), cl::SourceSet(), 1);
-    }();
-    return *ctx;
-}
+/// The test device compiled for one lane per work-item (GPU-style code on PoCL).
+cl::Context& scalarDevice() { return test::deviceWithLanes(1); }
 
 const glm::dvec3 kCentre{0, 0, 60};
 constexpr double kRadius = 4;
