@@ -89,3 +89,10 @@ build/bin/semshade render --scene builtin:hiv --preset hiv-illustration --out bu
 echo
 echo "semshade: image written to $PWD/build/semshade.png"
 echo "          buffers: $PWD/build/semshade.{depth,normal,id,region,visibility}.exr, stats: $PWD/build/semshade-stats.json"
+
+# With a display (and an interactive terminal), open the studio on the same scene and preset;
+# SEMSHADE_NO_STUDIO=1 skips it.
+if [ -n "${DISPLAY:-}" ] && [ -t 1 ] && [ -z "${SEMSHADE_NO_STUDIO:-}" ] && [ -x build/bin/semshade-studio ]; then
+    echo "semshade: opening the studio (close its window to finish)"
+    build/bin/semshade-studio --scene builtin:hiv --preset hiv-illustration
+fi

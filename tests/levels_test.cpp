@@ -203,11 +203,13 @@ TEST(Presets, ErrorsNameTheJsonPathAndRange) {
 }
 
 TEST(Presets, PartialFilesTakeDefaultsAndSavingRoundTrips) {
-    const Settings s = parsePreset(R"({"version":1,"shading":{"mode":"ssao"},"occlusion":{"samples":8},
+    const Settings s = parsePreset(R"({"version":1,"name":"mine","description":"kept","shading":{"mode":"ssao"},"occlusion":{"samples":8},
                                       "regions":{"virion/capsid":{"casts_shadow":false}}})",
                                    "p.json");
     EXPECT_EQ(s.mode, ShadingMode::Ssao);
     EXPECT_EQ(s.samples, 8);
+    EXPECT_EQ(s.presetName, "mine");
+    EXPECT_EQ(s.presetDescription, "kept");
     EXPECT_EQ(s.farRadius, Settings{}.farRadius);
     ASSERT_TRUE(s.regionFlags.count("virion/capsid"));
     EXPECT_EQ(s.regionFlags.at("virion/capsid").castsShadow, std::optional<bool>(false));

@@ -25,7 +25,7 @@ struct GLFWwindow;
 namespace semshade::studio {
 
 struct StudioOptions {
-    std::string scene = "builtin:spheres";
+    std::string scene = "builtin:hiv";
     std::string preset; ///< file, or the name of a shipped preset
     std::string device;
     int width = 1600, height = 1000;

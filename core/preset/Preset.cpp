@@ -166,8 +166,12 @@ Settings parsePreset(const std::string& text, const std::string& source, Setting
                                     std::to_string(kPresetVersion) + ")");
     Json rest = j;
     rest.erase("version");
-    rest.erase("name");
-    rest.erase("description");
+    for (const char* key : {"name", "description"}) {
+        if (!rest.contains(key)) continue;
+        if (!rest[key].is_string()) throw std::invalid_argument(source + ": /" + key + ": expected a string");
+        (std::string(key) == "name" ? s.presetName : s.presetDescription) = rest[key].get<std::string>();
+        rest.erase(key);
+    }
     if (rest.contains("regions")) {
         parseRegions(rest["regions"], source + ": ", s);
         rest.erase("regions");
@@ -188,6 +192,8 @@ Settings loadPreset(const std::filesystem::path& path, Settings base) {
 std::string presetToJson(const Settings& s) {
     Json j;
     j["version"] = kPresetVersion;
+    if (!s.presetName.empty()) j["name"] = s.presetName;
+    if (!s.presetDescription.empty()) j["description"] = s.presetDescription;
     for (const auto& def : parameterTable()) {
         Json* node = &j;
         const auto parts = splitPath(def.name);

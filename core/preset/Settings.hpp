@@ -32,6 +32,9 @@ struct RegionFlagOverrides {
 };
 
 struct Settings {
+    // What the preset calls itself; not shading parameters, but kept across load and save.
+    std::string presetName, presetDescription;
+
     ShadingMode mode = ShadingMode::Semantic;
 
     // Semantic levels. thresholds: camera→scene-centre distances in Å, descending, one per
