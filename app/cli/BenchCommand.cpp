@@ -50,10 +50,11 @@ int runGBufferBench(const BenchOptions& o) {
             shade.push_back(shadeMs);
         }
         const double t = median(total);
-        // Bytes the G-buffer must at least move: its outputs (10 words per padded pixel) plus
-        // reading each bin entry's sphere and rectangle once.
-        const double bytes = double(size.plane()) * 40.0 + double(last.gbuffer.binEntries) * 36.0 +
-                             double(last.gbuffer.visibleAtoms) * 64.0;
+        // Bytes the G-buffer must at least move: its outputs (10 words per padded pixel), each
+        // visible atom read from its template and written as a camera-space sphere (16 + 16),
+        // and each (chunk, tile) bin entry's up to 16 spheres read once by that tile.
+        const double bytes = double(size.plane()) * 40.0 + double(last.gbuffer.visibleAtoms) * 32.0 +
+                             double(last.gbuffer.binEntries) * 16.0 * 16.0;
         const double gbs = bytes / (t * 1e-3) / 1e9;
         std::printf("%-10d %9llu %4dx%-4d %10.2f %10.2f %11.1f %6.1f (%.2f) %10.1f\n", n,
                     static_cast<unsigned long long>(last.gbuffer.visibleAtoms), o.width, o.height, t,
