@@ -130,6 +130,12 @@ expect_error "--fov" "${R[@]}" --fov 180
 expect_error "--fov;--ortho" "${R[@]}" --fov 30 --ortho 10
 expect_error "--device;no-such-device" "${R[@]}" --device no-such-device
 expect_error "--runs" bench gbuffer --runs 2
+printf '{"version":1,"occlusion":{"samples":999}}' > "$WORK/bad-preset.json"
+expect_error "bad-preset.json: /occlusion/samples;[0, 256]" preset check "$WORK/bad-preset.json"
+expect_error "bad-preset.json: /occlusion/samples" "${R[@]}" --preset "$WORK/bad-preset.json"
+expect_error "--preset nope;no such file" "${R[@]}" --preset nope
+expect_error "--occlusion-samples 999;[0, 256]" "${R[@]}" --occlusion-samples 999
+expect_error "--shading-mode;fancy" "${R[@]}" --shading-mode fancy
 
 # Success: the png, one exr per AOV, and a stats file that is valid JSON.
 ok="$WORK/ok"
@@ -164,7 +170,7 @@ EOF
 fi
 
 # --help of every (sub)command exits 0 and prints usage.
-for cmd in "" devices render bench "bench gbuffer"; do
+for cmd in "" devices render bench "bench gbuffer" "bench passes" preset "preset check" "preset diff" info export-scene; do
     cases=$((cases + 1))
     # shellcheck disable=SC2086
     run_in "$WORK" $cmd --help

@@ -13,6 +13,7 @@ using Action = std::function<int()>;
 Action addDevicesCommand(CLI::App& app);
 Action addRenderCommand(CLI::App& app);
 Action addBenchCommand(CLI::App& app);
+Action addPresetCommand(CLI::App& app);
 Action addInfoCommand(CLI::App& app);
 Action addExportSceneCommand(CLI::App& app);
 /// `bench passes`, registered under the bench subcommand.

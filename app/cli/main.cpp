@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
     add(semshade::cli::addBenchCommand(app));
     add(semshade::cli::addInfoCommand(app));
     add(semshade::cli::addExportSceneCommand(app));
+    add(semshade::cli::addPresetCommand(app));
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -103,12 +103,7 @@ bool StudioApp::applyEdit(const std::string& label, const Settings& next, const 
             std::printf("studio: edit %s\n", label.c_str());
             std::fflush(stdout);
         }
-        settings_ = next;
-        levels_ = std::move(lv);
-        unknownPaths_.clear();
-        resolveRegionFlags(*scene_, settings_, &unknownPaths_);
-        ++settingsVersion_;
-        updateTitle();
+        adopt(next, std::move(lv));
         return true;
     } catch (const std::invalid_argument& e) {
         error = e.what();
@@ -116,38 +111,31 @@ bool StudioApp::applyEdit(const std::string& label, const Settings& next, const 
     }
 }
 
-void StudioApp::setDocument(const Settings& s, const std::filesystem::path& path, bool clearHistory) {
-    levels_ = std::make_unique<RegionLevels>(*scene_, s); // validates first
+// The one place settings become current: levels (already validated), unknown region paths,
+// the version the render worker watches, and the title's dirty marker.
+void StudioApp::adopt(const Settings& s, std::unique_ptr<RegionLevels> levels) {
+    levels_ = std::move(levels);
     settings_ = s;
-    presetPath_ = path;
-    savedJson_ = presetToJson(s);
     unknownPaths_.clear();
     resolveRegionFlags(*scene_, settings_, &unknownPaths_);
-    if (clearHistory) history_.clear();
     ++settingsVersion_;
     updateTitle();
 }
 
+void StudioApp::setDocument(const Settings& s, const std::filesystem::path& path, bool clearHistory) {
+    auto levels = std::make_unique<RegionLevels>(*scene_, s); // validates first
+    presetPath_ = path;
+    savedJson_ = presetToJson(s);
+    if (clearHistory) history_.clear();
+    adopt(s, std::move(levels));
+}
+
 void StudioApp::undo() {
-    if (auto s = history_.undo()) {
-        levels_ = std::make_unique<RegionLevels>(*scene_, *s);
-        settings_ = *s;
-        ++settingsVersion_;
-        unknownPaths_.clear();
-        resolveRegionFlags(*scene_, settings_, &unknownPaths_);
-        updateTitle();
-    }
+    if (auto s = history_.undo()) adopt(*s, std::make_unique<RegionLevels>(*scene_, *s));
 }
 
 void StudioApp::redo() {
-    if (auto s = history_.redo()) {
-        levels_ = std::make_unique<RegionLevels>(*scene_, *s);
-        settings_ = *s;
-        ++settingsVersion_;
-        unknownPaths_.clear();
-        resolveRegionFlags(*scene_, settings_, &unknownPaths_);
-        updateTitle();
-    }
+    if (auto s = history_.redo()) adopt(*s, std::make_unique<RegionLevels>(*scene_, *s));
 }
 
 bool StudioApp::dirty() const { return presetToJson(settings_) != savedJson_; }

@@ -120,6 +120,7 @@ class StudioApp {
     void submitIfChanged();
     void drawModals();
     void autosave();
+    void adopt(const Settings& s, std::unique_ptr<RegionLevels> levels);
     void setDocument(const Settings& s, const std::filesystem::path& path, bool clearHistory);
     void rebuildLevels();
     void updateTitle();

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
@@ -86,9 +87,14 @@ std::vector<ParamDef> buildTable() {
 }
 #undef FIELD
 
+// Shortest text that reads back as the same float: values are stored as float, so "0.85"
+// rather than "0.850000024".
 std::string formatNumber(double v) {
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%.9g", v);
+    for (int digits = 6; digits <= 9; ++digits) {
+        std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+        if (float(std::strtod(buf, nullptr)) == float(v)) break;
+    }
     return buf;
 }
 

@@ -1,0 +1,72 @@
+// semshade preset check FILE... | preset diff A B: validate presets against the parameter
+// table, and show which parameters and region flags two presets set differently.
+#include "Commands.hpp"
+#include "preset/ParameterTable.hpp"
+#include "preset/Preset.hpp"
+
+#include <cstdio>
+#include <memory>
+#include <set>
+
+namespace semshade::cli {
+namespace {
+
+std::string flagText(const std::optional<bool>& v) { return v ? (*v ? "true" : "false") : "inherit"; }
+
+int runDiff(const std::string& a, const std::string& b) {
+    const Settings sa = loadPreset(a), sb = loadPreset(b);
+    int differences = 0;
+    for (const auto& def : parameterTable()) {
+        const std::string va = def.get(sa), vb = def.get(sb);
+        if (va == vb) continue;
+        std::printf("%-28s %s  →  %s\n", std::string(def.name).c_str(), va.c_str(), vb.c_str());
+        ++differences;
+    }
+    std::set<std::string> paths;
+    for (const auto& [p, f] : sa.regionFlags) paths.insert(p);
+    for (const auto& [p, f] : sb.regionFlags) paths.insert(p);
+    const char* names[] = {"casts_occlusion", "receives_occlusion", "casts_shadow", "receives_shadow"};
+    std::optional<bool> RegionFlagOverrides::*fields[] = {
+        &RegionFlagOverrides::castsOcclusion, &RegionFlagOverrides::receivesOcclusion,
+        &RegionFlagOverrides::castsShadow, &RegionFlagOverrides::receivesShadow};
+    for (const auto& p : paths) {
+        const RegionFlagOverrides none;
+        const auto ia = sa.regionFlags.find(p), ib = sb.regionFlags.find(p);
+        const RegionFlagOverrides& fa = ia == sa.regionFlags.end() ? none : ia->second;
+        const RegionFlagOverrides& fb = ib == sb.regionFlags.end() ? none : ib->second;
+        for (int i = 0; i < 4; ++i)
+            if (fa.*fields[i] != fb.*fields[i]) {
+                std::printf("regions/%s/%s  %s  →  %s\n", p.c_str(), names[i], flagText(fa.*fields[i]).c_str(),
+                            flagText(fb.*fields[i]).c_str());
+                ++differences;
+            }
+    }
+    if (differences == 0) std::printf("no differences\n");
+    return 0;
+}
+
+} // namespace
+
+Action addPresetCommand(CLI::App& app) {
+    CLI::App* cmd = app.add_subcommand("preset", "Check presets against the parameter table, or diff two");
+    cmd->require_subcommand(1);
+    auto files = std::make_shared<std::vector<std::string>>();
+    auto pair = std::make_shared<std::vector<std::string>>();
+    CLI::App* check = cmd->add_subcommand("check", "Validate preset files; the first error names the JSON path");
+    check->add_option("files", *files, "Preset JSON files")->required();
+    CLI::App* diff = cmd->add_subcommand("diff", "Parameters and region flags that differ between two presets");
+    diff->add_option("files", *pair, "Two preset JSON files")->required()->expected(2);
+    return [check, files, pair] {
+        if (check->parsed()) {
+            for (const auto& f : *files) {
+                const Settings s = loadPreset(f); // throws with file and JSON path
+                const std::string name = s.presetName.empty() ? "" : ", \"" + s.presetName + "\"";
+                std::printf("%s: ok (%s%s)\n", f.c_str(), toString(s.mode), name.c_str());
+            }
+            return 0;
+        }
+        return runDiff((*pair)[0], (*pair)[1]);
+    };
+}
+
+} // namespace semshade::cli
