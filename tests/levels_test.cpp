@@ -259,3 +259,36 @@ TEST(PassGraph, CullsPassesNothingRequestedReads) {
 
 } // namespace
 } // namespace semshade
+
+namespace semshade {
+namespace {
+
+TEST(Presets, CameraBookmarksRoundTripAndReportBadEntries) {
+    const Settings s = parsePreset(R"({"version":1,"camera":{"bookmarks":[
+        {"name":"far","distance":6000},{"name":"side","distance":250.5,"view_dir":[1,0,0],"up":[0,0,1]}]}})",
+                                   "b.json");
+    ASSERT_EQ(s.bookmarks.size(), 2u);
+    EXPECT_EQ(s.bookmarks[0].name, "far");
+    EXPECT_EQ(s.bookmarks[0].viewDir, (Vec3f{0.0f, 0.0f, -1.0f}));
+    EXPECT_DOUBLE_EQ(s.bookmarks[1].distance, 250.5);
+    EXPECT_EQ(s.bookmarks[1].up, (Vec3f{0.0f, 0.0f, 1.0f}));
+    EXPECT_EQ(parsePreset(presetToJson(s), "again.json").bookmarks, s.bookmarks);
+    const auto message = [](const std::string& text) {
+        try {
+            parsePreset(text, "b.json");
+        } catch (const std::invalid_argument& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_NE(message(R"({"version":1,"camera":{"bookmarks":[{"name":"x","distance":-1}]}})")
+                  .find("b.json: /camera/bookmarks/0/distance"),
+              std::string::npos);
+    EXPECT_NE(message(R"({"version":1,"camera":{"bookmarks":[{"name":"x","distance":5,"view_dir":[0,0,0]}]}})")
+                  .find("/camera/bookmarks/0/view_dir"),
+              std::string::npos);
+    EXPECT_NE(message(R"({"version":1,"camera":{"views":[]}})").find("/camera/views"), std::string::npos);
+}
+
+} // namespace
+} // namespace semshade

@@ -45,11 +45,14 @@ struct RenderOptions {
     std::string stats;
     std::string device;
     std::string preset;
+    std::string bookmark;
     std::string quality;
     std::string shading;
     std::map<std::string, std::string> params; ///< table name → text, from the generated flags
     CLI::Option* distanceOpt = nullptr;
     CLI::Option* orthoOpt = nullptr;
+    CLI::Option* viewDirOpt = nullptr;
+    CLI::Option* upOpt = nullptr;
 };
 
 // Defaults → preset → quality level → shading mode → individual parameter flags.
@@ -114,6 +117,20 @@ int runRender(const RenderOptions& o) {
     if (o.orthoOpt->count()) camSpec.orthoHeight = o.ortho;
 
     const Settings settings = settingsFrom(o);
+    if (!o.bookmark.empty()) {
+        // The preset's named view; explicit camera flags still win.
+        const auto it = std::find_if(settings.bookmarks.begin(), settings.bookmarks.end(),
+                                     [&](const CameraBookmark& b) { return b.name == o.bookmark; });
+        if (it == settings.bookmarks.end()) {
+            std::string names;
+            for (const auto& b : settings.bookmarks) names += (names.empty() ? "" : ", ") + b.name;
+            throw std::invalid_argument("--bookmark " + o.bookmark + ": the preset has no such view (has: " +
+                                        (names.empty() ? "none" : names) + ")");
+        }
+        if (!o.distanceOpt->count()) camSpec.distance = it->distance;
+        if (!o.viewDirOpt->count()) camSpec.viewDir = glm::dvec3(it->viewDir[0], it->viewDir[1], it->viewDir[2]);
+        if (!o.upOpt->count()) camSpec.up = glm::dvec3(it->up[0], it->up[1], it->up[2]);
+    }
 
     const Scene scene = loadScene(o.scene);
     scene.validate();
@@ -191,9 +208,9 @@ Action addRenderCommand(CLI::App& app) {
     cmd->add_option("--height", o->height, "Image height in pixels")->capture_default_str();
     o->distanceOpt = cmd->add_option("--distance", o->distance,
                                      "Camera to scene-centre distance in Å (default: frame the scene)");
-    cmd->add_option("--view-dir", o->viewDir, "Direction from camera to scene centre, x,y,z")
-        ->capture_default_str();
-    cmd->add_option("--up", o->up, "Up direction, x,y,z")->capture_default_str();
+    o->viewDirOpt = cmd->add_option("--view-dir", o->viewDir, "Direction from camera to scene centre, x,y,z")
+                        ->capture_default_str();
+    o->upOpt = cmd->add_option("--up", o->up, "Up direction, x,y,z")->capture_default_str();
     auto* fov = cmd->add_option("--fov", o->fov, "Vertical field of view in degrees (perspective)")
                     ->capture_default_str();
     o->orthoOpt = cmd->add_option("--ortho", o->ortho, "Orthographic projection with this view height in Å");
@@ -202,6 +219,7 @@ Action addRenderCommand(CLI::App& app) {
     for (const auto& a : Renderer::aovNames()) aovList += (aovList.empty() ? "" : ",") + a;
     cmd->add_option("--aov", o->aovs, "Comma-separated buffers written next to --out as STEM.NAME.exr: " + aovList);
     cmd->add_option("--preset", o->preset, "Preset JSON file, or the name of a shipped preset in presets/");
+    cmd->add_option("--bookmark", o->bookmark, "A named camera view of the preset (camera.bookmarks)");
     cmd->add_option("--quality", o->quality, "Quality level: low|medium|high|ultra (sample counts, steps, blur)");
     cmd->add_option("--shading", o->shading, "Shading mode: semantic|ssdo|ssao|flat");
     // One flag per parameter of the table; applied last, validated by the table.

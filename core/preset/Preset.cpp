@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -114,6 +115,46 @@ void parseRegions(const Json& regions, const std::string& where, Settings& s) {
     }
 }
 
+// {"bookmarks": [{"name": "...", "distance": Å, "view_dir": [x,y,z], "up": [x,y,z]}, ...]}
+void parseCamera(const Json& camera, const std::string& source, Settings& s) {
+    const std::string where = source + ": /camera";
+    if (!camera.is_object()) throw std::invalid_argument(where + ": expected an object");
+    for (const auto& [key, value] : camera.items())
+        if (key != "bookmarks") throw std::invalid_argument(where + "/" + key + ": unknown key (known: bookmarks)");
+    if (!camera.contains("bookmarks")) return;
+    const Json& list = camera["bookmarks"];
+    if (!list.is_array()) throw std::invalid_argument(where + "/bookmarks: expected an array");
+    s.bookmarks.clear();
+    for (size_t i = 0; i < list.size(); ++i) {
+        const std::string at = where + "/bookmarks/" + std::to_string(i);
+        const Json& b = list[i];
+        if (!b.is_object()) throw std::invalid_argument(at + ": expected an object");
+        CameraBookmark bm;
+        const auto vec = [&](const char* key, Vec3f& out) {
+            if (!b.contains(key)) return;
+            const Json& v = b[key];
+            if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
+                throw std::invalid_argument(at + "/" + key + ": expected an array of 3 numbers");
+            for (int c = 0; c < 3; ++c) out[c] = v[c].get<float>();
+            if (out[0] == 0.0f && out[1] == 0.0f && out[2] == 0.0f)
+                throw std::invalid_argument(at + "/" + key + ": must not be the zero vector");
+        };
+        for (const auto& [key, value] : b.items())
+            if (key != "name" && key != "distance" && key != "view_dir" && key != "up")
+                throw std::invalid_argument(at + "/" + key + ": unknown key (known: name, distance, view_dir, up)");
+        if (!b.contains("name") || !b["name"].is_string() || b["name"].get<std::string>().empty())
+            throw std::invalid_argument(at + "/name: expected a non-empty string");
+        bm.name = b["name"].get<std::string>();
+        if (!b.contains("distance") || !b["distance"].is_number() || !(b["distance"].get<double>() > 0.0) ||
+            !std::isfinite(b["distance"].get<double>()))
+            throw std::invalid_argument(at + "/distance: expected a positive number of Å");
+        bm.distance = b["distance"].get<double>();
+        vec("view_dir", bm.viewDir);
+        vec("up", bm.up);
+        s.bookmarks.push_back(bm);
+    }
+}
+
 // Walks the object; every leaf must be a table parameter (or the region map / version).
 void parseObject(const Json& obj, std::vector<std::string>& path, const std::string& source, Settings& s) {
     for (const auto& [key, value] : obj.items()) {
@@ -172,6 +213,10 @@ Settings parsePreset(const std::string& text, const std::string& source, Setting
         (std::string(key) == "name" ? s.presetName : s.presetDescription) = rest[key].get<std::string>();
         rest.erase(key);
     }
+    if (rest.contains("camera")) {
+        parseCamera(rest["camera"], source, s);
+        rest.erase("camera");
+    }
     if (rest.contains("regions")) {
         parseRegions(rest["regions"], source + ": ", s);
         rest.erase("regions");
@@ -208,6 +253,13 @@ std::string presetToJson(const Settings& s) {
         regions[path] = flags;
     }
     j["regions"] = regions;
+    Json marks = Json::array();
+    for (const auto& b : s.bookmarks)
+        marks.push_back({{"name", b.name},
+                         {"distance", b.distance},
+                         {"view_dir", {b.viewDir[0], b.viewDir[1], b.viewDir[2]}},
+                         {"up", {b.up[0], b.up[1], b.up[2]}}});
+    j["camera"] = {{"bookmarks", marks}};
     return j.dump(2) + "\n";
 }
 

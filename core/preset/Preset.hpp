@@ -1,6 +1,7 @@
 // Presets: versioned JSON generated from and validated against the parameter table.
 // Layout: {"version": 1, "occlusion": {"samples": 16, ...}, ..., "regions": {"virion/capsid":
-// {"casts_occlusion": false, ...}}}. Partial files take defaults. Unknown keys, wrong types
+// {"casts_occlusion": false, ...}}, "camera": {"bookmarks": [{"name", "distance", "view_dir",
+// "up"}]}}. Partial files take defaults. Unknown keys, wrong types
 // and out-of-range values are errors naming the JSON path and the allowed range.
 #pragma once
 

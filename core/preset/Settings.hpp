@@ -31,6 +31,15 @@ struct RegionFlagOverrides {
     bool empty() const { return !castsOcclusion && !receivesOcclusion && !castsShadow && !receivesShadow; }
 };
 
+/// A saved view: the camera looks at the scene centre from `distance` Å along `viewDir`.
+struct CameraBookmark {
+    std::string name;
+    double distance = 0.0;
+    Vec3f viewDir{0.0f, 0.0f, -1.0f};
+    Vec3f up{0.0f, 1.0f, 0.0f};
+    bool operator==(const CameraBookmark&) const = default;
+};
+
 struct Settings {
     // What the preset calls itself; not shading parameters, but kept across load and save.
     std::string presetName, presetDescription;
@@ -86,6 +95,9 @@ struct Settings {
 
     // Per-region flags keyed by hierarchy path ("virion/capsid").
     std::map<std::string, RegionFlagOverrides> regionFlags;
+
+    // Named camera views (`semshade render --bookmark NAME`, the studio's view list).
+    std::vector<CameraBookmark> bookmarks;
 };
 
 /// Sample counts, march steps and blur radii of a quality level.
