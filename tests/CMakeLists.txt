@@ -3,6 +3,7 @@ add_executable(semshade_tests
   test_main.cpp
   blur_test.cpp
   bounce_test.cpp
+  clutter_test.cpp
   gbuffer_test.cpp
   levels_test.cpp
   pipeline_test.cpp

@@ -15,6 +15,7 @@ Action addRenderCommand(CLI::App& app);
 Action addBenchCommand(CLI::App& app);
 Action addPresetCommand(CLI::App& app);
 Action addInfoCommand(CLI::App& app);
+Action addClutterCommand(CLI::App& app);
 Action addExportSceneCommand(CLI::App& app);
 /// `bench passes`, registered under the bench subcommand.
 Action addPassesBenchCommand(CLI::App& bench);

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
     add(semshade::cli::addInfoCommand(app));
     add(semshade::cli::addExportSceneCommand(app));
     add(semshade::cli::addPresetCommand(app));
+    add(semshade::cli::addClutterCommand(app));
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
