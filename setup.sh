@@ -39,10 +39,10 @@ packages=(
     cmake g++ pkg-config
     pocl-opencl-icd ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers clinfo
     libglfw3-dev libglm-dev libimgui-dev libopenimageio-dev openimageio-tools libopencv-core-dev
-    gemmi-dev nlohmann-json3-dev libcli11-dev
+    gemmi-dev tao-pegtl-dev zlib1g-dev nlohmann-json3-dev libcli11-dev
     libgtest-dev libbenchmark-dev
     xvfb xauth xdotool libgl1-mesa-dri libgl-dev imagemagick
-    python3-matplotlib
+    python3-matplotlib python3-pdbfixer pymol-data freesasa python3-prody-tests
 )
 
 missing=()

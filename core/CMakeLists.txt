@@ -41,6 +41,7 @@ add_library(semshade_core STATIC
   scene/RegionLevels.cpp
   scene/Scene.cpp
   scene/SceneFile.cpp
+  scene/StructureImport.cpp
   ${SEMSHADE_EMBEDDED_KERNELS})
 target_include_directories(semshade_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}
@@ -48,3 +49,6 @@ target_include_directories(semshade_core PUBLIC
 target_compile_definitions(semshade_core PUBLIC CL_TARGET_OPENCL_VERSION=300 GLM_FORCE_XYZW_ONLY)
 target_link_libraries(semshade_core PUBLIC OpenCL::OpenCL glm::glm nlohmann_json::nlohmann_json
   OpenImageIO::OpenImageIO Threads::Threads)
+# Structure import: gemmi is header-only in Debian 12 (gemmi-dev); its .gz reading uses zlib.
+find_package(ZLIB REQUIRED)
+target_link_libraries(semshade_core PUBLIC ZLIB::ZLIB)

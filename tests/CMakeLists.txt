@@ -10,7 +10,8 @@ add_executable(semshade_tests
   occlusion_test.cpp
   runtime_test.cpp
   scene_test.cpp
-  shadow_test.cpp)
+  shadow_test.cpp
+  structure_test.cpp)
 target_link_libraries(semshade_tests PRIVATE semshade_core GTest::gtest)
 target_compile_definitions(semshade_tests PRIVATE SEMSHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_include_directories(semshade_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/support)

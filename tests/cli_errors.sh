@@ -105,7 +105,7 @@ expect_error "'frob';known: atoms, seed" "${R[@]}" --scene 'builtin:spheres?frob
 expect_error "atoms='many'" "${R[@]}" --scene 'builtin:spheres?atoms=many'
 expect_error "$WORK/missing.pdb;no such file" "${R[@]}" --scene "$WORK/missing.pdb"
 printf 'ATOM\n' >"$WORK/existing.pdb"
-expect_error "$WORK/existing.pdb;later version" "${R[@]}" --scene "$WORK/existing.pdb"
+expect_error "$WORK/existing.pdb;line 1" "${R[@]}" --scene "$WORK/existing.pdb"
 # Output paths.
 expect_error "out.jpg;.png or .exr" render --out out.jpg
 expect_error "$WORK/no-such-dir/out.png;does not exist" render --out "$WORK/no-such-dir/out.png"

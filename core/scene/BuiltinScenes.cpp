@@ -2,6 +2,7 @@
 
 #include "scene/HivScene.hpp"
 #include "scene/SceneFile.hpp"
+#include "scene/StructureImport.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -154,12 +155,20 @@ Scene loadScene(const std::string& text) {
         if (!spec.params.empty()) throw std::invalid_argument("scene file " + spec.name + ": takes no ?parameters");
         return readSceneFile(spec.name);
     }
+    if (isStructureFilePath(spec.name)) { // file.cif?model=1&assembly=1
+        rejectUnknown(spec, {"model", "assembly"});
+        StructureImportOptions o;
+        o.model = parseNumber(spec, "model", 1, 1, 1'000'000);
+        o.assembly = parseNumber(spec, "assembly", 0, 0, 1'000'000);
+        return importStructure(spec.name, o);
+    }
     std::error_code ec;
     if (!std::filesystem::exists(spec.name, ec))
         throw std::invalid_argument("scene file " + spec.name +
                                     ": no such file (built-in scenes: builtin:sphere, builtin:spheres, builtin:hiv)");
     throw std::invalid_argument("scene file " + spec.name +
-                                ": structure files are read by a later version of semshade (scene files: .json)");
+                                ": unknown file type (scene files: .json; structure files: .pdb, .ent, .cif, .mmcif, "
+                                "optionally .gz)");
 }
 
 } // namespace semshade

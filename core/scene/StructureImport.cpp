@@ -1,0 +1,248 @@
+#include "scene/StructureImport.hpp"
+
+#include <gemmi/elem.hpp>
+#include <gemmi/gz.hpp>
+#include <gemmi/mmread.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <stdexcept>
+
+namespace semshade {
+namespace {
+
+std::string lower(std::string s) {
+    for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+}
+
+/// Lower-case name without a trailing ".gz".
+std::string baseName(const std::filesystem::path& path) {
+    std::string name = lower(path.filename().string());
+    if (name.size() > 3 && name.compare(name.size() - 3, 3, ".gz") == 0) name.resize(name.size() - 3);
+    return name;
+}
+
+bool endsWith(const std::string& s, const char* suffix) {
+    const std::string x(suffix);
+    return s.size() > x.size() && s.compare(s.size() - x.size(), x.size(), x) == 0;
+}
+
+enum class Format { None, Pdb, Mmcif };
+
+Format formatOf(const std::filesystem::path& path) {
+    const std::string name = baseName(path);
+    if (endsWith(name, ".pdb") || endsWith(name, ".ent")) return Format::Pdb;
+    if (endsWith(name, ".cif") || endsWith(name, ".mmcif")) return Format::Mmcif;
+    return Format::None;
+}
+
+/// File name without .gz and the structure extension, in its original case.
+std::string stem(const std::filesystem::path& path) {
+    std::string name = path.filename().string();
+    for (const char* ext : {".gz", ".pdb", ".ent", ".mmcif", ".cif"}) {
+        const std::string low = lower(name);
+        if (endsWith(low, ext)) name.resize(name.size() - std::string(ext).size());
+    }
+    return name.empty() ? path.filename().string() : name;
+}
+
+/// Fixed palette for chains, in file order (colour-blind-friendly Tableau-like colours).
+constexpr PackedColor kChainPalette[] = {
+    packColor(78, 121, 167),  packColor(242, 142, 43), packColor(225, 87, 89),   packColor(118, 183, 178),
+    packColor(89, 161, 79),   packColor(237, 201, 72), packColor(176, 122, 161), packColor(255, 157, 167),
+    packColor(156, 117, 95),  packColor(186, 176, 172), packColor(148, 103, 189), packColor(23, 190, 207),
+};
+constexpr size_t kPaletteSize = sizeof(kChainPalette) / sizeof(kChainPalette[0]);
+
+/// One line: gemmi's messages may hold newlines.
+std::string oneLine(std::string s) {
+    for (char& c : s)
+        if (c == '\n' || c == '\r') c = ' ';
+    while (!s.empty() && s.back() == ' ') s.pop_back();
+    return s;
+}
+
+bool finite(const gemmi::Position& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
+
+struct Builder {
+    const std::string& path;
+    Scene& scene;
+    const gemmi::Model& model;
+    std::string entry;
+    uint32_t node = 0;
+    std::map<std::string, uint32_t> templateByKey; ///< "chainIndex|subchain,subchain" -> template
+
+    [[noreturn]] void fail(const std::string& what) const {
+        throw std::invalid_argument("structure file " + path + ": " + what);
+    }
+
+    /// Template for the chain's residues (all, or those whose subchain is listed); returns the
+    /// index and the template's origin (the atoms' centroid, in file coordinates).
+    std::pair<uint32_t, glm::dvec3> chainTemplate(size_t chainIndex, const std::vector<std::string>* subchains) {
+        const gemmi::Chain& chain = model.chains[chainIndex];
+        std::string key = std::to_string(chainIndex) + "|";
+        if (subchains) {
+            std::vector<std::string> used;
+            for (const gemmi::Residue& r : chain.residues)
+                if (std::find(subchains->begin(), subchains->end(), r.subchain) != subchains->end() &&
+                    std::find(used.begin(), used.end(), r.subchain) == used.end())
+                    used.push_back(r.subchain);
+            for (const std::string& s : used) key += s + ",";
+        } else {
+            key += "*";
+        }
+        if (const auto it = templateByKey.find(key); it != templateByKey.end())
+            return {it->second, origins.at(it->second)};
+
+        MoleculeTemplate t;
+        t.name = entry + "/" + chain.name;
+        if (subchains && key.back() == ',') t.name += "[" + key.substr(key.find('|') + 1, key.size() - key.find('|') - 2) + "]";
+        const PackedColor colour = kChainPalette[chainIndex % kPaletteSize];
+        glm::dvec3 sum(0.0);
+        std::vector<glm::dvec3> positions;
+        for (const gemmi::Residue& r : chain.residues) {
+            if (subchains && std::find(subchains->begin(), subchains->end(), r.subchain) == subchains->end()) continue;
+            for (const gemmi::Atom& a : r.atoms) {
+                if (!finite(a.pos))
+                    fail("non-finite coordinates for atom " + a.name + " of residue " + r.name + " " +
+                         r.seqid.str() + " in chain " + chain.name);
+                const glm::dvec3 p(a.pos.x, a.pos.y, a.pos.z);
+                positions.push_back(p);
+                sum += p;
+                gemmi::El el = a.element.elem;
+                if (el == gemmi::El::D) el = gemmi::El::H; // deuterium: hydrogen's radius
+                t.atoms.push_back(glm::vec4(0.0f, 0.0f, 0.0f, gemmi::vdw_radius(el)));
+                t.colors.push_back(colour);
+                t.elements.push_back(a.element.name());
+            }
+        }
+        const glm::dvec3 origin = positions.empty() ? glm::dvec3(0.0) : sum / double(positions.size());
+        for (size_t i = 0; i < positions.size(); ++i) {
+            const glm::dvec3 local = positions[i] - origin;
+            t.atoms[i] = glm::vec4(glm::vec3(local), t.atoms[i].w);
+        }
+        const uint32_t index = uint32_t(scene.templates.size());
+        scene.templates.push_back(std::move(t));
+        templateByKey.emplace(key, index);
+        origins.emplace(index, origin);
+        return {index, origin};
+    }
+
+    void addInstance(uint32_t templateIndex, glm::dvec3 position, glm::dquat rotation) {
+        if (scene.templates[templateIndex].atoms.empty()) return; // a generator subset with no atoms
+        Instance inst;
+        inst.templateIndex = templateIndex;
+        inst.node = node;
+        inst.position = position;
+        inst.rotation = rotation;
+        scene.instances.push_back(inst);
+    }
+
+    std::map<uint32_t, glm::dvec3> origins;
+};
+
+bool anySubchainMatches(const gemmi::Chain& chain, const std::vector<std::string>& subchains) {
+    for (const gemmi::Residue& r : chain.residues)
+        if (std::find(subchains.begin(), subchains.end(), r.subchain) != subchains.end()) return true;
+    return false;
+}
+
+} // namespace
+
+bool isStructureFilePath(const std::filesystem::path& path) { return formatOf(path) != Format::None; }
+
+Scene importStructure(const std::string& path, const StructureImportOptions& options) {
+    const auto failWith = [&](const std::string& what) -> void {
+        throw std::invalid_argument("structure file " + path + ": " + what);
+    };
+    const Format format = formatOf(path);
+    if (format == Format::None)
+        failWith("unknown extension (structure files: .pdb, .ent, .cif, .mmcif, optionally .gz)");
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) failWith("no such file");
+    if (std::filesystem::is_directory(path, ec)) failWith("is a directory, not a structure file");
+    if (options.model < 1) failWith("model=" + std::to_string(options.model) + " is not a model number (from 1)");
+    if (options.assembly < 0) failWith("assembly=" + std::to_string(options.assembly) + " is negative");
+
+    gemmi::Structure st;
+    try {
+        st = gemmi::read_structure(gemmi::MaybeGzipped(path),
+                                   format == Format::Pdb ? gemmi::CoorFormat::Pdb : gemmi::CoorFormat::Mmcif);
+    } catch (const std::exception& e) {
+        // gemmi names the file and, for parse errors, the line; keep its text, on one line.
+        std::string msg = oneLine(e.what());
+        if (msg.rfind(path + ":", 0) == 0) msg = msg.substr(path.size() + 1);
+        while (!msg.empty() && msg.front() == ' ') msg.erase(msg.begin());
+        // CIF parse errors read "LINE:COLUMN: what".
+        size_t line = 0, column = 0;
+        int used = 0;
+        if (std::sscanf(msg.c_str(), "%zu:%zu:%n", &line, &column, &used) >= 2 && used > 0)
+            msg = "line " + std::to_string(line) + ", column " + std::to_string(column) + ":" + msg.substr(size_t(used));
+        failWith(msg.empty() ? std::string("unreadable") : msg);
+    }
+    if (st.models.empty()) failWith("no atoms (no model found)");
+    if (size_t(options.model) > st.models.size())
+        failWith("model=" + std::to_string(options.model) + " but the file has " + std::to_string(st.models.size()) +
+                 " model(s)");
+    const gemmi::Model& model = st.models[size_t(options.model - 1)];
+    size_t atomCount = 0;
+    for (const gemmi::Chain& c : model.chains)
+        for (const gemmi::Residue& r : c.residues) atomCount += r.atoms.size();
+    if (atomCount == 0) failWith("model " + std::to_string(options.model) + " is empty (no atoms)");
+
+    Scene scene;
+    scene.name = path;
+    Builder b{path, scene, model, st.name.empty() ? stem(path) : st.name, 0, {}, {}};
+    b.node = uint32_t(scene.addNode(b.entry, -1, kChainPalette[0]));
+
+    if (options.assembly == 0) {
+        for (size_t c = 0; c < model.chains.size(); ++c) {
+            const auto [t, origin] = b.chainTemplate(c, nullptr);
+            b.addInstance(t, origin, glm::dquat(1, 0, 0, 0));
+        }
+    } else {
+        const std::string id = std::to_string(options.assembly);
+        const gemmi::Assembly* assembly = st.find_assembly(id);
+        if (!assembly) {
+            std::string ids;
+            for (const gemmi::Assembly& a : st.assemblies) ids += (ids.empty() ? "" : ", ") + a.name;
+            failWith("no assembly " + id + " (assemblies: " + (ids.empty() ? "none" : ids) + ")");
+        }
+        for (const gemmi::Assembly::Gen& gen : assembly->generators)
+            for (const gemmi::Assembly::Operator& op : gen.operators) {
+                const gemmi::Mat33& m = op.transform.mat;
+                glm::dmat3 rot; // glm is column-major: rot[col][row]
+                for (int r = 0; r < 3; ++r)
+                    for (int c = 0; c < 3; ++c) rot[c][r] = m.a[r][c];
+                const double det = glm::determinant(rot);
+                const glm::dmat3 rtr = glm::transpose(rot) * rot;
+                double offIdentity = 0.0;
+                for (int r = 0; r < 3; ++r)
+                    for (int c = 0; c < 3; ++c) offIdentity = std::max(offIdentity, std::abs(rtr[c][r] - (r == c)));
+                if (!(std::abs(det - 1.0) < 1e-3 && offIdentity < 1e-3))
+                    failWith("assembly " + id + " operator '" + op.name +
+                             "' is not a rotation plus translation (instances are rigid copies)");
+                const glm::dquat q = glm::normalize(glm::quat_cast(rot));
+                const glm::dvec3 shift(op.transform.vec.x, op.transform.vec.y, op.transform.vec.z);
+                const bool all = !gen.chains.empty() && gen.chains[0] == "(all)";
+                for (size_t c = 0; c < model.chains.size(); ++c) {
+                    const gemmi::Chain& chain = model.chains[c];
+                    const bool whole = all || std::find(gen.chains.begin(), gen.chains.end(), chain.name) != gen.chains.end();
+                    if (!whole && (gen.subchains.empty() || !anySubchainMatches(chain, gen.subchains))) continue;
+                    const auto [t, origin] = b.chainTemplate(c, whole ? nullptr : &gen.subchains);
+                    b.addInstance(t, rot * origin + shift, q);
+                }
+            }
+        if (scene.instances.empty()) failWith("assembly " + id + " selects no atoms of model " + std::to_string(options.model));
+    }
+    // Templates created for empty subsets are harmless but useless: none are referenced then.
+    scene.finalize();
+    scene.validate();
+    return scene;
+}
+
+} // namespace semshade

@@ -1,0 +1,48 @@
+// Atomic structure files (PDB, mmCIF, and either gzipped) read with gemmi and mapped onto a Scene.
+//
+// Mapping (README "Structure files"):
+//   structure   -> one top-level compartment (depth 0) named after the entry: gemmi's structure
+//                  name (mmCIF: the data block name; PDB: gemmi takes the file name, 1ubq.pdb -> 1ubq),
+//                  else the file name without its .gz/.pdb/.ent/.cif/.mmcif extensions.
+//   chain       -> one MoleculeTemplate named "ENTRY/CHAIN" holding every atom of the chain
+//                  (all residues: polymer, ligands and waters; all alternate locations, all
+//                  hydrogens, exactly the atoms gemmi reports), in chain-local coordinates about
+//                  the chain's centroid; plus one Instance in the structure compartment whose
+//                  position is that centroid and whose rotation is the identity.
+//   residue     -> not a scene level (the atoms keep file order, so residues stay contiguous).
+//   atom        -> one sphere: radius = gemmi::vdw_radius(element) (Bondi 1964 for the common
+//                  elements, Mantina 2009 / cctbx for the rest; unknown elements 1.0 Å), colour =
+//                  the chain's colour from a fixed 12-colour palette in file order, element
+//                  symbol kept in MoleculeTemplate::elements.
+//   model       -> the first model by default; model=N picks the N-th model in the file (1-based).
+//   assembly=N  -> the biological assembly gemmi calls "N" (mmCIF _pdbx_struct_assembly_gen, PDB
+//                  REMARK 350): for every generator, operator and selected chain, one Instance
+//                  with the operator's rotation and translation applied to the chain's template.
+//                  Templates are shared by every copy; a generator that selects only some of a
+//                  chain's subchains (mmCIF label_asym_id) gets one template for that subset.
+//                  assembly=0 (the default) is the deposited asymmetric unit.
+//
+// Errors are std::invalid_argument with one line starting "structure file PATH: ", naming the
+// line where gemmi reports one: missing or unreadable file, parse errors, no such model or
+// assembly, an empty model, non-finite coordinates, non-rigid assembly operators.
+#pragma once
+
+#include "scene/Scene.hpp"
+
+#include <filesystem>
+#include <string>
+
+namespace semshade {
+
+struct StructureImportOptions {
+    int model = 1;    ///< 1-based index of the model in the file
+    int assembly = 0; ///< 0: asymmetric unit; N: gemmi's assembly named "N"
+};
+
+/// True for .pdb, .ent, .cif, .mmcif, each optionally followed by .gz (case-insensitive).
+bool isStructureFilePath(const std::filesystem::path& path);
+
+/// Reads a structure file into a finalized Scene (see the mapping above).
+Scene importStructure(const std::string& path, const StructureImportOptions& options = {});
+
+} // namespace semshade
