@@ -558,7 +558,7 @@ TEST(SceneFile, BadFilesNameFileAndJsonPath) {
         {"bad-nan.json", "bad-nan.json:2:46: not valid JSON (syntax error"},
         {"bad-version.json", "/version: unsupported version 2"},
         {"bad-truncated.json", "bad-truncated.json:3:1: not valid JSON (syntax error while parsing array - unexpected end"},
-        {"bad-structure.json", "/templates/0/structure: structure-file templates are not supported yet"},
+        {"bad-structure.json", "/templates/0/structure: structure file"}, // 1ubq.pdb next to it: no such file
         {"bad-mass.json", "/templates/0/procedural/mass_da: exceeds the limit of 1e8 Da"},
         {"bad-atom-count.json", "more than the limit of 5000000"},
         {"bad-key.json", "/compartments/0/colour: unknown key (known: name, color, children)"},

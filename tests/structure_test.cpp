@@ -282,6 +282,32 @@ TEST(StructureImport, BadFilesAreRejectedNamingTheFile) {
     expectError([&] { loadScene(dirCif); }, {dirCif});
 }
 
+TEST(StructureImport, SceneFileStructureTemplatesReadChains) {
+    for (const char* f : {k1ubq, k4jsv}) ASSERT_TRUE(fs::exists(f)) << f;
+    const fs::path dir = tempDir();
+    fs::copy_file(k1ubq, dir / "1ubq.pdb", fs::copy_options::overwrite_existing);
+    const std::string scene = writeText("structures.json", std::string(R"({"version": 1,
+ "compartments": [{"name": "cell"}],
+ "templates": [{"name": "ubq", "structure": {"path": "1ubq.pdb"}},
+               {"name": "ac", "structure": {"path": ")") + k4jsv + R"(", "chains": ["A", "C"], "model": 1},
+                "color": "#ff0000"}],
+ "instances": [{"template": "ubq", "compartment": "cell", "position": [0, 0, 0]},
+               {"template": "ac", "compartment": "cell", "position": [100, 0, 0]}]})");
+    const Scene s = loadScene(scene);
+    ASSERT_EQ(s.templates.size(), 2u);
+    EXPECT_EQ(s.templates[0].atoms.size(), gemmiAtoms(gemmiRead(k1ubq).models[0]));
+    const gemmi::Structure st = gemmiRead(k4jsv);
+    size_t ac = 0;
+    for (const gemmi::Chain& c : st.models[0].chains)
+        if (c.name == "A" || c.name == "C")
+            for (const gemmi::Residue& r : c.residues) ac += r.atoms.size();
+    EXPECT_EQ(s.templates[1].atoms.size(), ac);
+    EXPECT_EQ(s.templates[1].colors[0], packColor(255, 0, 0));
+    const std::string bad = writeText("bad-chain.json", std::string(R"({"version": 1, "compartments": [{"name": "c"}],
+ "templates": [{"name": "t", "structure": {"path": ")") + k4jsv + R"(", "chains": ["Q"]}}], "instances": []})");
+    expectError([&] { loadScene(bad); }, {bad, "/templates/0/structure", "no chain 'Q'", k4jsv});
+}
+
 TEST(StructureImport, UbiquitinRendersThroughTheRenderer) {
     ASSERT_TRUE(fs::exists(k1ubq)) << k1ubq;
     const Scene scene = loadScene(k1ubq);

@@ -1,4 +1,5 @@
 #include "scene/SceneFile.hpp"
+#include "scene/StructureImport.hpp"
 
 #include "io/AtomicFile.hpp"
 #include "scene/CellpackRecipe.hpp"
@@ -161,6 +162,44 @@ MoleculeTemplate parseProcedural(const Reader& rd, const std::string& name, cons
         rd.fail(j.contains(field) ? p + "/" + field : p, what);
     }
     return makeProceduralMolecule(name, s);
+}
+
+/// "structure": {"path": "x.cif", "chains": ["A"], "model": 1}: a PDB/mmCIF file read by
+/// StructureImport (a relative path is taken from the scene file's folder).
+MoleculeTemplate parseStructure(const Reader& rd, const std::string& name, const json& t, const std::string& p,
+                                const std::string& label) {
+    const json& j = t["structure"];
+    const std::string sp = p + "/structure";
+    rd.expectObject(j, sp);
+    rd.checkKeys(j, sp, {"path", "chains", "model"});
+    for (const char* k : {"colors", "element", "elements"})
+        if (t.contains(k)) rd.fail(p + "/" + k, "not used with 'structure' (elements come from the file; 'color' recolours)");
+    if (!j.contains("path")) rd.fail(sp, "missing required key 'path'");
+    std::filesystem::path file = rd.string(j["path"], sp + "/path");
+    if (file.empty()) rd.fail(sp + "/path", "empty path");
+    if (file.is_relative()) file = std::filesystem::path(label).parent_path() / file;
+    if (!isStructureFilePath(file)) rd.fail(sp + "/path", "not a structure file (.pdb, .ent, .cif, .mmcif, optionally .gz)");
+    std::vector<std::string> chains;
+    if (j.contains("chains")) {
+        if (!j["chains"].is_array() || j["chains"].empty()) rd.fail(sp + "/chains", "expected a non-empty array of chain names");
+        for (size_t i = 0; i < j["chains"].size(); ++i)
+            chains.push_back(rd.string(j["chains"][i], sp + "/chains/" + std::to_string(i)));
+    }
+    const int model = j.contains("model") ? int(rd.integer(j["model"], sp + "/model", 1, 1'000'000)) : 1;
+    MoleculeTemplate m;
+    try {
+        m = importStructureTemplate(file.string(), name, chains, model);
+    } catch (const std::invalid_argument& e) {
+        rd.fail(sp, e.what());
+    }
+    if (m.atoms.size() > kMaxTemplateSpheres)
+        rd.fail(sp, std::to_string(m.atoms.size()) + " atoms, more than the limit of " +
+                        std::to_string(kMaxTemplateSpheres) + " per template");
+    if (t.contains("color")) {
+        const PackedColor c = rd.color(t["color"], p + "/color");
+        for (PackedColor& x : m.colors) x = c;
+    }
+    return m;
 }
 
 MoleculeTemplate parseSpheres(const Reader& rd, const std::string& name, const json& t, const std::string& p,
@@ -333,10 +372,14 @@ Scene parseSceneJson(const std::string& text, const std::string& label) {
         if (sources != 1)
             rd.fail(p, sources == 0 ? "needs one source: 'procedural', 'spheres' or 'structure'"
                                     : "give only one of 'procedural', 'spheres' and 'structure'");
-        if (t.contains("structure"))
-            rd.fail(p + "/structure", "structure-file templates are not supported yet (use 'procedural' or 'spheres')");
         MoleculeTemplate m;
-        if (t.contains("procedural")) {
+        if (t.contains("structure")) {
+            m = parseStructure(rd, name, t, p, label);
+            totalSpheres += m.atoms.size();
+            if (totalSpheres > kMaxSceneTemplateSpheres)
+                rd.fail(p, "the templates hold more than the limit of " + std::to_string(kMaxSceneTemplateSpheres) +
+                               " spheres");
+        } else if (t.contains("procedural")) {
             for (const char* k : {"color", "colors", "element", "elements"})
                 if (t.contains(k)) rd.fail(p + "/" + k, "not used with 'procedural' (give its colour inside 'procedural')");
             m = parseProcedural(rd, name, t["procedural"], p + "/procedural");

@@ -245,4 +245,40 @@ Scene importStructure(const std::string& path, const StructureImportOptions& opt
     return scene;
 }
 
+MoleculeTemplate importStructureTemplate(const std::string& path, const std::string& name,
+                                         const std::vector<std::string>& chains, int model) {
+    StructureImportOptions o;
+    o.model = model;
+    const Scene s = importStructure(path, o);
+    const std::string prefix = s.nodes.at(0).name + "/";
+    MoleculeTemplate out;
+    out.name = name;
+    std::vector<glm::dvec3> world;
+    std::string available;
+    std::vector<std::string> found;
+    for (const Instance& inst : s.instances) {
+        const MoleculeTemplate& t = s.templates[inst.templateIndex];
+        const std::string chainName = t.name.substr(prefix.size());
+        available += (available.empty() ? "" : ", ") + chainName;
+        if (!chains.empty() && std::find(chains.begin(), chains.end(), chainName) == chains.end()) continue;
+        found.push_back(chainName);
+        for (size_t i = 0; i < t.atoms.size(); ++i) {
+            world.push_back(inst.position + glm::dvec3(glm::vec3(t.atoms[i])));
+            out.atoms.push_back(t.atoms[i]);
+            out.colors.push_back(t.colors[i]);
+            out.elements.push_back(t.elements[i]);
+        }
+    }
+    for (const std::string& c : chains)
+        if (std::find(found.begin(), found.end(), c) == found.end())
+            throw std::invalid_argument("structure file " + path + ": no chain '" + c + "' in model " +
+                                        std::to_string(model) + " (chains: " + available + ")");
+    glm::dvec3 centre(0.0);
+    for (const glm::dvec3& p : world) centre += p;
+    centre /= double(world.size());
+    for (size_t i = 0; i < world.size(); ++i) out.atoms[i] = glm::vec4(glm::vec3(world[i] - centre), out.atoms[i].w);
+    out.computeBounds();
+    return out;
+}
+
 } // namespace semshade

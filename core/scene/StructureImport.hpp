@@ -31,6 +31,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace semshade {
 
@@ -44,5 +45,11 @@ bool isStructureFilePath(const std::filesystem::path& path);
 
 /// Reads a structure file into a finalized Scene (see the mapping above).
 Scene importStructure(const std::string& path, const StructureImportOptions& options = {});
+
+/// One template from a structure file, for scene files' "structure" templates: the atoms of
+/// `chains` (empty: every chain) of model `model`, about their centroid, coloured by chain as
+/// above. Errors as for importStructure, plus an unknown chain (the message lists the chains).
+MoleculeTemplate importStructureTemplate(const std::string& path, const std::string& name,
+                                         const std::vector<std::string>& chains = {}, int model = 1);
 
 } // namespace semshade
