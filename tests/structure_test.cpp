@@ -10,9 +10,11 @@
 #include <gemmi/mmread.hpp>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <zlib.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -39,9 +41,17 @@ size_t gemmiAtoms(const gemmi::Model& model) {
     return n;
 }
 
+/// This process's scratch folder, removed when the test binary exits.
 fs::path tempDir() {
-    const fs::path dir = fs::temp_directory_path() / ("semshade-structure-test-" + std::to_string(::getpid()));
-    fs::create_directories(dir);
+    static const fs::path dir = [] {
+        fs::path d = fs::temp_directory_path() / ("semshade-structure-test-" + std::to_string(::getpid()));
+        fs::create_directories(d);
+        std::atexit([] {
+            std::error_code ec;
+            fs::remove_all(fs::temp_directory_path() / ("semshade-structure-test-" + std::to_string(::getpid())), ec);
+        });
+        return d;
+    }();
     return dir;
 }
 
