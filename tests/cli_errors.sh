@@ -170,7 +170,7 @@ EOF
 fi
 
 # --help of every (sub)command exits 0 and prints usage.
-for cmd in "" devices render bench "bench gbuffer" "bench passes" preset "preset check" "preset diff" info export-scene; do
+for cmd in "" devices render bench "bench gbuffer" "bench passes" preset "preset check" "preset diff" info export-scene clutter; do
     cases=$((cases + 1))
     # shellcheck disable=SC2086
     run_in "$WORK" $cmd --help
