@@ -25,10 +25,9 @@ SemshadeBounceParams BouncePass::params(const FrameInputs& in, const Settings& s
     P.t = in.twoLevels ? std::clamp(in.t, 0.0f, 1.0f) : (in.t >= 0.5f ? 1.0f : 0.0f);
     const LightSettings* lights[3] = {&s.key, &s.fill, &s.back};
     for (int l = 0; l < 3; ++l) {
-        const Vec3f& d = lights[l]->direction;
-        const double len = std::sqrt(double(d[0]) * d[0] + double(d[1]) * d[1] + double(d[2]) * d[2]);
+        const Vec3f d = lights[l]->unitDirection();
         for (int c = 0; c < 3; ++c) {
-            P.lightDir[l][c] = len > 0 ? float(d[c] / len) : 0.0f;
+            P.lightDir[l][c] = d[c];
             P.lightColor[l][c] = lights[l]->color[c] * lights[l]->intensity;
         }
     }

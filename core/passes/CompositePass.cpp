@@ -10,10 +10,9 @@ namespace {
 
 SemshadeLight toLight(const LightSettings& l) {
     SemshadeLight out{};
-    const float len = std::sqrt(l.direction[0] * l.direction[0] + l.direction[1] * l.direction[1] +
-                                l.direction[2] * l.direction[2]);
+    const Vec3f d = l.unitDirection();
     for (int c = 0; c < 3; ++c) {
-        out.direction[c] = len > 0 ? l.direction[c] / len : 0.0f;
+        out.direction[c] = d[c];
         out.radiance[c] = l.color[c] * l.intensity;
     }
     return out;

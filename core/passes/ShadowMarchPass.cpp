@@ -11,12 +11,9 @@ namespace semshade {
 SemshadeShadowParams ShadowMarchPass::params(const FrameInputs& in, const Settings& s) {
     SemshadeShadowParams P{};
     P.view = in.view;
-    const auto& d = s.key.direction;
-    const double len = std::sqrt(double(d[0]) * d[0] + double(d[1]) * d[1] + double(d[2]) * d[2]);
     // A zero (or non-finite) direction has no light to block: every step stays at its start.
-    const bool valid = len > 1e-12 && std::isfinite(len);
-    for (int c = 0; c < 3; ++c)
-        P.light[c] = valid ? float(d[c] / len) : 0.0f;
+    const Vec3f d = s.key.unitDirection();
+    for (int c = 0; c < 3; ++c) P.light[c] = d[c];
     P.steps = uint32_t(std::max(s.shadowSteps, 1));
     P.stepLength = std::max(s.shadowMaxDistance, 0.0f) / float(P.steps);
     P.thickness = std::max(s.shadowThickness, 0.0f);

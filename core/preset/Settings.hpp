@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <string>
@@ -23,6 +24,15 @@ struct LightSettings {
     Vec3f direction{0.0f, 0.0f, -1.0f}; ///< view space, pointing from the surface toward the light
     Rgb color{1.0f, 1.0f, 1.0f};
     float intensity = 1.0f;
+
+    /// `direction` normalised in double; a zero or non-finite direction is no light: (0, 0, 0).
+    /// Presets store directions as given, every pass takes them through here.
+    Vec3f unitDirection() const {
+        const double len = std::sqrt(double(direction[0]) * direction[0] + double(direction[1]) * direction[1] +
+                                     double(direction[2]) * direction[2]);
+        if (!(len > 1e-12) || !std::isfinite(len)) return {0.0f, 0.0f, 0.0f};
+        return {float(direction[0] / len), float(direction[1] / len), float(direction[2] / len)};
+    }
 };
 
 /// Per-region flags; unset values inherit from the parent compartment (root default: true).
