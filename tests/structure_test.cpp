@@ -8,6 +8,7 @@
 #include <gemmi/assembly.hpp>
 #include <gemmi/gz.hpp>
 #include <gemmi/mmread.hpp>
+#include <gemmi/polyheur.hpp>
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -92,14 +93,37 @@ void checkAgainstGemmi(const std::string& path) {
     EXPECT_EQ(s.atomCount(), atoms);
     ASSERT_EQ(s.templates.size(), model.chains.size());
     ASSERT_EQ(s.instances.size(), model.chains.size());
-    ASSERT_EQ(s.nodes.size(), 1u);
     EXPECT_EQ(s.nodes[0].name, st.name);
     EXPECT_EQ(s.nodes[0].depth, 0);
+    // Entities: gemmi's own assignment (setup_entities, then the entity of the chain's polymer
+    // span, else of its first span) names the compartment of each chain's instance.
+    gemmi::Structure withEntities = gemmiRead(path);
+    gemmi::setup_entities(withEntities);
+    std::set<std::string> entityNames;
+    std::vector<std::string> expectedNode;
+    for (const gemmi::Chain& chain : withEntities.models[0].chains) {
+        gemmi::ConstResidueSpan span = chain.get_polymer();
+        if (!span) span = chain.subchains().empty() ? span : gemmi::ConstResidueSpan(chain.subchains().front());
+        const gemmi::Entity* e = withEntities.get_entity_of(span);
+        std::string name = e ? e->name : "";
+        if (!name.empty() && name.back() == '!') name.pop_back();
+        expectedNode.push_back(name.empty() ? "no entity" : "entity " + name);
+        entityNames.insert(expectedNode.back());
+    }
+    std::cout << "[ structure ] " << path << ": gemmi " << withEntities.entities.size() << " entities, "
+              << entityNames.size() << " of them head a chain; semshade " << s.nodes.size() - 1
+              << " entity compartments\n";
+    ASSERT_EQ(s.nodes.size(), 1 + entityNames.size());
+    EXPECT_LE(entityNames.size(), withEntities.entities.size() + 1);
+    for (size_t n = 1; n < s.nodes.size(); ++n) {
+        EXPECT_EQ(s.nodes[n].parent, 0);
+        EXPECT_EQ(s.nodes[n].depth, 1);
+    }
     std::set<PackedColor> firstColours;
     for (size_t c = 0; c < model.chains.size(); ++c) {
         const gemmi::Chain& chain = model.chains[c];
         const Instance& inst = s.instances[c];
-        EXPECT_EQ(inst.node, 0u);
+        EXPECT_EQ(s.nodes[inst.node].name, expectedNode[c]) << "chain " << chain.name;
         EXPECT_EQ(inst.templateIndex, c);
         const MoleculeTemplate& t = s.templates[c];
         EXPECT_EQ(t.name, st.name + "/" + chain.name);
@@ -136,6 +160,32 @@ TEST(StructureImport, KnownCountsOf1ubq) {
     EXPECT_EQ(s.templates[0].elements[0], "N");
     EXPECT_FLOAT_EQ(s.templates[0].atoms[0].w, 1.55f); // Bondi N
     EXPECT_FLOAT_EQ(s.templates[0].atoms[1].w, 1.70f); // Bondi C
+}
+
+// Known entity layouts (from the files' SEQRES / _entity tables): 1tii's five B-pentamer chains
+// D-H share one entity, A and C are their own, the waters a fourth; 6yfy's four heavy and four
+// light chains are entities 1 and 2.
+TEST(StructureImport, EntitiesBecomeCompartmentsAboveChains) {
+    for (const char* f : {k1tii, k6yfy, k1ubq}) ASSERT_TRUE(fs::exists(f)) << f;
+    const auto count = [](const Scene& s, const std::string& path) {
+        const int node = s.findNode(path);
+        EXPECT_GE(node, 0) << path;
+        size_t n = 0;
+        for (const Instance& inst : s.instances) n += int(inst.node) == node;
+        return n;
+    };
+    const Scene tii = importStructure(k1tii);
+    EXPECT_EQ(tii.nodes.size(), 5u);
+    EXPECT_EQ(count(tii, "1tii/entity D"), 5u);
+    EXPECT_EQ(count(tii, "1tii/entity A"), 1u);
+    EXPECT_EQ(count(tii, "1tii/entity C"), 1u);
+    EXPECT_EQ(count(tii, "1tii/entity water"), 1u);
+    const Scene yfy = importStructure(k6yfy);
+    EXPECT_EQ(count(yfy, "6YFY/entity 1"), 4u);
+    EXPECT_EQ(count(yfy, "6YFY/entity 2"), 4u);
+    const Scene ubq = importStructure(k1ubq); // waters share chain A with the protein
+    ASSERT_EQ(ubq.nodes.size(), 2u);
+    EXPECT_EQ(ubq.path(1), "1ubq/entity A");
 }
 
 TEST(StructureImport, GzippedFileReadsTheSame) {

@@ -8,6 +8,7 @@
 //            templates, instances, atoms            (molecules held by this node itself),
 //            subtree {templates, instances, atoms}} (this node and all below it) ]
 // `templates` counts distinct templates used. Counts are integers; lengths in Å.
+#include "CliUtil.hpp"
 #include "Commands.hpp"
 #include "io/AtomicFile.hpp"
 #include "scene/SceneFile.hpp"
@@ -154,7 +155,8 @@ int runExport(const std::string& spec, const std::string& out) {
 }
 
 const char* kSceneHelp = "Scene: builtin:sphere, builtin:spheres[?atoms=N&seed=S], "
-                         "builtin:hiv[?scale=F&seed=S&cut=0|1&plasma_atom_volume=V], or a scene file (.json)";
+                         "builtin:hiv[?scale=F&seed=S&cut=0|1&plasma_atom_volume=V], a scene file or cellPACK recipe "
+                         "(.json), or a structure file (.pdb, .cif, ...[?model=N&assembly=N])";
 
 } // namespace
 
@@ -164,7 +166,9 @@ Action addInfoCommand(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand("info", "Validate a scene and print its hierarchy with counts per node");
     cmd->add_option("--scene", *scene, kSceneHelp)->required();
     cmd->add_flag("--json", *json, "Print JSON (stable keys, documented in app/cli/InfoCommand.cpp)");
-    return [scene, json] { return runInfo(*scene, *json); };
+    auto structure = std::make_shared<StructureFlags>();
+    addStructureOptions(*cmd, *structure);
+    return [scene, json, structure] { return runInfo(withStructureFlags(*scene, *structure), *json); };
 }
 
 Action addExportSceneCommand(CLI::App& app) {
@@ -173,7 +177,9 @@ Action addExportSceneCommand(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand("export-scene", "Write any scene (builtin:hiv included) as an editable scene file");
     cmd->add_option("--scene", *scene, kSceneHelp)->required();
     cmd->add_option("--out", *out, "Scene file to write (.json); written atomically")->required();
-    return [scene, out] { return runExport(*scene, *out); };
+    auto structure = std::make_shared<StructureFlags>();
+    addStructureOptions(*cmd, *structure);
+    return [scene, out, structure] { return runExport(withStructureFlags(*scene, *structure), *out); };
 }
 
 } // namespace semshade::cli

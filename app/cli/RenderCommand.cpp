@@ -49,6 +49,7 @@ struct RenderOptions {
     std::string quality;
     std::string shading;
     std::map<std::string, std::string> params; ///< table name → text, from the generated flags
+    StructureFlags structure;
     CLI::Option* distanceOpt = nullptr;
     CLI::Option* orthoOpt = nullptr;
     CLI::Option* viewDirOpt = nullptr;
@@ -132,7 +133,7 @@ int runRender(const RenderOptions& o) {
         if (!o.upOpt->count()) camSpec.up = glm::dvec3(it->up[0], it->up[1], it->up[2]);
     }
 
-    const Scene scene = loadScene(o.scene);
+    const Scene scene = loadScene(withStructureFlags(o.scene, o.structure));
     scene.validate();
     const Camera camera = makeCamera(scene, camSpec, o.width, o.height);
 
@@ -201,7 +202,7 @@ int runRender(const RenderOptions& o) {
 Action addRenderCommand(CLI::App& app) {
     auto o = std::make_shared<RenderOptions>();
     CLI::App* cmd = app.add_subcommand("render", "Render a still image (and any buffer as EXR)");
-    cmd->add_option("--scene", o->scene, "Scene: builtin:hiv[?scale=S&seed=N&cut=0|1], builtin:sphere[?radius=R], builtin:spheres[?atoms=N&seed=S], a scene .json or a cellPACK recipe .json")
+    cmd->add_option("--scene", o->scene, "Scene: builtin:hiv[?scale=S&seed=N&cut=0|1], builtin:sphere[?radius=R], builtin:spheres[?atoms=N&seed=S], a scene .json, a cellPACK recipe .json, or a PDB/mmCIF file[?model=N&assembly=N]")
         ->capture_default_str();
     cmd->add_option("--out", o->out, "Output image, .png (display) or .exr (float)")->required();
     cmd->add_option("--width", o->width, "Image width in pixels")->capture_default_str();
@@ -230,6 +231,7 @@ Action addRenderCommand(CLI::App& app) {
                def.flag(), [o, name](const std::string& v) { o->params[name] = v; }, help)
             ->group("Shading parameters");
     }
+    addStructureOptions(*cmd, o->structure);
     cmd->add_option("--stats", o->stats, "Write frame statistics (device, per-pass ms, memory) as JSON");
     addDeviceOption(*cmd, o->device);
     return [o] { return runRender(*o); };

@@ -1,8 +1,11 @@
 #include "scene/StructureImport.hpp"
 
+#include "io/OneLine.hpp"
+
 #include <gemmi/elem.hpp>
 #include <gemmi/gz.hpp>
 #include <gemmi/mmread.hpp>
+#include <gemmi/polyheur.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -60,24 +63,53 @@ constexpr size_t kPaletteSize = sizeof(kChainPalette) / sizeof(kChainPalette[0])
 
 /// One line: gemmi's messages may hold newlines.
 std::string oneLine(std::string s) {
-    for (char& c : s)
-        if (c == '\n' || c == '\r') c = ' ';
-    while (!s.empty() && s.back() == ' ') s.pop_back();
-    return s;
+    while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+    return io::oneLine(s);
 }
 
 bool finite(const gemmi::Position& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 
+/// Compartment name of an entity: "entity NAME" (gemmi's entity id; for PDB files the chain of
+/// its first SEQRES, "water", or a ligand's residue name), '/' replaced as paths use it.
+std::string entityNodeName(const gemmi::Entity* entity) {
+    if (!entity) return "no entity";
+    std::string name = entity->name;
+    if (!name.empty() && name.back() == '!') name.pop_back(); // gemmi's mark of a ligand entity
+    for (char& c : name)
+        if (c == '/') c = '_';
+    return name.empty() ? "no entity" : "entity " + name;
+}
+
+/// The entity a chain (or the subset of its subchains) belongs to: that of its first polymer
+/// residue, else that of its first residue. Ligands and waters sharing an author chain with a
+/// polymer go with the polymer, since the chain is one template.
+const gemmi::Entity* chainEntity(const gemmi::Structure& st, const gemmi::Chain& chain,
+                                 const std::vector<std::string>* subchains) {
+    const gemmi::Residue* first = nullptr;
+    for (const gemmi::Residue& r : chain.residues) {
+        if (subchains && std::find(subchains->begin(), subchains->end(), r.subchain) == subchains->end()) continue;
+        if (r.entity_type == gemmi::EntityType::Polymer) {
+            first = &r;
+            break;
+        }
+        if (!first) first = &r;
+    }
+    if (!first || first->subchain.empty()) return nullptr;
+    return gemmi::find_entity_of_subchain(first->subchain, st.entities);
+}
+
 struct Builder {
     const std::string& path;
     Scene& scene;
+    const gemmi::Structure& st;
     const gemmi::Model& model;
     std::string entry;
-    uint32_t node = 0;
+    uint32_t node = 0; ///< the structure's compartment
     std::map<std::string, uint32_t> templateByKey; ///< "chainIndex|subchain,subchain" -> template
+    std::map<std::string, uint32_t> nodeByEntity;  ///< compartment name -> node under `node`
 
     [[noreturn]] void fail(const std::string& what) const {
-        throw std::invalid_argument("structure file " + path + ": " + what);
+        throw std::invalid_argument(io::oneLine("structure file " + path + ": " + what));
     }
 
     /// Template for the chain's residues (all, or those whose subchain is listed); returns the
@@ -132,11 +164,22 @@ struct Builder {
         return {index, origin};
     }
 
-    void addInstance(uint32_t templateIndex, glm::dvec3 position, glm::dquat rotation) {
+    /// The entity compartment (a child of the structure's) that holds the chain's instances;
+    /// created on first use, so compartments appear in chain order, coloured from the palette.
+    uint32_t entityNode(size_t chainIndex, const std::vector<std::string>* subchains) {
+        const std::string name = entityNodeName(chainEntity(st, model.chains[chainIndex], subchains));
+        if (const auto it = nodeByEntity.find(name); it != nodeByEntity.end()) return it->second;
+        const PackedColor colour = kChainPalette[(nodeByEntity.size() + 1) % kPaletteSize];
+        const uint32_t n = uint32_t(scene.addNode(name, int(node), colour));
+        nodeByEntity.emplace(name, n);
+        return n;
+    }
+
+    void addInstance(uint32_t templateIndex, uint32_t entityNode, glm::dvec3 position, glm::dquat rotation) {
         if (scene.templates[templateIndex].atoms.empty()) return; // a generator subset with no atoms
         Instance inst;
         inst.templateIndex = templateIndex;
-        inst.node = node;
+        inst.node = entityNode;
         inst.position = position;
         inst.rotation = rotation;
         scene.instances.push_back(inst);
@@ -155,39 +198,39 @@ bool anySubchainMatches(const gemmi::Chain& chain, const std::vector<std::string
 
 bool isStructureFilePath(const std::filesystem::path& path) { return formatOf(path) != Format::None; }
 
-Scene importStructure(const std::string& path, const StructureImportOptions& options) {
-    const auto failWith = [&](const std::string& what) -> void {
-        throw std::invalid_argument("structure file " + path + ": " + what);
-    };
-    const Format format = formatOf(path);
-    if (format == Format::None)
-        failWith("unknown extension (structure files: .pdb, .ent, .cif, .mmcif, optionally .gz)");
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) failWith("no such file");
-    if (std::filesystem::is_directory(path, ec)) failWith("is a directory, not a structure file");
-    if (options.model < 1) failWith("model=" + std::to_string(options.model) + " is not a model number (from 1)");
-    if (options.assembly < 0) failWith("assembly=" + std::to_string(options.assembly) + " is negative");
+namespace {
 
-    gemmi::Structure st;
-    try {
-        st = gemmi::read_structure(gemmi::MaybeGzipped(path),
-                                   format == Format::Pdb ? gemmi::CoorFormat::Pdb : gemmi::CoorFormat::Mmcif);
-    } catch (const std::exception& e) {
-        // gemmi names the file and, for parse errors, the line; keep its text, on one line.
-        std::string msg = oneLine(e.what());
-        if (msg.rfind(path + ":", 0) == 0) msg = msg.substr(path.size() + 1);
-        while (!msg.empty() && msg.front() == ' ') msg.erase(msg.begin());
-        // CIF parse errors read "LINE:COLUMN: what".
-        size_t line = 0, column = 0;
-        int used = 0;
-        if (std::sscanf(msg.c_str(), "%zu:%zu:%n", &line, &column, &used) >= 2 && used > 0)
-            msg = "line " + std::to_string(line) + ", column " + std::to_string(column) + ":" + msg.substr(size_t(used));
-        failWith(msg.empty() ? std::string("unreadable") : msg);
-    }
+[[noreturn]] void failFile(const std::string& path, const std::string& what) {
+    throw std::invalid_argument(io::oneLine("structure file " + path + ": " + what));
+}
+
+void checkOptions(const std::string& path, const StructureImportOptions& options) {
+    if (options.model < 1) failFile(path, "model=" + std::to_string(options.model) + " is not a model number (from 1)");
+    if (options.assembly < 0) failFile(path, "assembly=" + std::to_string(options.assembly) + " is negative");
+}
+
+/// gemmi's exception text as one semshade line: its own copy of the path dropped, CIF
+/// "LINE:COLUMN:" positions spelled out.
+[[noreturn]] void failParse(const std::string& path, const std::exception& e) {
+    std::string msg = oneLine(e.what());
+    if (msg.rfind(path + ":", 0) == 0) msg = msg.substr(path.size() + 1);
+    while (!msg.empty() && msg.front() == ' ') msg.erase(msg.begin());
+    size_t line = 0, column = 0;
+    int used = 0;
+    if (std::sscanf(msg.c_str(), "%zu:%zu:%n", &line, &column, &used) >= 2 && used > 0)
+        msg = "line " + std::to_string(line) + ", column " + std::to_string(column) + ":" + msg.substr(size_t(used));
+    failFile(path, msg.empty() ? std::string("unreadable") : msg);
+}
+
+Scene buildScene(const std::string& path, gemmi::Structure& st, const StructureImportOptions& options) {
+    const auto failWith = [&](const std::string& what) -> void { failFile(path, what); };
+    // Entities for files without them (PDB without SEQRES, mmCIF without _entity): gemmi's
+    // own heuristics, the ones its writers use.
+    gemmi::setup_entities(st);
     if (st.models.empty()) failWith("no atoms (no model found)");
     if (size_t(options.model) > st.models.size())
-        failWith("model=" + std::to_string(options.model) + " but the file has " + std::to_string(st.models.size()) +
-                 " model(s)");
+        failWith("model=" + std::to_string(options.model) + " is out of range: the file has " +
+                 std::to_string(st.models.size()) + " model(s), valid 1-" + std::to_string(st.models.size()));
     const gemmi::Model& model = st.models[size_t(options.model - 1)];
     size_t atomCount = 0;
     for (const gemmi::Chain& c : model.chains)
@@ -196,13 +239,13 @@ Scene importStructure(const std::string& path, const StructureImportOptions& opt
 
     Scene scene;
     scene.name = path;
-    Builder b{path, scene, model, st.name.empty() ? stem(path) : st.name, 0, {}, {}};
+    Builder b{path, scene, st, model, st.name.empty() ? stem(path) : st.name, 0, {}, {}, {}};
     b.node = uint32_t(scene.addNode(b.entry, -1, kChainPalette[0]));
 
     if (options.assembly == 0) {
         for (size_t c = 0; c < model.chains.size(); ++c) {
             const auto [t, origin] = b.chainTemplate(c, nullptr);
-            b.addInstance(t, origin, glm::dquat(1, 0, 0, 0));
+            b.addInstance(t, b.entityNode(c, nullptr), origin, glm::dquat(1, 0, 0, 0));
         }
     } else {
         const std::string id = std::to_string(options.assembly);
@@ -233,8 +276,9 @@ Scene importStructure(const std::string& path, const StructureImportOptions& opt
                     const gemmi::Chain& chain = model.chains[c];
                     const bool whole = all || std::find(gen.chains.begin(), gen.chains.end(), chain.name) != gen.chains.end();
                     if (!whole && (gen.subchains.empty() || !anySubchainMatches(chain, gen.subchains))) continue;
-                    const auto [t, origin] = b.chainTemplate(c, whole ? nullptr : &gen.subchains);
-                    b.addInstance(t, rot * origin + shift, q);
+                    const std::vector<std::string>* subset = whole ? nullptr : &gen.subchains;
+                    const auto [t, origin] = b.chainTemplate(c, subset);
+                    b.addInstance(t, b.entityNode(c, subset), rot * origin + shift, q);
                 }
             }
         if (scene.instances.empty()) failWith("assembly " + id + " selects no atoms of model " + std::to_string(options.model));
@@ -243,6 +287,47 @@ Scene importStructure(const std::string& path, const StructureImportOptions& opt
     scene.finalize();
     scene.validate();
     return scene;
+}
+
+} // namespace
+
+Scene importStructure(const std::string& path, const StructureImportOptions& options) {
+    const Format format = formatOf(path);
+    if (format == Format::None)
+        failFile(path, "unknown extension (structure files: .pdb, .ent, .cif, .mmcif, optionally .gz)");
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) failFile(path, "no such file");
+    if (std::filesystem::is_directory(path, ec)) failFile(path, "is a directory, not a structure file");
+    checkOptions(path, options);
+    gemmi::Structure st;
+    try {
+        st = gemmi::read_structure(gemmi::MaybeGzipped(path),
+                                   format == Format::Pdb ? gemmi::CoorFormat::Pdb : gemmi::CoorFormat::Mmcif);
+    } catch (const std::exception& e) {
+        failParse(path, e);
+    }
+    try {
+        return buildScene(path, st, options);
+    } catch (const std::runtime_error& e) { // gemmi's own failures while mapping
+        failParse(path, e);
+    }
+}
+
+Scene importStructureText(const std::string& text, const std::string& label, bool mmcif,
+                          const StructureImportOptions& options) {
+    checkOptions(label, options);
+    gemmi::Structure st;
+    try {
+        st = mmcif ? gemmi::make_structure(gemmi::cif::read_memory(text.data(), text.size(), label.c_str()))
+                   : gemmi::read_pdb_from_memory(text.data(), text.size(), label);
+    } catch (const std::exception& e) {
+        failParse(label, e);
+    }
+    try {
+        return buildScene(label, st, options);
+    } catch (const std::runtime_error& e) {
+        failParse(label, e);
+    }
 }
 
 MoleculeTemplate importStructureTemplate(const std::string& path, const std::string& name,

@@ -4,10 +4,17 @@
 //   structure   -> one top-level compartment (depth 0) named after the entry: gemmi's structure
 //                  name (mmCIF: the data block name; PDB: gemmi takes the file name, 1ubq.pdb -> 1ubq),
 //                  else the file name without its .gz/.pdb/.ent/.cif/.mmcif extensions.
+//   entity      -> one compartment below the structure's (depth 1), named "entity NAME" after
+//                  gemmi's entity (mmCIF _entity.id: "entity 1"; PDB files: gemmi's
+//                  setup_entities() names polymer entities after the first chain of their
+//                  SEQRES, "entity water", ligands after their residue: "entity ADP"), created in
+//                  chain order. A chain belongs to the entity of its first polymer residue, else
+//                  of its first residue: ligands and waters that share an author chain with a
+//                  polymer stay in that chain's template and compartment.
 //   chain       -> one MoleculeTemplate named "ENTRY/CHAIN" holding every atom of the chain
 //                  (all residues: polymer, ligands and waters; all alternate locations, all
 //                  hydrogens, exactly the atoms gemmi reports), in chain-local coordinates about
-//                  the chain's centroid; plus one Instance in the structure compartment whose
+//                  the chain's centroid; plus one Instance in its entity's compartment whose
 //                  position is that centroid and whose rotation is the identity.
 //   residue     -> not a scene level (the atoms keep file order, so residues stay contiguous).
 //   atom        -> one sphere: radius = gemmi::vdw_radius(element) (Bondi 1964 for the common
@@ -45,6 +52,11 @@ bool isStructureFilePath(const std::filesystem::path& path);
 
 /// Reads a structure file into a finalized Scene (see the mapping above).
 Scene importStructure(const std::string& path, const StructureImportOptions& options = {});
+
+/// importStructure for text in memory (the fuzz targets and their replay test use it): `label`
+/// stands for the path in messages and names the entry when the text has no name of its own.
+Scene importStructureText(const std::string& text, const std::string& label, bool mmcif,
+                          const StructureImportOptions& options = {});
 
 /// One template from a structure file, for scene files' "structure" templates: the atoms of
 /// `chains` (empty: every chain) of model `model`, about their centroid, coloured by chain as
