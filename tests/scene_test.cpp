@@ -654,3 +654,115 @@ TEST(SceneRecipe, BadRecipesNameTheJsonPath) {
                   .find("r.json: /format_version: unsupported cellPACK format '3.0'"),
               std::string::npos);
 }
+
+// tests/data/recipes/nested-recipe.json: a cell (sphere, 420 Å) in a box, holding a nucleus and
+// three vesicles, with interior and surface ingredients at every level.
+TEST(SceneRecipe, NestedCompartmentsAndSurfaceRegions) {
+    const auto path = std::filesystem::path(SEMSHADE_SOURCE_DIR) / "tests/data/recipes/nested-recipe.json";
+    std::ifstream in(path);
+    const nlohmann::json root = nlohmann::json::parse(in);
+    std::vector<RecipeCount> counts;
+    std::vector<RecipeCompartment> comps;
+    const Scene s = packCellpackRecipe(root, "nested-recipe.json", {}, &counts, &comps);
+
+    // Hierarchy: compartments as child nodes, surfaces as "surface" children.
+    for (const char* p : {"space", "space/cell", "space/cell/surface", "space/cell/nucleus", "space/cell/nucleus/surface",
+                          "space/cell/vesicle 1", "space/cell/vesicle 2", "space/cell/vesicle 3",
+                          "space/cell/vesicle 3/surface"})
+        EXPECT_GE(s.findNode(p), 0) << p;
+    EXPECT_EQ(s.nodes.size(), 11u); // space, cell (+surface), nucleus (+surface), 3 vesicles (+3 surfaces)
+    EXPECT_EQ(s.maxDepth(), 3);
+    EXPECT_EQ(s.nodes[size_t(s.findNode("space/cell/nucleus"))].parent, s.findNode("space/cell"));
+
+    // Counts per compartment as the recipe asks; this sparse recipe has room for every copy.
+    std::map<std::string, int> requested, placedByNode, placed;
+    for (const auto& c : counts) {
+        requested[c.compartment + ":" + c.object] += c.requested;
+        placed[c.compartment + ":" + c.object] += c.placed;
+    }
+    EXPECT_EQ(requested["space:plasma_protein"], 40);
+    EXPECT_EQ(requested["space/cell:cytosol_protein"], 45);
+    EXPECT_EQ(requested["space/cell/surface:receptor"], 50);
+    EXPECT_EQ(requested["space/cell/nucleus:chromatin"], 12);
+    EXPECT_EQ(requested["space/cell/nucleus/surface:pore"], 16);
+    for (int v = 1; v <= 3; ++v) {
+        EXPECT_EQ(requested["space/cell/vesicle " + std::to_string(v) + ":protein"], 2);
+        EXPECT_EQ(requested["space/cell/vesicle " + std::to_string(v) + "/surface:coat"], 10);
+    }
+    for (const auto& [k, n] : requested) EXPECT_EQ(placed[k], n) << k;
+    for (const Instance& inst : s.instances) placedByNode[s.path(int(inst.node))]++;
+    for (const auto& [k, n] : placed) EXPECT_EQ(placedByNode[k.substr(0, k.find(':'))] > 0, n > 0) << k;
+
+    // Geometry: every compartment inside its parent, clear of its siblings.
+    std::map<std::string, RecipeCompartment> byPath;
+    for (const auto& c : comps) byPath[c.path] = c;
+    ASSERT_EQ(comps.size(), 6u);
+    const auto& cell = byPath.at("space/cell");
+    EXPECT_DOUBLE_EQ(cell.radius, 420.0);
+    for (const auto& c : comps) {
+        if (c.path == "space" || c.path == "space/cell") continue;
+        EXPECT_LE(glm::length(c.centre - cell.centre) + c.radius, cell.radius + 1e-9) << c.path;
+        for (const auto& o : comps) {
+            if (o.path == c.path || o.path == "space" || o.path == "space/cell") continue;
+            EXPECT_GE(glm::length(c.centre - o.centre), c.radius + o.radius - 1e-9) << c.path << " vs " << o.path;
+        }
+    }
+    for (int a = 0; a < 3; ++a) {
+        EXPECT_GE(cell.centre[a] - cell.radius, -700.0);
+        EXPECT_LE(cell.centre[a] + cell.radius, 700.0);
+    }
+
+    // Surface ingredients sit on their membrane; interior ones lie wholly inside their compartment
+    // and outside the compartments within it; the box's own molecules stay out of the cell.
+    for (const Instance& inst : s.instances) {
+        const std::string node = s.path(int(inst.node));
+        const MoleculeTemplate& t = s.templates[inst.templateIndex];
+        const auto slash = node.rfind("/surface");
+        if (slash != std::string::npos && slash + 8 == node.size()) {
+            const auto& c = byPath.at(node.substr(0, slash));
+            EXPECT_NEAR(glm::length(inst.position - c.centre), c.radius, kRecipeSurfaceTolerance + 1e-9) << node;
+            continue;
+        }
+        const glm::dmat3 m = glm::mat3_cast(inst.rotation);
+        if (node == "space") {
+            for (const auto& a : t.atoms)
+                EXPECT_GE(glm::length(inst.position + m * glm::dvec3(a) - cell.centre), cell.radius + a.w - 1e-6);
+            continue;
+        }
+        const auto& c = byPath.at(node);
+        // Atoms (not the bounding sphere) inside the compartment.
+        for (const auto& a : t.atoms) {
+            const glm::dvec3 w = inst.position + m * glm::dvec3(a);
+            EXPECT_LE(glm::length(w - c.centre) + a.w, c.radius + 1e-6) << node;
+            if (node != "space/cell") continue;
+            for (const auto& o : comps) {
+                if (o.path.rfind("space/cell/", 0) != 0) continue;
+                EXPECT_GE(glm::length(w - o.centre), o.radius + a.w - 1e-6) << o.path;
+            }
+        }
+    }
+    EXPECT_LE(worstOverlap(worldAtoms(s)), 2.0); // the packer's tolerance
+
+    // Deterministic for a seed, different for another.
+    std::string why;
+    EXPECT_TRUE(sameScene(s, packCellpackRecipe(root, "nested-recipe.json"), &why)) << why;
+    RecipeOptions other;
+    other.seed = 2;
+    EXPECT_FALSE(sameScene(s, packCellpackRecipe(root, "nested-recipe.json", other), nullptr));
+}
+
+TEST(SceneRecipe, BadCompartmentsNameTheJsonPath) {
+    const auto dir = std::filesystem::path(SEMSHADE_SOURCE_DIR) / "tests/data/recipes";
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"bad-surface-root.json", "/composition/space/regions/surface: the bounding box has no surface"},
+        {"bad-unknown-entry.json", "/composition/space/regions/interior/0: unknown composition entry 'nowhere'"},
+        {"bad-too-big.json", "/composition/space/regions/interior/0: compartment 'cell' (radius 80"},
+        {"bad-cycle.json", "/composition/b/regions/interior/0: compartment 'a' is listed twice"},
+    };
+    for (const auto& [file, expected] : cases) {
+        const std::string what = errorOf([&] { loadScene((dir / file).string()); });
+        EXPECT_NE(what.find(expected), std::string::npos) << file << ": " << what;
+        EXPECT_NE(what.find(file), std::string::npos) << file << ": " << what;
+        EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+}

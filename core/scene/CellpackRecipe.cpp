@@ -1,5 +1,6 @@
 #include "scene/CellpackRecipe.hpp"
 
+#include "io/OneLine.hpp"
 #include "scene/HivScene.hpp"
 #include "scene/Packer.hpp"
 #include "scene/ProceduralMolecule.hpp"
@@ -71,8 +72,265 @@ bool isCellpackRecipe(const json& root) {
     return root.is_object() && (root.contains("format_version") || root.contains("composition"));
 }
 
+namespace {
+
+/// A placed compartment: the root's bounding box (radius < 0) or a sphere.
+struct Compartment {
+    int node = 0;
+    glm::dvec3 centre{0.0};
+    double radius = -1.0;
+    std::vector<size_t> children;
+    int surfaceNode = -1; ///< "NAME/surface", made for the first surface ingredient
+};
+
+/// An ingredient entry waiting for every compartment to be placed (interiors subtract them).
+struct Ingredient {
+    uint32_t templateIndex = 0;
+    size_t compartment = 0;
+    bool surface = false;
+    int count = 0;
+};
+
+class RecipeBuilder {
+  public:
+    RecipeBuilder(const Ctx& ctx, const json& objects, const json& composition, const RecipeOptions& options,
+                  Scene& scene, glm::dvec3 lo, glm::dvec3 hi)
+        : ctx_(ctx), objects_(objects), composition_(composition), options_(options), scene_(scene), lo_(lo),
+          hi_(hi), placeRng_(options.seed ^ 0xC0FFEEull) {
+        for (const auto& ing : bloodPlasmaRecipe()) known_[ing.name] = &ing;
+    }
+
+    /// Reads entry `id` (placed as compartment `index`) and, recursively, its compartments.
+    void readEntry(const std::string& id, size_t index, int depth) {
+        const std::string ep = "/composition/" + key(id);
+        const json& entry = composition_[id];
+        if (!entry.contains("regions")) return;
+        const json& regions = entry["regions"];
+        for (auto r = regions.begin(); r != regions.end(); ++r) {
+            const std::string regionPtr = ep + "/regions/" + key(r.key());
+            if (!r->is_array()) ctx_.fail(regionPtr, "expected an array");
+            const bool surface = r.key() == "surface";
+            if (!surface && r.key() != "interior")
+                ctx_.fail(regionPtr, "region '" + r.key() + "' is not supported (interior, surface)");
+            if (surface && comps_[index].radius < 0.0)
+                ctx_.fail(regionPtr, "the bounding box has no surface (surface regions belong to compartments)");
+            for (size_t i = 0; i < r->size(); ++i) {
+                const json& item = (*r)[i];
+                const std::string ip = regionPtr + "/" + std::to_string(i);
+                if (item.is_string()) {
+                    const std::string child = item.get<std::string>();
+                    if (!composition_.contains(child)) ctx_.fail(ip, "unknown composition entry '" + child + "'");
+                    const json& ce = composition_[child];
+                    if (ce.contains("regions")) {
+                        if (surface) ctx_.fail(ip, "compartment '" + child + "' cannot sit on a surface");
+                        placeCompartments(child, ip, index, depth + 1);
+                    } else {
+                        addIngredient(ce, "/composition/" + key(child), index, surface);
+                    }
+                } else {
+                    addIngredient(item, ip, index, surface);
+                }
+            }
+        }
+    }
+
+    void addRoot(int node) { comps_.push_back({node, 0.5 * (lo_ + hi_), -1.0, {}, -1}); }
+
+    /// One pack over every ingredient of every compartment.
+    std::vector<PackOutcome> pack(std::vector<std::string>* compartmentOfRequest) {
+        Packer packer(scene_);
+        std::vector<PackRequest> requests;
+        for (const Ingredient& ing : ingredients_) {
+            Compartment& c = comps_[ing.compartment];
+            PackRequest req;
+            req.templateIndex = ing.templateIndex;
+            req.count = ing.count;
+            req.attempts = 200;
+            req.tolerance = 2.0;
+            if (ing.surface) {
+                if (c.surfaceNode < 0)
+                    c.surfaceNode = scene_.addNode("surface", c.node, scene_.nodes[size_t(c.node)].color);
+                req.node = uint32_t(c.surfaceNode);
+                // Centres on the membrane (within kRecipeSurfaceTolerance), +z along the normal.
+                req.volume = shellVolume(c.centre, std::max(0.0, c.radius - kRecipeSurfaceTolerance),
+                                         c.radius + kRecipeSurfaceTolerance);
+                req.containment = Containment::Centre;
+                req.orientation = Orientation::Radial;
+                req.centre = c.centre;
+            } else {
+                req.node = uint32_t(c.node);
+                VolumePtr v = c.radius < 0.0 ? boxVolume(lo_, hi_) : sphereVolume(c.centre, c.radius);
+                for (const size_t k : c.children) v = subtractVolume(v, sphereVolume(comps_[k].centre, comps_[k].radius));
+                req.volume = v;
+                // The bounding box without compartments counts centres, as cellPACK does; a
+                // compartment (or a box holding some) keeps molecules wholly inside, clear of
+                // the compartments within.
+                req.containment =
+                    c.radius < 0.0 && c.children.empty() ? Containment::Centre : Containment::Whole;
+            }
+            requests.push_back(req);
+            if (compartmentOfRequest) compartmentOfRequest->push_back(scene_.path(int(req.node)));
+        }
+        Rng rng(options_.seed);
+        return packer.pack(requests, rng);
+    }
+
+    std::vector<RecipeCompartment> compartments() const {
+        std::vector<RecipeCompartment> out;
+        for (const Compartment& c : comps_) out.push_back({scene_.path(c.node), c.centre, c.radius});
+        return out;
+    }
+
+  private:
+    /// Places the `count` copies of compartment entry `id` inside compartment `parent`.
+    void placeCompartments(const std::string& id, const std::string& ip, size_t parent, int depth) {
+        const std::string ep = "/composition/" + key(id);
+        if (depth > kMaxRecipeDepth)
+            ctx_.fail(ip, "compartments nest deeper than the limit of " + std::to_string(kMaxRecipeDepth));
+        if (!readIds_.insert(id).second) ctx_.fail(ip, "compartment '" + id + "' is listed twice (or inside itself)");
+        const json& entry = composition_[id];
+        if (!entry.contains("object") || !entry["object"].is_string())
+            ctx_.fail(ip, "compartment '" + id + "' needs an 'object' naming its geometry");
+        const std::string objName = entry["object"].get<std::string>();
+        if (!objects_.contains(objName)) ctx_.fail(ep + "/object", "unknown object '" + objName + "'");
+        std::set<std::string> seen;
+        const json obj = resolveObject(ctx_, objects_, objName, seen);
+        const std::string op = "/objects/" + key(objName);
+        if (!obj.contains("radius") || obj["radius"].is_null())
+            ctx_.fail(ip, "compartment '" + id + "': object '" + objName +
+                              "' has no 'radius' (spherical compartments only; mesh geometry is not supported)");
+        const double radius = ctx_.number(obj["radius"], op + "/radius");
+        if (!(radius > 0.0) || radius > 1e6) ctx_.fail(op + "/radius", "a compartment radius must lie in (0, 1e6] Å");
+        long long count = 1;
+        if (entry.contains("count")) {
+            const json& c = entry["count"];
+            if (!c.is_number_integer() || c.get<long long>() < 1) ctx_.fail(ep + "/count", "expected an integer >= 1");
+            count = c.get<long long>();
+        }
+        if (count > kMaxRecipeCompartments - (long long)comps_.size())
+            ctx_.fail(ep + "/count", "more than the limit of " + std::to_string(kMaxRecipeCompartments) + " compartments");
+        const PackedColor colour = colorOf(ctx_, obj.value("color", json()), op + "/color", packColor(160, 160, 160));
+        for (long long k = 0; k < count; ++k) {
+            const Compartment& p = comps_[parent];
+            glm::dvec3 centre;
+            if (!findPlace(parent, radius, centre))
+                ctx_.fail(ip, "compartment '" + id + "' (radius " + std::to_string(radius) + " Å, copy " +
+                                  std::to_string(k + 1) + " of " + std::to_string(count) + ") does not fit in '" +
+                                  scene_.path(p.node) + "' beside its other compartments");
+            const std::string name = count == 1 ? id : id + " " + std::to_string(k + 1);
+            const int node = scene_.addNode(name, p.node, colour);
+            comps_.push_back({node, centre, radius, {}, -1});
+            const size_t index = comps_.size() - 1;
+            comps_[parent].children.push_back(index);
+            readEntry(id, index, depth);
+        }
+    }
+
+    /// A centre for a sphere of `radius` wholly inside compartment `parent`, clear of its other
+    /// compartments: rejection sampling from the parent's own stream.
+    bool findPlace(size_t parent, double radius, glm::dvec3& centre) {
+        const Compartment& p = comps_[parent];
+        for (int attempt = 0; attempt < 500; ++attempt) {
+            if (p.radius < 0.0) {
+                for (int a = 0; a < 3; ++a) {
+                    if (hi_[a] - lo_[a] < 2.0 * radius) return false;
+                    centre[a] = placeRng_.uniform(lo_[a] + radius, hi_[a] - radius);
+                }
+            } else {
+                if (radius > p.radius) return false;
+                centre = p.centre + placeRng_.unitVector() * ((p.radius - radius) * std::cbrt(placeRng_.uniform()));
+            }
+            bool clear = true;
+            for (const size_t s : p.children)
+                clear = clear && glm::length(centre - comps_[s].centre) >= radius + comps_[s].radius;
+            if (clear) return true;
+        }
+        return false;
+    }
+
+    void addIngredient(const json& item, const std::string& ip, size_t compartment, bool surface) {
+        if (!item.is_object() || !item.contains("object") || !item["object"].is_string())
+            ctx_.fail(ip, "expected {\"object\": name, \"count\": n}");
+        const std::string name = item["object"].get<std::string>();
+        if (!objects_.contains(name)) ctx_.fail(ip + "/object", "unknown object '" + name + "'");
+        long long count = 0;
+        if (item.contains("count")) {
+            const json& c = item["count"];
+            if (!c.is_number_integer() || c.get<long long>() < 0) ctx_.fail(ip + "/count", "expected an integer >= 0");
+            count = c.get<long long>();
+        }
+        if (count > options_.maxMolecules - total_) // before adding: no overflow for huge counts
+            ctx_.fail(ip + "/count", "the recipe asks for more than the limit of " +
+                                        std::to_string(options_.maxMolecules) + " molecules");
+        total_ += count;
+        ingredients_.push_back({templateFor(name), compartment, surface, int(count)});
+    }
+
+    uint32_t templateFor(const std::string& name) {
+        if (const auto it = templateOf_.find(name); it != templateOf_.end()) return it->second;
+        std::set<std::string> seen;
+        const json obj = resolveObject(ctx_, objects_, name, seen);
+        const std::string op = "/objects/" + key(name);
+        const auto k = known_.find(name);
+        ProceduralSpec spec;
+        spec.seed = seed_++;
+        spec.atomVolume = options_.atomVolume;
+        spec.roughness = 2.5 * std::max(1.0, std::cbrt(options_.atomVolume / kHeavyAtomVolume));
+        if (obj.contains("radius") && !obj["radius"].is_null()) {
+            const double radius = ctx_.number(obj["radius"], op + "/radius");
+            if (!(radius > 0.0) || radius > 1e4) ctx_.fail(op + "/radius", "must lie in (0, 1e4] Å");
+            spec.massDa = 4.0 / 3.0 * 3.141592653589793 * radius * radius * radius * kProteinDensity /
+                          (kDaltonGrams * 1e24);
+        } else if (k != known_.end()) {
+            spec.massDa = k->second->massDa;
+            spec.shape = k->second->shape;
+            spec.subunits = k->second->subunits;
+            spec.length = k->second->length;
+            spec.density = k->second->density;
+        } else {
+            ctx_.fail(op, "no size for a stand-in: give 'radius' (Å); its atomic structure is not available locally");
+        }
+        spec.color = colorOf(ctx_, obj.value("color", json()), op + "/color",
+                             k != known_.end() ? k->second->color : packColor(200, 200, 200));
+        try {
+            validate(spec);
+        } catch (const std::invalid_argument& e) {
+            ctx_.fail(op, e.what());
+        }
+        scene_.templates.push_back(makeProceduralMolecule(name, spec));
+        const uint32_t index = uint32_t(scene_.templates.size() - 1);
+        templateOf_[name] = index;
+        return index;
+    }
+
+    const Ctx& ctx_;
+    const json& objects_;
+    const json& composition_;
+    const RecipeOptions& options_;
+    Scene& scene_;
+    glm::dvec3 lo_, hi_;
+    Rng placeRng_;
+    std::vector<Compartment> comps_;
+    std::vector<Ingredient> ingredients_;
+    std::map<std::string, uint32_t> templateOf_;
+    std::map<std::string, const PlasmaIngredient*> known_;
+    std::set<std::string> readIds_;
+    long long total_ = 0;
+    uint32_t seed_ = 1;
+};
+
+} // namespace
+
+static Scene packRecipe(const json& root, const std::string& label, const RecipeOptions& options,
+                        std::vector<RecipeCount>* counts, std::vector<RecipeCompartment>* compartments);
+
 Scene packCellpackRecipe(const json& root, const std::string& label, const RecipeOptions& options,
-                         std::vector<RecipeCount>* counts) {
+                         std::vector<RecipeCount>* counts, std::vector<RecipeCompartment>* compartments) {
+    return io::oneLineErrors([&] { return packRecipe(root, label, options, counts, compartments); });
+}
+
+static Scene packRecipe(const json& root, const std::string& label, const RecipeOptions& options,
+                        std::vector<RecipeCount>* counts, std::vector<RecipeCompartment>* compartments) {
     const Ctx ctx{label};
     if (root.contains("format_version")) {
         const json& fv = root["format_version"];
@@ -118,100 +376,21 @@ Scene packCellpackRecipe(const json& root, const std::string& label, const Recip
         ctx.fail("/composition", roots.empty() ? "no root entry (every entry is listed by another)"
                                                : "more than one root entry ('" + roots[0] + "', '" + roots[1] + "')");
     const std::string rootId = roots[0];
-    const std::string rp = "/composition/" + key(rootId);
-    const json& rootEntry = composition[rootId];
 
     Scene scene;
     scene.name = root.contains("name") && root["name"].is_string() ? root["name"].get<std::string>() : label;
-    const uint32_t node = uint32_t(scene.addNode(rootId, -1, packColor(80, 130, 220)));
-    Packer packer(scene);
-    std::vector<PackRequest> requests;
-    std::map<std::string, uint32_t> templateOf;
-    std::map<std::string, const PlasmaIngredient*> known;
-    for (const auto& ing : bloodPlasmaRecipe()) known[ing.name] = &ing;
-    long long total = 0;
-    uint32_t seed = 1;
-
-    if (rootEntry.contains("regions")) {
-        const json& regions = rootEntry["regions"];
-        for (auto r = regions.begin(); r != regions.end(); ++r) {
-            const std::string regionPtr = rp + "/regions/" + key(r.key());
-            if (!r->is_array()) ctx.fail(regionPtr, "expected an array");
-            if (r.key() != "interior")
-                ctx.fail(regionPtr, "region '" + r.key() + "' is not supported yet (only 'interior' of the bounding box)");
-            for (size_t i = 0; i < r->size(); ++i) {
-                const json& item = (*r)[i];
-                const std::string ip = regionPtr + "/" + std::to_string(i);
-                if (item.is_string())
-                    ctx.fail(ip, "compartment '" + item.get<std::string>() +
-                                     "' (with its own geometry) is not supported yet");
-                if (!item.is_object() || !item.contains("object") || !item["object"].is_string())
-                    ctx.fail(ip, "expected {\"object\": name, \"count\": n}");
-                const std::string name = item["object"].get<std::string>();
-                if (!objects.contains(name)) ctx.fail(ip + "/object", "unknown object '" + name + "'");
-                long long count = 0;
-                if (item.contains("count")) {
-                    const json& c = item["count"];
-                    if (!c.is_number_integer() || c.get<long long>() < 0)
-                        ctx.fail(ip + "/count", "expected an integer >= 0");
-                    count = c.get<long long>();
-                }
-                total += count;
-                if (total > kMaxRecipeMolecules)
-                    ctx.fail(ip + "/count", "the recipe asks for more than the limit of " +
-                                                std::to_string(kMaxRecipeMolecules) + " molecules");
-                if (!templateOf.count(name)) {
-                    std::set<std::string> seen;
-                    const json obj = resolveObject(ctx, objects, name, seen);
-                    const std::string op = "/objects/" + key(name);
-                    const auto k = known.find(name);
-                    ProceduralSpec spec;
-                    spec.seed = seed++;
-                    spec.atomVolume = options.atomVolume;
-                    spec.roughness = 2.5 * std::max(1.0, std::cbrt(options.atomVolume / kHeavyAtomVolume));
-                    if (obj.contains("radius") && !obj["radius"].is_null()) {
-                        const double radius = ctx.number(obj["radius"], op + "/radius");
-                        if (!(radius > 0.0) || radius > 1e4) ctx.fail(op + "/radius", "must lie in (0, 1e4] Å");
-                        spec.massDa = 4.0 / 3.0 * 3.141592653589793 * radius * radius * radius * kProteinDensity /
-                                      (kDaltonGrams * 1e24);
-                    } else if (k != known.end()) {
-                        spec.massDa = k->second->massDa;
-                        spec.shape = k->second->shape;
-                        spec.subunits = k->second->subunits;
-                        spec.length = k->second->length;
-                        spec.density = k->second->density;
-                    } else {
-                        ctx.fail(op, "no size for a stand-in: give 'radius' (Å); its atomic structure is not available "
-                                     "locally");
-                    }
-                    spec.color = colorOf(ctx, obj.value("color", json()), op + "/color",
-                                         k != known.end() ? k->second->color : packColor(200, 200, 200));
-                    try {
-                        validate(spec);
-                    } catch (const std::invalid_argument& e) {
-                        ctx.fail(op, e.what());
-                    }
-                    scene.templates.push_back(makeProceduralMolecule(name, spec));
-                    templateOf[name] = uint32_t(scene.templates.size() - 1);
-                }
-                PackRequest req;
-                req.templateIndex = templateOf[name];
-                req.node = node;
-                req.count = int(count);
-                req.volume = boxVolume(lo, hi);
-                req.containment = Containment::Centre; // centres in the box, as cellPACK counts them
-                req.attempts = 200;
-                req.tolerance = 2.0;
-                requests.push_back(req);
-            }
-        }
-    }
-    Rng rng(options.seed);
-    const auto out = packer.pack(requests, rng);
+    RecipeBuilder builder(ctx, objects, composition, options, scene, lo, hi);
+    builder.addRoot(scene.addNode(rootId, -1, packColor(80, 130, 220)));
+    builder.readEntry(rootId, 0, 0);
+    std::vector<std::string> compartmentOf;
+    const auto out = builder.pack(&compartmentOf);
     if (counts) {
         counts->clear();
-        for (const auto& o : out) counts->push_back({scene.templates[o.templateIndex].name, o.requested, o.placed});
+        for (size_t i = 0; i < out.size(); ++i)
+            counts->push_back({scene.templates[out[i].templateIndex].name, out[i].requested, out[i].placed,
+                               compartmentOf[i]});
     }
+    if (compartments) *compartments = builder.compartments();
     scene.finalize();
     return scene;
 }

@@ -3,15 +3,29 @@
 // "composition" is read as a recipe.
 //
 // What is read: `name`, `bounding_box` (Å), `objects` (`color` [r, g, b] in 0–1, `radius` Å,
-// `inherit`), and `composition`: the root entry (the one no other entry lists) becomes the top
-// compartment, named by its id; its `regions.interior` items {object, count} are packed at
-// random into the bounding box (centres inside it, largest first, as builtin:hiv's plasma).
+// `inherit`), and `composition`:
+//   - the root entry (the one no other entry lists) is the bounding box and the top compartment,
+//     named by its id;
+//   - a region item is {object, count} (an ingredient), or a string naming another composition
+//     entry: an ingredient entry {object, count}, or a compartment (an entry with `regions`);
+//   - compartments are spheres: their `object` needs a `radius` (mesh geometry is refused), their
+//     `count` (default 1) copies are placed at random (seeded) wholly inside the parent, clear of
+//     their sibling compartments, each a child node of the parent's node (named by the entry id,
+//     "id 1", "id 2", ... for several copies), and their own regions are read the same way,
+//     nested up to kMaxRecipeDepth;
+//   - `interior` ingredients are packed inside their compartment, outside the compartments
+//     within it: wholly inside for a sphere, centres inside for a bounding box that holds no
+//     compartments (as cellPACK counts them, and as builtin:hiv's plasma);
+//   - `surface` ingredients (compartments only) go to a child node "surface" of the
+//     compartment: centres within kRecipeSurfaceTolerance of the sphere, the molecule's +z
+//     along the outward normal;
+//   - counts are per compartment copy; every molecule of every compartment is packed in one
+//     pass of the packer (largest first, no overlaps beyond its 2 Å tolerance).
 // Molecules are procedural stand-ins (the recipes' atomic structures are not local): sized from
 // the object's `radius` when it has one, else from the mass and shape semshade knows for the
 // ingredient (the blood-plasma ingredients of HivScene.hpp), else the recipe is refused with the
-// object's JSON path. Not yet supported (refused with a message naming the entry): compartments
-// with their own geometry (composition entries with an `object` that hold regions), `surface`
-// and leaflet regions. Limits: 1,000,000 molecules per recipe, counts integers ≥ 0.
+// object's JSON path. Other regions (leaflets, gradients) are refused naming the entry.
+// Limits: 1,000,000 molecules per recipe, 1,000 compartments, counts integers ≥ 0.
 #pragma once
 
 #include "scene/Scene.hpp"
@@ -24,15 +38,27 @@
 namespace semshade {
 
 constexpr long long kMaxRecipeMolecules = 1'000'000;
+constexpr long long kMaxRecipeCompartments = 1'000;
+constexpr int kMaxRecipeDepth = 32;
+constexpr double kRecipeSurfaceTolerance = 1.0; ///< Å: surface ingredients' centres off the sphere
 
 struct RecipeCount {
     std::string object;
     int requested = 0, placed = 0;
+    std::string compartment; ///< node path the molecules went to ("space", "space/cell/surface")
+};
+
+/// Where a compartment went (the root's bounding box has radius < 0).
+struct RecipeCompartment {
+    std::string path;
+    glm::dvec3 centre{0.0};
+    double radius = -1.0;
 };
 
 struct RecipeOptions {
     uint32_t seed = 1;
     double atomVolume = 20.0; ///< Å^3 per sphere of the stand-ins (20 = heavy atoms)
+    long long maxMolecules = kMaxRecipeMolecules; ///< refuse recipes asking for more (fuzzing lowers it)
 };
 
 /// True when a parsed JSON document looks like a cellPACK recipe rather than a scene file.
@@ -40,6 +66,7 @@ bool isCellpackRecipe(const nlohmann::json& root);
 
 /// Builds and packs the recipe. Errors: std::invalid_argument("label: /json/path: what").
 Scene packCellpackRecipe(const nlohmann::json& root, const std::string& label, const RecipeOptions& options = {},
-                         std::vector<RecipeCount>* counts = nullptr);
+                         std::vector<RecipeCount>* counts = nullptr,
+                         std::vector<RecipeCompartment>* compartments = nullptr);
 
 } // namespace semshade
