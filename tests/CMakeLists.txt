@@ -11,10 +11,13 @@ add_executable(semshade_tests
   runtime_test.cpp
   scene_test.cpp
   shadow_test.cpp
-  structure_test.cpp)
+  structure_test.cpp
+  fuzz_replay_test.cpp
+  fuzz/LoaderFuzz.cpp)
 target_link_libraries(semshade_tests PRIVATE semshade_core GTest::gtest)
 target_compile_definitions(semshade_tests PRIVATE SEMSHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_include_directories(semshade_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_include_directories(semshade_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/support
+  ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
 # Kernel binaries cached inside the build tree, never in the user's home, so tests never
 # see binaries from another checkout.
 set(SEMSHADE_TEST_ENV "SEMSHADE_CACHE_DIR=${CMAKE_BINARY_DIR}/kernel-cache;POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
@@ -35,4 +38,10 @@ if(TARGET semshade-studio AND SEMSHADE_XVFB_RUN)
   # Real X events: paint a region in the viewport, Ctrl+S, check the saved preset and a screenshot.
   add_test(NAME studio_e2e COMMAND ${CMAKE_SOURCE_DIR}/tests/studio_e2e.sh $<TARGET_FILE:semshade-studio> ${CMAKE_SOURCE_DIR})
   set_tests_properties(studio_e2e PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}" TIMEOUT 600)
+endif()
+
+# libFuzzer targets of the loaders (clang only, off by default; README "Fuzzing").
+option(SEMSHADE_FUZZ "Build the libFuzzer targets of the loaders (needs clang)" OFF)
+if(SEMSHADE_FUZZ)
+  add_subdirectory(fuzz)
 endif()

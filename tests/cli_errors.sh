@@ -9,6 +9,7 @@ set -uo pipefail
 
 BIN=${1:?usage: cli_errors.sh path/to/semshade}
 BIN=$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")
+SRC=$(cd "$(dirname "$0")/.." && pwd)
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/semshade-cli.XXXXXX")
 trap 'chmod -R u+w "$WORK" 2>/dev/null; rm -rf "$WORK"' EXIT
 
@@ -106,6 +107,44 @@ expect_error "atoms='many'" "${R[@]}" --scene 'builtin:spheres?atoms=many'
 expect_error "$WORK/missing.pdb;no such file" "${R[@]}" --scene "$WORK/missing.pdb"
 printf 'ATOM\n' >"$WORK/existing.pdb"
 expect_error "$WORK/existing.pdb;line 1" "${R[@]}" --scene "$WORK/existing.pdb"
+# Bad input files (README "Bad input"): each names the file and the line or JSON path.
+SD="$SRC/tests/data/scenes"
+RD="$SRC/tests/data/recipes"
+expect_error "bad-truncated.json:3:;not valid JSON" "${R[@]}" --scene "$SD/bad-truncated.json"
+expect_error "bad-binary.json:1:;not valid JSON" "${R[@]}" --scene "$SD/bad-binary.json"
+expect_error "bad-nan.json:2:;not valid JSON" info --scene "$SD/bad-nan.json"
+expect_error "bad-zero-radius.json: /templates/0/spheres/1/3;radius must be > 0" info --scene "$SD/bad-zero-radius.json"
+expect_error "bad-atom-count.json" export-scene --scene "$SD/bad-atom-count.json" --out out.json
+expect_error "$WORK/missing.json;no such file" info --scene "$WORK/missing.json"
+printf 'not a scene\n' >"$WORK/scene.txt"
+expect_error "$WORK/scene.txt;unknown file type" info --scene "$WORK/scene.txt"
+expect_error "bad-unknown-object.json: /composition/space/regions/interior/1/object;unknown object 'nope'" \
+    info --scene "$RD/bad-unknown-object.json"
+expect_error "bad-count.json: /composition/space/regions/interior/0/count;limit of 1000000 molecules" \
+    info --scene "$RD/bad-count.json"
+expect_error "bad-unknown-entry.json: /composition/space/regions/interior/0;unknown composition entry" \
+    info --scene "$RD/bad-unknown-entry.json"
+head -c 512 /bin/sh >"$WORK/binary.cif"
+expect_error "structure file $WORK/binary.cif" info --scene "$WORK/binary.cif"
+head -c 512 /bin/sh >"$WORK/binary.pdb"
+expect_error "structure file $WORK/binary.pdb" info --scene "$WORK/binary.pdb"
+printf 'data_EMPTY\n_entry.id EMPTY\n' >"$WORK/empty.cif"
+expect_error "structure file $WORK/empty.cif;no atoms" info --scene "$WORK/empty.cif"
+printf 'ATOM      1  N   GLY A   1       1.000    nan   3.000  1.00 20.00           N\nEND\n' >"$WORK/nan.pdb"
+expect_error "structure file $WORK/nan.pdb;non-finite" info --scene "$WORK/nan.pdb"
+head -c 2000 /usr/share/freesasa/test-data/1ubq.pdb >"$WORK/truncated.pdb"
+printf 'ATOM      1  N   MET A   1      27.3' >>"$WORK/truncated.pdb"
+expect_error "structure file $WORK/truncated.pdb" info --scene "$WORK/truncated.pdb"
+# --model / --assembly: the flags of file?model=N&assembly=N; ranges named.
+NMR=/usr/share/freesasa/test-data/1d3z.pdb
+BIO=/usr/lib/python3/dist-packages/pdbfixer/tests/data/4JSV.pdb
+expect_error "$NMR;model=11 is out of range;valid 1-10" info --scene "$NMR" --model 11
+expect_error "$NMR;model=11 is out of range;valid 1-10" "${R[@]}" --scene "$NMR" --model 11
+expect_error "--model 0;[1, 1000000]" export-scene --scene "$NMR" --model 0 --out out.json
+expect_error "--model 3;model=2" info --scene "$NMR?model=2" --model 3
+expect_error "$BIO;no assembly 9;assemblies: 1, 2" info --scene "$BIO" --assembly 9
+expect_error "--assembly;only structure files;builtin:sphere" info --scene builtin:sphere --assembly 1
+expect_error "--model;abc" info --scene "$NMR" --model abc
 # Output paths.
 expect_error "out.jpg;.png or .exr" render --out out.jpg
 expect_error "$WORK/no-such-dir/out.png;does not exist" render --out "$WORK/no-such-dir/out.png"
@@ -167,6 +206,23 @@ assert stats["width"] == 96 and stats["height"] == 64, stats
 assert stats["scene"]["atoms"] > 0, stats
 assert stats["gbuffer"]["device_bytes"] > 0, stats
 EOF
+fi
+
+# --model and --assembly give what the spec parameters give.
+cases=$((cases + 1))
+run_as flag "$WORK" info --scene "$NMR" --model 2 --assembly 0 --json
+run_as spec "$WORK" info --scene "$NMR?model=2&assembly=0" --json
+if [ "$(cat "$WORK/flag.rc")" -ne 0 ] || [ "$(cat "$WORK/spec.rc")" -ne 0 ]; then
+    fail "info --model 2: exit $(cat "$WORK/flag.rc"), ?model=2: exit $(cat "$WORK/spec.rc"): $(cat "$WORK/flag.err" "$WORK/spec.err")"
+elif ! python3 - "$WORK/flag.out" "$WORK/spec.out" <<'EOF'; then
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+for j in (a, b):
+    j.pop("load_seconds")
+assert a == b, "flags and spec parameters differ"
+assert a["atoms"] == 1231, a["atoms"]  # ATOM/HETATM records of 1d3z MODEL 2
+EOF
+    fail "info --model 2 differs from ?model=2"
 fi
 
 # --help of every (sub)command exits 0 and prints usage.

@@ -1,6 +1,7 @@
 #include "preset/Preset.hpp"
 
 #include "io/AtomicFile.hpp"
+#include "io/OneLine.hpp"
 #include "preset/ParameterTable.hpp"
 
 #include <nlohmann/json.hpp>
@@ -135,7 +136,13 @@ void parseCamera(const Json& camera, const std::string& source, Settings& s) {
             const Json& v = b[key];
             if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
                 throw std::invalid_argument(at + "/" + key + ": expected an array of 3 numbers");
-            for (int c = 0; c < 3; ++c) out[c] = v[c].get<float>();
+            for (int c = 0; c < 3; ++c) {
+                // Range-checked in double: a float conversion of 1e300 is undefined behaviour.
+                const double x = v[c].get<double>();
+                if (!(std::abs(x) <= 1e30))
+                    throw std::invalid_argument(at + "/" + key + ": components must be finite, |x| <= 1e30");
+                out[c] = float(x);
+            }
             if (out[0] == 0.0f && out[1] == 0.0f && out[2] == 0.0f)
                 throw std::invalid_argument(at + "/" + key + ": must not be the zero vector");
         };
@@ -192,7 +199,8 @@ void parseObject(const Json& obj, std::vector<std::string>& path, const std::str
 
 } // namespace
 
-Settings parsePreset(const std::string& text, const std::string& source, Settings s) {
+/// parsePreset without the one-line guard.
+static Settings parsePresetText(const std::string& text, const std::string& source, Settings s) {
     Json j;
     try {
         j = Json::parse(text);
@@ -202,7 +210,7 @@ Settings parsePreset(const std::string& text, const std::string& source, Setting
     if (!j.is_object()) throw std::invalid_argument(source + ": a preset must be a JSON object");
     if (!j.contains("version")) throw std::invalid_argument(source + ": /version: missing (this build writes " +
                                                             std::to_string(kPresetVersion) + ")");
-    if (!j["version"].is_number_integer() || j["version"].get<int>() != kPresetVersion)
+    if (!j["version"].is_number_integer() || j["version"].get<int64_t>() != kPresetVersion) // int64: 2^32+1 is not 1
         throw std::invalid_argument(source + ": /version: " + j["version"].dump() + " is not supported (expected " +
                                     std::to_string(kPresetVersion) + ")");
     Json rest = j;
@@ -224,6 +232,10 @@ Settings parsePreset(const std::string& text, const std::string& source, Setting
     std::vector<std::string> path;
     parseObject(rest, path, source, s);
     return s;
+}
+
+Settings parsePreset(const std::string& text, const std::string& source, Settings s) {
+    return io::oneLineErrors([&] { return parsePresetText(text, source, std::move(s)); });
 }
 
 Settings loadPreset(const std::filesystem::path& path, Settings base) {

@@ -2,6 +2,7 @@
 #include "scene/StructureImport.hpp"
 
 #include "io/AtomicFile.hpp"
+#include "io/OneLine.hpp"
 #include "scene/CellpackRecipe.hpp"
 #include "scene/ProceduralMolecule.hpp"
 
@@ -302,6 +303,9 @@ void writeCompartments(std::ostringstream& o, const Scene& s, const std::vector<
 
 } // namespace
 
+/// parseSceneJson without the one-line guard.
+static Scene parseSceneText(const std::string& text, const std::string& label);
+
 bool isSceneFilePath(const std::filesystem::path& path) {
     std::string ext = path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
@@ -309,6 +313,10 @@ bool isSceneFilePath(const std::filesystem::path& path) {
 }
 
 Scene parseSceneJson(const std::string& text, const std::string& label) {
+    return io::oneLineErrors([&] { return parseSceneText(text, label); });
+}
+
+Scene parseSceneText(const std::string& text, const std::string& label) {
     const Reader rd(label);
     json root;
     try {
