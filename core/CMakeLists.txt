@@ -29,6 +29,8 @@ add_library(semshade_core STATIC
   passes/OcclusionPass.cpp
   passes/ShadowMarchPass.cpp
   preset/ParameterTable.cpp
+  reference/Bvh.cpp
+  reference/ReferenceTracer.cpp
   preset/Preset.cpp
   render/Camera.cpp
   render/Roofline.cpp

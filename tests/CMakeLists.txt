@@ -8,6 +8,7 @@ add_executable(semshade_tests
   levels_test.cpp
   pipeline_test.cpp
   occlusion_test.cpp
+  reference_test.cpp
   runtime_test.cpp
   scene_test.cpp
   shadow_test.cpp
@@ -45,3 +46,7 @@ option(SEMSHADE_FUZZ "Build the libFuzzer targets of the loaders (needs clang)" 
 if(SEMSHADE_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# bench accuracy --quick on a tiny configuration: output format only, never timings.
+add_test(NAME bench_accuracy_smoke COMMAND ${CMAKE_SOURCE_DIR}/tests/bench_accuracy_smoke.sh $<TARGET_FILE:semshade> ${CMAKE_SOURCE_DIR})
+set_tests_properties(bench_accuracy_smoke PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}" TIMEOUT 600)

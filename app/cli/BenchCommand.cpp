@@ -78,7 +78,11 @@ Action addBenchCommand(CLI::App& app) {
     g->add_option("--atoms", o->atoms, "Comma-separated atom counts")->capture_default_str();
     addDeviceOption(*g, o->device);
     const Action passes = addPassesBenchCommand(*bench);
-    return [o, g, passes] { return g->parsed() ? runGBufferBench(*o) : passes(); };
+    const Action accuracy = addAccuracyBenchCommand(*bench);
+    return [o, g, bench, passes, accuracy] {
+        if (g->parsed()) return runGBufferBench(*o);
+        return bench->got_subcommand("accuracy") ? accuracy() : passes();
+    };
 }
 
 } // namespace semshade::cli

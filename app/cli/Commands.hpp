@@ -19,5 +19,7 @@ Action addClutterCommand(CLI::App& app);
 Action addExportSceneCommand(CLI::App& app);
 /// `bench passes`, registered under the bench subcommand.
 Action addPassesBenchCommand(CLI::App& bench);
+/// `bench accuracy`, registered under the bench subcommand.
+Action addAccuracyBenchCommand(CLI::App& bench);
 
 } // namespace semshade::cli
