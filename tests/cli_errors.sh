@@ -169,6 +169,10 @@ expect_error "--fov" "${R[@]}" --fov 180
 expect_error "--fov;--ortho" "${R[@]}" --fov 30 --ortho 10
 expect_error "--device;no-such-device" "${R[@]}" --device no-such-device
 expect_error "--runs" bench gbuffer --runs 2
+expect_error "--runs" bench accuracy --runs 2
+expect_error "reference mode 'foo';matched" bench accuracy --reference-mode foo
+expect_error "--views;'stage9'" bench accuracy --views stage1,stage9
+expect_error "--reference-rays" bench accuracy --reference-rays 2
 printf '{"version":1,"occlusion":{"samples":999}}' > "$WORK/bad-preset.json"
 expect_error "bad-preset.json: /occlusion/samples;[0, 256]" preset check "$WORK/bad-preset.json"
 expect_error "bad-preset.json: /occlusion/samples" "${R[@]}" --preset "$WORK/bad-preset.json"
@@ -226,7 +230,7 @@ EOF
 fi
 
 # --help of every (sub)command exits 0 and prints usage.
-for cmd in "" devices render bench "bench gbuffer" "bench passes" preset "preset check" "preset diff" info export-scene clutter; do
+for cmd in "" devices render bench "bench gbuffer" "bench passes" "bench accuracy" preset "preset check" "preset diff" info export-scene clutter; do
     cases=$((cases + 1))
     # shellcheck disable=SC2086
     run_in "$WORK" $cmd --help
