@@ -50,3 +50,19 @@ endif()
 # bench accuracy --quick on a tiny configuration: output format only, never timings.
 add_test(NAME bench_accuracy_smoke COMMAND ${CMAKE_SOURCE_DIR}/tests/bench_accuracy_smoke.sh $<TARGET_FILE:semshade> ${CMAKE_SOURCE_DIR})
 set_tests_properties(bench_accuracy_smoke PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}" TIMEOUT 600)
+
+# Feature Congestion against the independent numpy/scipy reference (tests/reference/): a
+# semshade render, a photograph (python-matplotlib-data) and an RGBA splash (pymol-data), each
+# a 320x240 crop: scalar and component means within 1%, every map pixel within 0.01%.
+# Debian's python3 (numpy, scipy, PIL), not whatever python3 comes first on PATH.
+find_program(SEMSHADE_DEBIAN_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT SEMSHADE_DEBIAN_PYTHON3)
+  set(SEMSHADE_DEBIAN_PYTHON3 python3)
+endif()
+add_test(NAME clutter_reference
+  COMMAND ${SEMSHADE_DEBIAN_PYTHON3} ${CMAKE_SOURCE_DIR}/tests/reference/compare_clutter.py $<TARGET_FILE:semshade>
+          --tolerance 0.01 --pixel-tolerance 1e-4
+          ${CMAKE_SOURCE_DIR}/tests/data/readme/builtin-hiv.jpg@320x240+480+240
+          /usr/share/matplotlib/mpl-data/sample_data/grace_hopper.jpg@320x240+96+120
+          /usr/share/pymol/data/pymol/splash.png@320x240+160+120)
+set_tests_properties(clutter_reference PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}" TIMEOUT 300)

@@ -1,9 +1,11 @@
 // Feature Congestion clutter (core/metrics/FeatureCongestion): the regularisers on uniform
 // images, monotonicity in colour noise, separable filters against direct 2-D convolution, the
-// reference's Lab scale, and atomic map writing.
+// reference's Lab scale, straight (not premultiplied) colour from RGBA files, and atomic map
+// writing. The numbers against the independent numpy reference: ctest clutter_reference.
 #include "io/Image.hpp"
 #include "metrics/FeatureCongestion.hpp"
 
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -148,6 +150,32 @@ TEST(ClutterLab, MatchesIndependentlyComputedValues) {
     EXPECT_NEAR(L, 0.0, 1e-12);
     EXPECT_NEAR(A, 0.0, 1e-12);
     EXPECT_NEAR(B, 0.0, 1e-12);
+}
+
+TEST(ClutterInput, RgbaColourIsReadAsStoredNotPremultiplied) {
+    // The reference (cv2.imread) drops alpha and keeps the stored colour; OIIO premultiplies
+    // unless asked not to. A PNG with colour (204, 102, 51) at alpha 128, written unassociated.
+    const auto path =
+        std::filesystem::temp_directory_path() / ("semshade_rgba_" + std::to_string(::getpid()) + ".png");
+    {
+        auto out = OIIO::ImageOutput::create(path.string());
+        ASSERT_TRUE(out);
+        OIIO::ImageSpec spec(4, 3, 4, OIIO::TypeDesc::UINT8);
+        spec.attribute("oiio:UnassociatedAlpha", 1);
+        std::vector<uint8_t> px(4 * 3 * 4);
+        for (size_t i = 0; i < px.size(); i += 4) px[i] = 204, px[i + 1] = 102, px[i + 2] = 51, px[i + 3] = 128;
+        ASSERT_TRUE(out->open(path.string(), spec));
+        ASSERT_TRUE(out->write_image(OIIO::TypeDesc::UINT8, px.data()));
+        ASSERT_TRUE(out->close());
+    }
+    const io::Image straight = io::readImage(path, true), premultiplied = io::readImage(path);
+    std::filesystem::remove(path);
+    ASSERT_EQ(straight.channelCount(), 4);
+    EXPECT_FLOAT_EQ(straight.floats[0], 204.0f / 255.0f);
+    EXPECT_FLOAT_EQ(straight.floats[1], 102.0f / 255.0f);
+    EXPECT_FLOAT_EQ(straight.floats[2], 51.0f / 255.0f);
+    // What it guards against (OIIO premultiplies in 8 bits: 204·128/255 → 102).
+    EXPECT_NEAR(premultiplied.floats[0], 204.0f / 255.0f * 128.0f / 255.0f, 2.0f / 255.0f);
 }
 
 TEST(ClutterMap, IsWrittenAtomically) {

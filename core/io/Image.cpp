@@ -53,8 +53,10 @@ void writeImage(const std::filesystem::path& path, const Image& image) {
     });
 }
 
-Image readImage(const std::filesystem::path& path) {
-    auto in = OIIO::ImageInput::open(path.string());
+Image readImage(const std::filesystem::path& path, bool straightColour) {
+    OIIO::ImageSpec config;
+    if (straightColour) config.attribute("oiio:UnassociatedAlpha", 1);
+    auto in = OIIO::ImageInput::open(path.string(), &config);
     if (!in) throw std::runtime_error(path.string() + ": " + OIIO::geterror());
     const OIIO::ImageSpec& spec = in->spec();
     Image img;

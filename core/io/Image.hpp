@@ -27,7 +27,9 @@ bool isSupportedImagePath(const std::filesystem::path& path);
 /// (already display-encoded) and quantises to 8 bits. Atomic; throws naming the path.
 void writeImage(const std::filesystem::path& path, const Image& image);
 
-/// Reads any image OIIO knows, as float channels (tests and tools).
-Image readImage(const std::filesystem::path& path);
+/// Reads any image OIIO knows, as float channels (tests and tools). OIIO premultiplies colour
+/// by alpha when it reads PNG/TIFF; `straightColour` asks for the colour as stored instead
+/// (what image metrics such as Feature Congestion, which ignore alpha, must see).
+Image readImage(const std::filesystem::path& path, bool straightColour = false);
 
 } // namespace semshade::io

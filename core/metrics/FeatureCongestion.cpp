@@ -78,19 +78,21 @@ Plane reduceWith(const Plane& in, const std::vector<double>& k) {
     return subsample(fc::filterCols(t, k), false, true);
 }
 
-/// pyrtools upConv with the 5-tap [0.05 0.25 0.4 0.25 0.05] per axis, step 2, start 0, edges
-/// reflected about the first and last coarse samples. 1-D along x then y.
+/// pyrtools upConv with the 5-tap [0.05 0.25 0.4 0.25 0.05] per axis, step 2, start 0 and
+/// 'reflect1' edges. upConv folds the filter at the borders of the *upsampled* grid: the result
+/// is the zero-inserted grid (coarse sample s at fine 2s, length 2n) reflected about its own
+/// first and last samples, then filtered. At the far end the mirror is fine 2n−1, an empty
+/// position, so the virtual sample beyond the edge repeats the last coarse one. 1-D along x
+/// then y.
 Plane upsample(const Plane& in) {
     static const double f[5] = {0.05, 0.25, 0.4, 0.25, 0.05};
     const auto up1 = [&](const double* src, int n, int stride, double* dst, int dstStride) {
-        // Output o = sum over coarse samples s of f[o - 2 s + 2] * src[s], with src reflected.
         for (int o = 0; o < 2 * n; ++o) {
             double acc = 0.0;
             for (int j = 0; j < 5; ++j) {
-                const int pos = o + 2 - j; // fine-grid position of the tap
+                const int pos = reflect(o + 2 - j, 2 * n); // fine-grid position of the tap
                 if (pos % 2 != 0) continue;
-                const int s = reflect(pos / 2, n);
-                acc += f[j] * src[size_t(s) * stride];
+                acc += f[j] * src[size_t(pos / 2) * stride];
             }
             dst[size_t(o) * dstStride] = acc;
         }

@@ -17,23 +17,32 @@
 //     squared, pooled with σ=1.75 (expand then reduce), opponent energies (H−V, R−L) divided by
 //     the sum of the four + 1, their 2×2 covariance pooled with σ=14 (half-support 28) + 0.001,
 //     clutter = det^(1/4);
-//   - collapse over scales by the per-pixel maximum after upsampling coarser levels (zero
-//     insertion, [0.05 0.25 0.4 0.25 0.05] per axis, reflected borders). As in the reference,
+//   - collapse over scales by the per-pixel maximum after upsampling coarser levels (pyrtools'
+//     upConv: zero insertion, [0.05 0.25 0.4 0.25 0.05] per axis, the upsampled grid reflected
+//     about its own first and last samples — 'reflect1'). As in the reference,
 //     that filter sums to 1 over the zero-inserted grid, so a coarser level enters the maximum
 //     at a quarter of its value per octave;
 //   - map = colour/0.2088 + contrast/0.0660 + orientation/0.0269; scalar = mean (Minkowski p=1).
 // A uniform image gives 1.248283 (the regularisers alone).
 //
+// Checked against an independent numpy/scipy reference written from the MATLAB code and the
+// Python port (tests/reference/feature_congestion.py; ctest clutter_reference): scalar, component
+// means and every map pixel agree to < 1e-5 relative on renders, photographs and RGBA images.
+//
 // Deliberate deviations / known differences from the reference:
-//   - Input: float RGB in [0,1] (8-bit PNGs read as k/255, identical to RGB/255); values are
+//   - Input: float RGB in [0,1] (8-bit files read as k/255, identical to RGB/255); values are
 //     clamped to [0,1]; a single-channel image is used as grey RGB (the reference computes only
-//     contrast clutter for grey input); channels beyond the third (alpha) are ignored.
+//     contrast clutter for grey input); alpha is ignored and colour read as stored, not
+//     premultiplied (as the port's cv2.imread).
+//   - Lab uses the Python port's constants (6-digit sRGB matrix, Zn = 108.833, '>=' thresholds).
+//     The MATLAB file's RGB2Lab has a 4-digit matrix, Zn = 108.883 and '>': −0.002% on the
+//     scalar of the README render and of a photograph.
 //   - Diagonal DOOG kernels use Keys cubic convolution (a = −0.5, zero outside), MATLAB's
-//     imrotate 'bicubic'; the Python port's skimage rotation differs slightly in interpolation.
-//   - The collapse's upsampling reflects about the first and last coarse samples (reflect1 on
-//     the coarse grid); only the outermost output row/column can differ from pyrtools' upConv.
-//   - Everything is computed in double precision (MATLAB's default; the Python port's Lab is
-//     float32).
+//     imrotate 'bicubic' 'crop'. The port's skimage wrapper fills outside with the kernel's
+//     minimum and clips to the kernel's range: +0.015–0.025% on the scalar (reference option
+//     --rotation skimage).
+//   - Everything is computed in double precision (MATLAB's default; the Python port rounds Lab
+//     to float32).
 #pragma once
 
 #include <filesystem>
@@ -53,9 +62,9 @@ struct Plane {
 
 struct FeatureCongestion {
     int width = 0, height = 0;
-    double clutter = 0.0;                            ///< Minkowski mean (p = 1) of the map
+    double clutter = 0.0;                                        ///< Minkowski mean (p = 1) of the map
     double colorMean = 0, contrastMean = 0, orientationMean = 0; ///< means of the collapsed maps
-    std::vector<float> map;                          ///< width × height combined clutter map
+    std::vector<float> map;                                      ///< width × height combined clutter map
 };
 
 /// Feature Congestion of an interleaved float image (`channels` per pixel, RGB in [0,1]).
