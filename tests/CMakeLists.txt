@@ -66,3 +66,7 @@ add_test(NAME clutter_reference
           /usr/share/matplotlib/mpl-data/sample_data/grace_hopper.jpg@320x240+96+120
           /usr/share/pymol/data/pymol/splash.png@320x240+160+120)
 set_tests_properties(clutter_reference PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}" TIMEOUT 300)
+
+# experiment clutter-zoom at 96x54: files, CSV/Markdown format, sheet and plot, bad --size; no timings.
+add_test(NAME clutter_zoom_smoke COMMAND ${CMAKE_SOURCE_DIR}/tests/clutter_zoom_smoke.sh $<TARGET_FILE:semshade>)
+set_tests_properties(clutter_zoom_smoke PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}" TIMEOUT 600)

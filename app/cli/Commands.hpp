@@ -17,6 +17,7 @@ Action addPresetCommand(CLI::App& app);
 Action addInfoCommand(CLI::App& app);
 Action addClutterCommand(CLI::App& app);
 Action addExportSceneCommand(CLI::App& app);
+Action addExperimentCommand(CLI::App& app);
 /// `bench passes`, registered under the bench subcommand.
 Action addPassesBenchCommand(CLI::App& bench);
 /// `bench accuracy`, registered under the bench subcommand.

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
     add(semshade::cli::addExportSceneCommand(app));
     add(semshade::cli::addPresetCommand(app));
     add(semshade::cli::addClutterCommand(app));
+    add(semshade::cli::addExperimentCommand(app));
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -1,0 +1,331 @@
+// semshade experiment clutter-zoom: the paper's Fig. 5. The default scene rendered at the four
+// zoom stages of presets/hiv-zoom-{1..4}.json (their camera bookmarks stage1..4 span the depth
+// thresholds) with four looks — SSAO baseline, semantic SSDO, semantic SSDO + shadows and flat —
+// each measured with Feature Congestion (core/metrics). Writes, all atomically, into --out:
+//   zoomN-CONFIG.png        the 16 renders (the measured pixels: `semshade clutter` on a file
+//                           gives the CSV's number)
+//   clutter-zoom.csv        zoom,distance,config,clutter,color,contrast,orientation,image
+//   clutter-zoom.md         a Markdown table, configurations × zoom levels
+//   clutter-zoom-sheet.png  contact sheet: rows = configuration, columns = zoom, value under each
+//   clutter-zoom-plot.png   clutter vs zoom per configuration (app/cli/plot_clutter_zoom.py,
+//                           matplotlib), unless --no-plot
+#include "CliUtil.hpp"
+#include "Commands.hpp"
+#include "cl/Context.hpp"
+#include "io/AtomicFile.hpp"
+#include "io/Image.hpp"
+#include "metrics/FeatureCongestion.hpp"
+#include "preset/Preset.hpp"
+#include "render/Renderer.hpp"
+#include "scene/SceneSource.hpp"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <malloc.h>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace semshade::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Config {
+    const char* key;    ///< file-name part and CSV value
+    const char* label;  ///< contact sheet / table / plot
+    const char* preset; ///< shipped preset laid over the zoom stage's preset
+};
+
+// The stage presets carry the camera, the thresholds and the radii; each configuration changes
+// only the shading mode and the shadow / bounce strengths, so the four looks differ in nothing
+// else. "semantic" keeps the stage's bounce (SSDO's colour bleeding) and drops the shadows.
+constexpr Config kConfigs[] = {
+    {"ssao", "SSAO baseline", "ssao-baseline"},
+    {"semantic", "semantic SSDO", "semantic"},
+    {"semantic-shadows", "semantic SSDO + shadows", "semantic-shadows"},
+    {"flat", "flat (reference)", "flat"},
+};
+constexpr int kZoomLevels = 4;
+
+struct Measurement {
+    int zoom = 0;
+    double distance = 0.0;
+    const Config* config = nullptr;
+    metrics::FeatureCongestion fc;
+    std::string image; ///< file name inside --out
+    io::Image pixels;  ///< the 8-bit-quantised display image that was measured
+};
+
+struct ExperimentOptions {
+    std::string out = "clutter-zoom";
+    std::string size = "1280x720";
+    std::string scene = "builtin:hiv";
+    std::string device;
+    bool noPlot = false;
+};
+
+void parseSize(const std::string& text, int& w, int& h) {
+    const auto x = text.find('x');
+    try {
+        size_t used = 0;
+        if (x == std::string::npos) throw std::invalid_argument("");
+        w = std::stoi(text.substr(0, x), &used);
+        if (used != x) throw std::invalid_argument("");
+        h = std::stoi(text.substr(x + 1), &used);
+        if (used != text.size() - x - 1) throw std::invalid_argument("");
+    } catch (const std::logic_error&) {
+        throw std::invalid_argument("--size " + text + ": expected WIDTHxHEIGHT, e.g. 1280x720");
+    }
+    if (w < 16 || h < 16 || w > 8192 || h > 8192)
+        throw std::invalid_argument("--size " + text + ": each side must be 16..8192 pixels");
+}
+
+fs::path shippedPreset(const std::string& name) {
+    const fs::path p = fs::path(SEMSHADE_PRESET_DIR) / (name + ".json");
+    if (!fs::exists(p)) throw std::runtime_error(p.string() + ": shipped preset missing");
+    return p;
+}
+
+/// The display image as the PNG stores it (k/255), so the measurement is that of the file.
+io::Image quantised(io::Image img) {
+    for (float& v : img.floats)
+        v = float(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)) / 255.0f;
+    return img;
+}
+
+std::string fixed(double v, int digits) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+    return buf;
+}
+
+std::string csvOf(const std::vector<Measurement>& ms) {
+    std::ostringstream s;
+    s << "zoom,distance,config,clutter,color,contrast,orientation,image\n";
+    for (const auto& m : ms)
+        s << m.zoom << "," << fixed(m.distance, 1) << "," << m.config->key << "," << fixed(m.fc.clutter, 6)
+          << "," << fixed(m.fc.colorMean, 6) << "," << fixed(m.fc.contrastMean, 6) << ","
+          << fixed(m.fc.orientationMean, 6) << "," << m.image << "\n";
+    return s.str();
+}
+
+const Measurement& find(const std::vector<Measurement>& ms, int zoom, const Config& c) {
+    for (const auto& m : ms)
+        if (m.zoom == zoom && m.config == &c) return m;
+    throw std::logic_error("clutter-zoom: missing measurement");
+}
+
+std::string markdownOf(const std::vector<Measurement>& ms, int w, int h) {
+    std::ostringstream s;
+    s << "Feature Congestion (Rosenholtz et al. 2007) of builtin:hiv at " << w << "x" << h << "\n\n";
+    s << "| configuration |";
+    for (int z = 1; z <= kZoomLevels; ++z)
+        s << " zoom " << z << " (" << fixed(find(ms, z, kConfigs[0]).distance, 0) << " Å) |";
+    s << "\n|---|";
+    for (int z = 1; z <= kZoomLevels; ++z)
+        s << "---:|";
+    s << "\n";
+    for (const auto& c : kConfigs) {
+        s << "| " << c.label << " |";
+        for (int z = 1; z <= kZoomLevels; ++z)
+            s << " " << fixed(find(ms, z, c).fc.clutter, 3) << " |";
+        s << "\n";
+    }
+    s << "| semantic SSDO / SSAO |";
+    for (int z = 1; z <= kZoomLevels; ++z)
+        s << " " << fixed(find(ms, z, kConfigs[1]).fc.clutter / find(ms, z, kConfigs[0]).fc.clutter, 3)
+          << " |";
+    s << "\n";
+    return s.str();
+}
+
+constexpr const char* kFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"; // fonts-dejavu-core
+
+void text(OIIO::ImageBuf& buf, int x, int y, const std::string& t, int size, float grey,
+          OIIO::ImageBufAlgo::TextAlignX align = OIIO::ImageBufAlgo::TextAlignX::Left) {
+    const float colour[3] = {grey, grey, grey};
+    if (!OIIO::ImageBufAlgo::render_text(buf, x, y, t, size, kFont, colour, align))
+        throw std::runtime_error(std::string("contact sheet: cannot draw text with ") + kFont + ": " +
+                                 buf.geterror());
+}
+
+int textWidth(const std::string& t, int size) {
+    const OIIO::ROI r = OIIO::ImageBufAlgo::text_size(t, size, kFont);
+    if (!r.defined())
+        throw std::runtime_error(std::string("contact sheet: cannot measure text with ") + kFont);
+    return r.width();
+}
+
+/// "6000 Å" as "600 nm": OIIO's text renderer draws one glyph per byte, so no 'Å' on the sheet.
+std::string nanometres(double angstrom) {
+    return fixed(angstrom / 10.0, 0) + " nm";
+}
+
+/// Rows = configuration, columns = zoom level; under each thumbnail its clutter value.
+io::Image contactSheet(const std::vector<Measurement>& ms, int w, int h) {
+    const int font = 15, pad = 8;
+    const int thumbW = std::min(w, 320), thumbH = std::max(1, int(std::lround(double(h) * thumbW / w)));
+    int colW = std::max(thumbW, textWidth("clutter 88.888", font) + 2 * pad), left = 0;
+    for (int z = 1; z <= kZoomLevels; ++z)
+        colW =
+            std::max(colW, textWidth("zoom 4 (" + nanometres(find(ms, z, kConfigs[0]).distance) + ")", font) +
+                               2 * pad);
+    for (const auto& c : kConfigs)
+        left = std::max(left, textWidth(c.label, font) + 2 * pad);
+    const int top = font + 2 * pad, label = font + 2 * pad, rowH = thumbH + label;
+    const int sheetW = left + kZoomLevels * colW + pad, sheetH = top + int(std::size(kConfigs)) * rowH;
+    OIIO::ImageBuf sheet(OIIO::ImageSpec(sheetW, sheetH, 3, OIIO::TypeDesc::FLOAT));
+    const float background[3] = {1.0f, 1.0f, 1.0f};
+    OIIO::ImageBufAlgo::fill(sheet, background);
+    const auto centre = OIIO::ImageBufAlgo::TextAlignX::Center;
+    for (int z = 1; z <= kZoomLevels; ++z)
+        text(sheet, left + (z - 1) * colW + colW / 2, top - pad,
+             "zoom " + std::to_string(z) + " (" + nanometres(find(ms, z, kConfigs[0]).distance) + ")", font,
+             0.1f, centre);
+    for (size_t row = 0; row < std::size(kConfigs); ++row) {
+        const Config& c = kConfigs[row];
+        const int y0 = top + int(row) * rowH;
+        text(sheet, pad, y0 + thumbH / 2 + font / 2, c.label, font, 0.1f);
+        for (int z = 1; z <= kZoomLevels; ++z) {
+            const Measurement& m = find(ms, z, c);
+            OIIO::ImageBuf full(OIIO::ImageSpec(m.pixels.width, m.pixels.height, 3, OIIO::TypeDesc::FLOAT),
+                                const_cast<float*>(m.pixels.floats.data()));
+            OIIO::ImageBuf thumb =
+                OIIO::ImageBufAlgo::resize(full, "", 0.0f, OIIO::ROI(0, thumbW, 0, thumbH, 0, 1, 0, 3));
+            const int x0 = left + (z - 1) * colW + (colW - thumbW) / 2;
+            if (thumb.has_error() || !OIIO::ImageBufAlgo::paste(sheet, x0, y0, 0, 0, thumb))
+                throw std::runtime_error("contact sheet: " + thumb.geterror() + sheet.geterror());
+            text(sheet, left + (z - 1) * colW + colW / 2, y0 + thumbH + font + pad / 2,
+                 "clutter " + fixed(m.fc.clutter, 3), font, 0.1f, centre);
+        }
+    }
+    io::Image img;
+    img.width = sheetW;
+    img.height = sheetH;
+    img.channels = {"R", "G", "B"};
+    img.floats.resize(size_t(sheetW) * sheetH * 3);
+    if (!sheet.get_pixels(OIIO::ROI(0, sheetW, 0, sheetH, 0, 1, 0, 3), OIIO::TypeDesc::FLOAT,
+                          img.floats.data()))
+        throw std::runtime_error("contact sheet: " + sheet.geterror());
+    return img;
+}
+
+/// Shell-quotes one argument for std::system.
+std::string quoted(const std::string& s) {
+    std::string q = "'";
+    for (char ch : s)
+        q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+    return q + "'";
+}
+
+int runClutterZoom(const ExperimentOptions& o) {
+    mallopt(M_MMAP_THRESHOLD, 1 << 30); // see ClutterCommand: many image-sized planes
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    int w = 0, h = 0;
+    parseSize(o.size, w, h);
+    const fs::path out = o.out;
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    if (ec || !fs::is_directory(out))
+        throw std::runtime_error("--out " + o.out + ": cannot create the directory");
+    io::checkWritableTarget(out / "clutter-zoom.csv");
+    const fs::path plotScript = fs::path(SEMSHADE_SOURCE_DIR) / "app" / "cli" / "plot_clutter_zoom.py";
+    if (!o.noPlot && !fs::exists(plotScript))
+        throw std::runtime_error(plotScript.string() + ": plot script missing");
+
+    std::printf("clutter-zoom: loading %s\n", o.scene.c_str());
+    std::fflush(stdout);
+    const Scene scene = loadScene(o.scene);
+    scene.validate();
+    cl::Context ctx(cl::selectDevice(o.device));
+    Renderer renderer(ctx, scene);
+
+    std::vector<Measurement> ms;
+    const int total = kZoomLevels * int(std::size(kConfigs));
+    for (int z = 1; z <= kZoomLevels; ++z) {
+        const std::string stageName = "hiv-zoom-" + std::to_string(z);
+        const Settings stage = loadPreset(shippedPreset(stageName));
+        const std::string bookmark = "stage" + std::to_string(z);
+        const auto it = std::find_if(stage.bookmarks.begin(), stage.bookmarks.end(),
+                                     [&](const CameraBookmark& b) { return b.name == bookmark; });
+        if (it == stage.bookmarks.end())
+            throw std::runtime_error(shippedPreset(stageName).string() + ": no camera bookmark '" + bookmark +
+                                     "'");
+        CameraSpec spec;
+        spec.distance = it->distance;
+        spec.viewDir = glm::dvec3(it->viewDir[0], it->viewDir[1], it->viewDir[2]);
+        spec.up = glm::dvec3(it->up[0], it->up[1], it->up[2]);
+        const Camera camera = makeCamera(scene, spec, w, h);
+        for (const Config& c : kConfigs) {
+            const auto t0 = std::chrono::steady_clock::now();
+            renderer.setSettings(loadPreset(shippedPreset(c.preset), stage));
+            renderer.render(camera, FrameSize::of(w, h));
+            Measurement m;
+            m.zoom = z;
+            m.distance = it->distance;
+            m.config = &c;
+            m.pixels = quantised(renderer.readAov("final"));
+            m.image = "zoom" + std::to_string(z) + "-" + c.key + ".png";
+            io::writeImage(out / m.image, m.pixels);
+            const auto t1 = std::chrono::steady_clock::now();
+            m.fc = metrics::featureCongestion(m.pixels.width, m.pixels.height, m.pixels.channelCount(),
+                                              m.pixels.floats.data());
+            const auto t2 = std::chrono::steady_clock::now();
+            std::printf(
+                "[%2zu/%d] zoom %d (%.0f Å) %-24s clutter %.4f  (render %.2f s, clutter %.2f s) -> %s\n",
+                ms.size() + 1, total, z, it->distance, c.label, m.fc.clutter,
+                std::chrono::duration<double>(t1 - t0).count(),
+                std::chrono::duration<double>(t2 - t1).count(), (out / m.image).c_str());
+            std::fflush(stdout);
+            ms.push_back(std::move(m));
+        }
+    }
+
+    const fs::path csv = out / "clutter-zoom.csv", md = out / "clutter-zoom.md",
+                   sheet = out / "clutter-zoom-sheet.png";
+    io::writeFileAtomically(csv, csvOf(ms));
+    io::writeFileAtomically(md, markdownOf(ms, w, h));
+    io::writeImage(sheet, contactSheet(ms, w, h));
+    std::printf("wrote %s\nwrote %s\nwrote %s\n", csv.c_str(), md.c_str(), sheet.c_str());
+    if (!o.noPlot) {
+        const fs::path plot = out / "clutter-zoom-plot.png";
+        const std::string cmd = quoted(SEMSHADE_PYTHON3) + " " + quoted(plotScript.string()) + " " +
+                                quoted(csv.string()) + " " + quoted(plot.string());
+        std::fflush(stdout);
+        if (std::system(cmd.c_str()) != 0)
+            throw std::runtime_error("plot failed: " + cmd +
+                                     " (needs python3-matplotlib; --no-plot skips it)");
+        std::printf("wrote %s\n", plot.c_str());
+    }
+    std::printf("%s", markdownOf(ms, w, h).c_str());
+    return 0;
+}
+
+} // namespace
+
+Action addExperimentCommand(CLI::App& app) {
+    auto o = std::make_shared<ExperimentOptions>();
+    CLI::App* cmd = app.add_subcommand("experiment", "Reproduce an experiment of the paper");
+    cmd->require_subcommand(1);
+    CLI::App* zoom = cmd->add_subcommand(
+        "clutter-zoom",
+        "Fig. 5: Feature Congestion of SSAO, semantic SSDO (+ shadows) and flat at four zoom levels");
+    zoom->add_option("--out", o->out, "Output directory (created)")->capture_default_str();
+    zoom->add_option("--size", o->size, "Render size WIDTHxHEIGHT")->capture_default_str();
+    zoom->add_option("--scene", o->scene, "Scene (the zoom presets are made for builtin:hiv)")
+        ->capture_default_str();
+    zoom->add_flag("--no-plot", o->noPlot, "Skip the matplotlib line plot");
+    addDeviceOption(*zoom, o->device);
+    return [o] { return runClutterZoom(*o); };
+}
+
+} // namespace semshade::cli
