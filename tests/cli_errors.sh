@@ -124,6 +124,13 @@ expect_error "bad-count.json: /composition/space/regions/interior/0/count;limit 
     info --scene "$RD/bad-count.json"
 expect_error "bad-unknown-entry.json: /composition/space/regions/interior/0;unknown composition entry" \
     info --scene "$RD/bad-unknown-entry.json"
+printf '{"format_version": "2.1", "bounding_box": [[0, 0, 0], [100, 100, 100]], "objects": {"a": {"radius": 0}},
+ "composition": {"space": {"regions": {"interior": [{"object": "a", "count": 3}]}}}}' >"$WORK/zero-radius-recipe.json"
+expect_error "zero-radius-recipe.json: /objects/a/radius;(0, 1e4]" info --scene "$WORK/zero-radius-recipe.json"
+printf '{"format_version": "2.1", "bounding_box": [[0, 0, 0], [100, 100, 100]], "objects": {"b": {"radius": 1}},
+ "composition": {"space": {"regions": {"interior": ["v"]}}, "v": {"object": "b", "count": 5000, "regions": {}}}}' \
+    >"$WORK/many-compartments.json"
+expect_error "many-compartments.json: /composition/v/count;limit of 1000 compartments" info --scene "$WORK/many-compartments.json"
 head -c 512 /bin/sh >"$WORK/binary.cif"
 expect_error "structure file $WORK/binary.cif" info --scene "$WORK/binary.cif"
 head -c 512 /bin/sh >"$WORK/binary.pdb"

@@ -204,7 +204,7 @@ static Settings parsePresetText(const std::string& text, const std::string& sour
     Json j;
     try {
         j = Json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) { // syntax, and out_of_range for numbers like 1e999
         throw std::invalid_argument(source + ": invalid JSON: " + e.what());
     }
     if (!j.is_object()) throw std::invalid_argument(source + ": a preset must be a JSON object");

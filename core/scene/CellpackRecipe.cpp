@@ -354,6 +354,8 @@ static Scene packRecipe(const json& root, const std::string& label, const Recipe
         lo[i] = ctx.number(bb[0][size_t(i)], "/bounding_box/0/" + std::to_string(i));
         hi[i] = ctx.number(bb[1][size_t(i)], "/bounding_box/1/" + std::to_string(i));
         if (!(hi[i] > lo[i])) ctx.fail("/bounding_box", "max must exceed min on every axis");
+        // The packer's hash grid indexes cells with 32-bit integers.
+        if (std::abs(lo[i]) > 1e9 || std::abs(hi[i]) > 1e9) ctx.fail("/bounding_box", "coordinates beyond ±1e9 Å are refused");
         if (hi[i] - lo[i] > 1e6) ctx.fail("/bounding_box", "extents beyond 1e6 Å are refused");
     }
 

@@ -67,7 +67,12 @@ std::string oneLine(std::string s) {
     return io::oneLine(s);
 }
 
-bool finite(const gemmi::Position& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
+/// Coordinates a scene can hold: finite, and within float range once about the chain's centroid
+/// (the scene-file limit, SceneFile.hpp). PDB's 8 columns fit "99999e99".
+constexpr double kMaxCoordinate = 1e9;
+bool finite(const gemmi::Vec3& p) {
+    return std::abs(p.x) <= kMaxCoordinate && std::abs(p.y) <= kMaxCoordinate && std::abs(p.z) <= kMaxCoordinate;
+}
 
 /// Compartment name of an entity: "entity NAME" (gemmi's entity id; for PDB files the chain of
 /// its first SEQRES, "water", or a ligand's residue name), '/' replaced as paths use it.
@@ -140,8 +145,8 @@ struct Builder {
             if (subchains && std::find(subchains->begin(), subchains->end(), r.subchain) == subchains->end()) continue;
             for (const gemmi::Atom& a : r.atoms) {
                 if (!finite(a.pos))
-                    fail("non-finite coordinates for atom " + a.name + " of residue " + r.name + " " +
-                         r.seqid.str() + " in chain " + chain.name);
+                    fail("non-finite coordinates (or beyond ±1e9 Å) for atom " + a.name + " of residue " + r.name +
+                         " " + r.seqid.str() + " in chain " + chain.name);
                 const glm::dvec3 p(a.pos.x, a.pos.y, a.pos.z);
                 positions.push_back(p);
                 sum += p;
@@ -271,6 +276,8 @@ Scene buildScene(const std::string& path, gemmi::Structure& st, const StructureI
                              "' is not a rotation plus translation (instances are rigid copies)");
                 const glm::dquat q = glm::normalize(glm::quat_cast(rot));
                 const glm::dvec3 shift(op.transform.vec.x, op.transform.vec.y, op.transform.vec.z);
+                if (!finite(op.transform.vec))
+                    failWith("assembly " + id + " operator '" + op.name + "' translates by a non-finite vector (or beyond ±1e9 Å)");
                 const bool all = !gen.chains.empty() && gen.chains[0] == "(all)";
                 for (size_t c = 0; c < model.chains.size(); ++c) {
                     const gemmi::Chain& chain = model.chains[c];

@@ -31,7 +31,7 @@
 //
 // Errors are std::invalid_argument with one line starting "structure file PATH: ", naming the
 // line where gemmi reports one: missing or unreadable file, parse errors, no such model or
-// assembly, an empty model, non-finite coordinates, non-rigid assembly operators.
+// assembly, an empty model, non-finite coordinates (or beyond ±1e9 Å), non-rigid assembly operators.
 #pragma once
 
 #include "scene/Scene.hpp"
