@@ -9,7 +9,7 @@ src=$2
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 "$bin" bench accuracy --quick --views stage1,hard --width 64 --height 36 \
-    --reference-rays 16 --converged-frames 1 --out "$dir/acc" >"$dir/stdout" 2>"$dir/stderr"
+    --reference-rays 16 --converged-frames 1 --reference-cache "$dir/cache" --out "$dir/acc" >"$dir/stdout" 2>"$dir/stderr"
 grep -q 'mean standard error' "$dir/stdout"
 grep -q 'wrote ' "$dir/stdout"
 grep -q '100.0%' "$dir/stderr" # the progress indicator
@@ -39,6 +39,16 @@ for r in rows:
 for v in data["views"]:
     assert v["pixels"] > 100, v
     assert 0 < v["reference_mean_standard_error"] < 0.2, v
+PY
+# Again from the reference cache: the same references, so the same errors vs the reference.
+"$bin" bench accuracy --quick --views stage1,hard --width 64 --height 36 --reference-rays 16 --converged-frames 1 \
+    --reference-cache "$dir/cache" --out "$dir/again" >"$dir/stdout2" 2>"$dir/stderr2"
+test "$(grep -c 'reference read from' "$dir/stderr2")" = 2
+/usr/bin/python3 - "$dir/acc.json" "$dir/again.json" <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+for x, y in zip(a["views"], b["views"]):
+    assert x["reference_mean_standard_error"] == y["reference_mean_standard_error"], (x, y)
 PY
 /usr/bin/python3 "$src/tests/bench/pareto_plot.py" "$dir/acc.json" "$dir/pareto.png" >/dev/null
 head -c 8 "$dir/pareto.png" | od -An -tx1 | grep -q '89 50 4e 47 0d 0a 1a 0a'

@@ -26,7 +26,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -46,6 +49,7 @@ struct AccuracyOptions {
     int convergedFrames = 32; ///< × 64 samples per radius
     int threads = 0;
     std::string out = "build/accuracy";
+    std::string referenceCache; ///< directory; empty: trace every time
     bool quick = false;
 };
 
@@ -296,6 +300,81 @@ void convergedScreenSpace(cl::Context& ctx, Renderer& r, const Scene& scene, con
     shadow = fromPlanes(h, 1, fs);
 }
 
+// Everything the reference depends on: the sample counts, blur radii and march steps of the
+// screen-space passes are reset first, so retuning them keeps the cache valid.
+std::string referenceKey(const AccuracyOptions& o, ReferenceMode mode, const View& v, const Settings& base) {
+    Settings s = base;
+    const Settings defaults;
+    s.samples = defaults.samples;
+    s.bounceSamples = defaults.bounceSamples;
+    s.shadowSteps = defaults.shadowSteps;
+    s.occlusionBlurRadius = defaults.occlusionBlurRadius;
+    s.bounceBlurRadius = defaults.bounceBlurRadius;
+    s.shadowBlurRadius = defaults.shadowBlurRadius;
+    char cam[256];
+    std::snprintf(cam, sizeof cam, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g",
+                  v.camera.distance.value_or(-1.0), v.camera.viewDir.x, v.camera.viewDir.y,
+                  v.camera.viewDir.z, v.camera.up.x, v.camera.up.y, v.camera.up.z);
+    return "semshade reference 1\n" + o.scene + "\n" + v.name + " " + cam + "\n" + std::to_string(o.width) +
+           "x" + std::to_string(o.height) + " " + std::to_string(o.referenceRays) + " " + toString(mode) +
+           "\n" + presetToJson(s);
+}
+
+template <class T> void appendVector(std::string& out, const std::vector<T>& v) {
+    out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+}
+template <class T> bool readVector(const std::string& in, size_t& at, std::vector<T>& v, size_t n) {
+    if (in.size() < at + n * sizeof(T)) return false;
+    v.resize(n);
+    std::memcpy(v.data(), in.data() + at, n * sizeof(T));
+    at += n * sizeof(T);
+    return true;
+}
+
+// Cache file: the key (length-prefixed), then the frame's arrays; a different key is a miss.
+void saveReference(const std::filesystem::path& path, const std::string& key, const ReferenceFrame& f) {
+    std::filesystem::create_directories(path.parent_path());
+    std::string out;
+    const uint64_t header[4] = {key.size(), uint64_t(f.width), uint64_t(f.height), uint64_t(f.rays)};
+    out.append(reinterpret_cast<const char*>(header), sizeof header);
+    out += key;
+    const double seconds = f.seconds;
+    out.append(reinterpret_cast<const char*>(&seconds), sizeof seconds);
+    appendVector(out, f.surface);
+    appendVector(out, f.instance);
+    appendVector(out, f.atom);
+    appendVector(out, f.depth);
+    appendVector(out, f.visibility);
+    appendVector(out, f.visibilityError);
+    appendVector(out, f.shadow);
+    appendVector(out, f.occlusionRgb);
+    io::writeFileAtomically(path, out);
+}
+
+bool loadReference(const std::filesystem::path& path, const std::string& key, ReferenceFrame& f) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return false;
+    const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    uint64_t header[4];
+    if (data.size() < sizeof header) return false;
+    std::memcpy(header, data.data(), sizeof header);
+    size_t at = sizeof header;
+    if (header[0] != key.size() || data.compare(at, key.size(), key) != 0) return false;
+    at += key.size();
+    if (data.size() < at + sizeof(double)) return false;
+    std::memcpy(&f.seconds, data.data() + at, sizeof(double));
+    at += sizeof(double);
+    f.width = int(header[1]);
+    f.height = int(header[2]);
+    f.rays = int(header[3]);
+    const size_t n = size_t(f.width) * f.height;
+    return readVector(data, at, f.surface, n) && readVector(data, at, f.instance, n) &&
+           readVector(data, at, f.atom, n) && readVector(data, at, f.depth, n) &&
+           readVector(data, at, f.visibility, n) && readVector(data, at, f.visibilityError, n) &&
+           readVector(data, at, f.shadow, n) && readVector(data, at, f.occlusionRgb, 3 * n) &&
+           at == data.size();
+}
+
 nlohmann::json errorsJson(const Errors& e) {
     return {{"visibility_rmse", e.visRmse},
             {"visibility_mae", e.visMae},
@@ -368,15 +447,28 @@ int runAccuracyBench(AccuracyOptions o) {
         const std::string tag =
             "[" + std::to_string(vi + 1) + "/" + std::to_string(views.size()) + "] " + view.name;
 
-        // Ground truth.
-        tracer.setView(cam, base);
-        ReferenceOptions ro;
-        ro.mode = refMode;
-        ro.rays = o.referenceRays;
-        ro.threads = o.threads;
-        ro.progress = [&](double f) { progress(tag + " reference", f); };
-        const ReferenceFrame ref = tracer.render(o.width, o.height, ro);
-        std::fprintf(stderr, "\n");
+        // Ground truth, or the cached one traced with the same inputs.
+        const std::string key = referenceKey(o, refMode, view, base);
+        const std::filesystem::path cached =
+            o.referenceCache.empty() ? std::filesystem::path()
+                                     : std::filesystem::path(o.referenceCache) /
+                                           ("reference-" + view.name + "-" +
+                                            std::to_string(std::hash<std::string>{}(key)) + ".bin");
+        ReferenceFrame ref;
+        if (cached.empty() || !loadReference(cached, key, ref)) {
+            tracer.setView(cam, base);
+            ReferenceOptions ro;
+            ro.mode = refMode;
+            ro.rays = o.referenceRays;
+            ro.threads = o.threads;
+            ro.progress = [&](double f) { progress(tag + " reference", f); };
+            ref = tracer.render(o.width, o.height, ro);
+            std::fprintf(stderr, "\n");
+            if (!cached.empty()) saveReference(cached, key, ref);
+        } else {
+            ref.mode = refMode;
+            std::fprintf(stderr, "  %s reference read from %s\n", tag.c_str(), cached.string().c_str());
+        }
 
         renderer.setSettings(base);
         renderer.render(cam, full, {"id"});
@@ -556,6 +648,8 @@ Action addAccuracyBenchCommand(CLI::App& bench) {
                   "Sample sets (x 64 per radius) of the converged frame")
         ->capture_default_str();
     a->add_option("--threads", o->threads, "Reference tracer threads (0: all)")->capture_default_str();
+    a->add_option("--reference-cache", o->referenceCache,
+                  "Directory keeping each view's reference (reused when every input matches)");
     a->add_option("--out", o->out, "Output prefix: PREFIX.csv and PREFIX.json")->capture_default_str();
     a->add_flag("--quick", o->quick, "Small run: <= 160x90, 64 reference rays, 6 configurations");
     addDeviceOption(*a, o->device);

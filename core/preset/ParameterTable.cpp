@@ -263,16 +263,20 @@ std::string closestParameterName(std::string_view name) {
 }
 
 void applyQuality(Settings& s, Quality q) {
-    // Counts per level, XeGTAO-style; the accuracy/time sweep retunes them from measurements.
-    struct Level { int samples, bounceSamples, shadowSteps, blur; };
-    static constexpr Level levels[] = {{4, 2, 8, 2}, {8, 4, 16, 3}, {16, 8, 32, 4}, {48, 16, 64, 4}};
+    // Chosen from `semshade bench accuracy` (README "Accuracy"): each level is on, or within the
+    // timing noise of, the measured image-error-vs-time front of the HIV views. Samples per
+    // radius and the occlusion (and bounce) blur set the visibility error, march steps most of
+    // the rest of the image error: below 32 steps the shadow costs more error than it saves
+    // time; 64 samples cost 1.7x 32 for 1% less error, so ultra stops at 32.
+    struct Level { int samples, bounceSamples, shadowSteps, blur, shadowBlur; };
+    static constexpr Level levels[] = {{4, 2, 32, 4, 2}, {8, 4, 32, 4, 2}, {16, 8, 64, 4, 2}, {32, 16, 128, 4, 2}};
     const Level& l = levels[int(q)];
     s.samples = l.samples;
     s.bounceSamples = l.bounceSamples;
     s.shadowSteps = l.shadowSteps;
     s.occlusionBlurRadius = s.occlusionBlurRadius > 0 ? l.blur : 0;
     s.bounceBlurRadius = s.bounceBlurRadius > 0 ? l.blur : 0;
-    s.shadowBlurRadius = s.shadowBlurRadius > 0 ? std::max(1, l.blur - 1) : 0;
+    s.shadowBlurRadius = s.shadowBlurRadius > 0 ? l.shadowBlur : 0;
 }
 
 Quality parseQuality(const std::string& name) {

@@ -1,13 +1,16 @@
 #!/usr/bin/python3
 """Pareto plot of `semshade bench accuracy` output: error vs time, front highlighted.
 
-usage: tests/bench/pareto_plot.py ACCURACY.json OUT.png [--metric visibility_rmse|image_rmse|...]
+usage: tests/bench/pareto_plot.py ACCURACY.json OUT.png [--metric=visibility_rmse|image_rmse|...]
+                                 [--time=total|shading] [--table]
 
-x: median device ms of a whole frame (mean over the views); y: the chosen error against the
+x: median device ms of a whole frame, or with --time=shading of the passes the knobs change
+(everything but the G-buffer and region labelling), mean over the views; y: the chosen error against the
 object-space reference (mean over the views). Every configuration is a dot coloured by the knob
 it varies; the non-dominated ones (no other configuration is both faster and more accurate)
 are joined as the front; the quality levels low|medium|high|ultra are labelled. A second
 panel shows the same against the converged screen-space frame (sampling noise alone).
+--table also prints the summary as a Markdown table (front members marked) on stdout.
 Uses Debian's python3-matplotlib; writes the PNG atomically (temporary file + rename)."""
 import json
 import os
@@ -32,10 +35,12 @@ def pareto(points):
 
 def main(argv):
     args = [a for a in argv[1:] if not a.startswith("--")]
-    metric = "visibility_rmse"
+    metric, time = "visibility_rmse", "total"
     for a in argv[1:]:
         if a.startswith("--metric="):
             metric = a.split("=", 1)[1]
+        if a.startswith("--time="):
+            time = a.split("=", 1)[1]
     if len(args) != 2:
         sys.stderr.write(__doc__)
         return 2
@@ -50,6 +55,15 @@ def main(argv):
     if not summary:
         sys.stderr.write("pareto_plot: error: %s: no configurations\n" % src)
         return 1
+    if time == "shading":
+        # Mean over views of the per-view medians, less the passes no knob changes.
+        for s in summary:
+            rows = [r for r in data["configs"] if r["config"] == s["config"]]
+            fixed = [r["ms_passes"].get("gbuffer", 0) + r["ms_passes"].get("regions", 0) for r in rows]
+            s["ms_total"] = sum(r["ms_total"] for r in rows) / len(rows) - sum(fixed) / len(rows)
+    elif time != "total":
+        sys.stderr.write("pareto_plot: error: --time=%s is not total or shading\n" % time)
+        return 2
     families = sorted({s["family"] for s in summary})
     colours = plt.get_cmap("tab10")
     fig, axes = plt.subplots(1, 2, figsize=(12, 5))
@@ -72,7 +86,8 @@ def main(argv):
                 ax.scatter([p[0]], [p[1]], marker="*", s=160, color="crimson", zorder=5)
                 ax.annotate(s["quality"], p, textcoords="offset points", xytext=(6, 6), fontsize=9,
                             color="crimson")
-        ax.set_xlabel("frame time, median device ms (mean over views)")
+        ax.set_xlabel("%s: median device ms, mean over views" % (
+            "frame time" if time == "total" else "shading passes (not G-buffer, regions)"))
         ax.set_ylabel("%s %s (mean over views)" % (metric.replace("_", " "), against.replace("_", " ")))
         ax.set_yscale("log")
         ax.grid(True, which="both", alpha=0.3)
@@ -83,6 +98,17 @@ def main(argv):
     fig.suptitle("semshade bench accuracy: %s, %dx%d, reference %s %s rays/pixel/radius; %s" % (
         data.get("scene", "?"), data.get("width", 0), data.get("height", 0), ref.get("mode", "?"),
         ref.get("rays", "?"), data.get("device", "")), fontsize=9)
+    if "--table" in argv:
+        pts = [(s["ms_total"], s["vs_reference"][metric]) for s in summary]
+        front = set(pareto(pts))
+        print("| configuration | ms | vis RMSE | vis MAE | img RMSE | img MAE | vis RMSE vs conv. | front |")
+        print("|---|---|---|---|---|---|---|---|")
+        for i, s in enumerate(summary):
+            r, c = s["vs_reference"], s["vs_converged"]
+            name = ("**%s**" % s["config"]) if s["quality"] else s["config"]
+            print("| %s | %.1f | %.4f | %.4f | %.4f | %.4f | %.4f | %s |" % (
+                name, s["ms_total"], r["visibility_rmse"], r["visibility_mae"], r["image_rmse"], r["image_mae"],
+                c["visibility_rmse"], "yes" if i in front else ""))
     fig.tight_layout()
     tmp = out + ".tmp.png"
     fig.savefig(tmp, dpi=110)
