@@ -14,7 +14,9 @@ add_executable(semshade_tests
   shadow_test.cpp
   structure_test.cpp
   fuzz_replay_test.cpp
-  fuzz/LoaderFuzz.cpp)
+  fuzz/LoaderFuzz.cpp
+  progressive_test.cpp
+  visibility_test.cpp)
 target_link_libraries(semshade_tests PRIVATE semshade_core GTest::gtest)
 target_compile_definitions(semshade_tests PRIVATE SEMSHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_include_directories(semshade_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/support

@@ -112,17 +112,21 @@ TEST(Levels, FlagsInheritUnlessSetAndUnknownPathsAreReported) {
     s.regionFlags["virion/capsid"].castsShadow = true;
     s.regionFlags["virion/capsid/genome"].receivesOcclusion = false;
     s.regionFlags["nowhere/else"].castsOcclusion = false;
+    s.regionFlags["virion/capsid"].visible = false;
     std::vector<std::string> unknown;
     const auto f = resolveRegionFlags(scene, s, &unknown);
     ASSERT_EQ(unknown.size(), 1u);
     EXPECT_EQ(unknown[0], "nowhere/else");
-    EXPECT_EQ(f[scene.findNode("plasma")], 15u);
+    EXPECT_EQ(f[scene.findNode("plasma")], 31u); // every flag, visible included
+    EXPECT_TRUE(f[scene.findNode("virion/envelope")] & SEMSHADE_FLAG_VISIBLE);
     EXPECT_FALSE(f[scene.findNode("virion")] & SEMSHADE_FLAG_CASTS_SHADOW);
     EXPECT_FALSE(f[scene.findNode("virion/envelope")] & SEMSHADE_FLAG_CASTS_SHADOW);
     EXPECT_TRUE(f[scene.findNode("virion/capsid")] & SEMSHADE_FLAG_CASTS_SHADOW);
     const uint32_t genome = f[scene.findNode("virion/capsid/genome")];
     EXPECT_TRUE(genome & SEMSHADE_FLAG_CASTS_SHADOW);
     EXPECT_FALSE(genome & SEMSHADE_FLAG_RECEIVES_OCCLUSION);
+    EXPECT_FALSE(f[scene.findNode("virion/capsid")] & SEMSHADE_FLAG_VISIBLE);
+    EXPECT_FALSE(genome & SEMSHADE_FLAG_VISIBLE); // inherited from the hidden capsid
 }
 
 TEST(Levels, LabelKernelMatchesHostRegionsAtEveryPixel) {

@@ -48,6 +48,7 @@ struct RenderOptions {
     std::string bookmark;
     std::string quality;
     std::string shading;
+    int refine = 1; ///< progressive refinement: at most this many frames (Renderer::refine)
     std::map<std::string, std::string> params; ///< table name → text, from the generated flags
     StructureFlags structure;
     CLI::Option* distanceOpt = nullptr;
@@ -143,7 +144,17 @@ int runRender(const RenderOptions& o) {
     for (const auto& path : renderer.unknownRegionPaths())
         std::fprintf(stderr, "semshade: warning: region flags for '%s' name no node of %s (kept)\n", path.c_str(),
                      scene.name.c_str());
-    const FrameStats stats = renderer.render(camera, FrameSize::of(o.width, o.height), aovs);
+    FrameStats stats;
+    if (o.refine > 1) {
+        ProgressiveOptions po;
+        po.maxFrames = o.refine;
+        do stats = renderer.refine(camera, FrameSize::of(o.width, o.height), aovs, po);
+        while (!stats.progress.converged);
+        std::printf("refined %d frames (estimated error %.5f raw, %.5f blurred)\n", stats.progress.frames,
+                    stats.progress.standardError, stats.progress.blurredError);
+    } else {
+        stats = renderer.render(camera, FrameSize::of(o.width, o.height), aovs);
+    }
 
     // PNG gets the display image; EXR the linear HDR composite.
     const bool exr = out.extension() == ".exr" || out.extension() == ".EXR";
@@ -232,6 +243,11 @@ Action addRenderCommand(CLI::App& app) {
             ->group("Shading parameters");
     }
     addStructureOptions(*cmd, o->structure);
+    cmd->add_option("--refine", o->refine,
+                    "Progressive refinement: average up to N frames with new sample rotations until the estimated "
+                    "error of blurred visibility and shadow is <= 0.002 (1: one frame)")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 4096));
     cmd->add_option("--stats", o->stats, "Write frame statistics (device, per-pass ms, memory) as JSON");
     addDeviceOption(*cmd, o->device);
     return [o] { return runRender(*o); };

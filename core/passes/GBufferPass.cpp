@@ -78,7 +78,7 @@ void GBufferPass::cull(const Camera& cam, GBufferStats& stats) {
     for (size_t i = 0; i < scene.instances.size(); ++i) {
         const Instance& inst = scene.instances[i];
         const MoleculeTemplate& t = scene.templates[inst.templateIndex];
-        if (t.atoms.empty()) continue;
+        if (t.atoms.empty() || (i < shown_.size() && !shown_[i])) continue;
         const glm::dvec3 c = cam.toView(inst.position + inst.rotation * glm::dvec3(t.boundsCentre));
         const double R = t.boundsRadius;
         if (c.z + R < cam.nearClip) continue;

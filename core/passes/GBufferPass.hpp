@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace semshade {
 
@@ -31,6 +32,8 @@ class GBufferPass {
 
     /// Uploads the scene's templates (atoms and colours); instances are read every frame.
     void setScene(const Scene& scene);
+    /// Instances to draw: shown[i] == 0 skips instance i (a hidden compartment); empty draws all.
+    void setInstanceFilter(std::vector<uint8_t> shown) { shown_ = std::move(shown); }
     /// Renders into `out` (allocated to the frame size). Launches are recorded under kName.
     GBufferStats render(const Camera& camera, const FrameSize& size, GBuffer& out);
 
@@ -44,6 +47,7 @@ class GBufferPass {
     cl::Context& ctx_;
     const Scene* scene_ = nullptr;
     std::vector<uint32_t> templateAtomOffset_;
+    std::vector<uint8_t> shown_;
     cl::Buffer atoms_, atomColors_;
     cl::Buffer instancesBuf_, chunksBuf_, spheres_, rects_, lists_, binCounts_, binStart_, cursor_, entries_;
     // Per-frame host scratch, kept so its pages stay mapped (fresh multi-MB vectors every

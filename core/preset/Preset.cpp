@@ -90,10 +90,11 @@ Json valueJson(const ParamDef& def, const Settings& s) {
     }
 }
 
-const char* kFlagNames[] = {"casts_occlusion", "receives_occlusion", "casts_shadow", "receives_shadow"};
+const char* kFlagNames[] = {"casts_occlusion", "receives_occlusion", "casts_shadow", "receives_shadow", "visible"};
 std::optional<bool> RegionFlagOverrides::*kFlagFields[] = {
     &RegionFlagOverrides::castsOcclusion, &RegionFlagOverrides::receivesOcclusion,
-    &RegionFlagOverrides::castsShadow, &RegionFlagOverrides::receivesShadow};
+    &RegionFlagOverrides::castsShadow, &RegionFlagOverrides::receivesShadow, &RegionFlagOverrides::visible};
+constexpr int kFlagCount = 5;
 
 void parseRegions(const Json& regions, const std::string& where, Settings& s) {
     if (!regions.is_object()) throw std::invalid_argument(where + "/regions: expected an object keyed by hierarchy path");
@@ -104,11 +105,11 @@ void parseRegions(const Json& regions, const std::string& where, Settings& s) {
         RegionFlagOverrides o;
         for (const auto& [key, value] : flags.items()) {
             int i = 0;
-            while (i < 4 && key != kFlagNames[i]) ++i;
-            if (i == 4)
+            while (i < kFlagCount && key != kFlagNames[i]) ++i;
+            if (i == kFlagCount)
                 throw std::invalid_argument(at + "/" + key +
                                             ": unknown flag (known: casts_occlusion, receives_occlusion, "
-                                            "casts_shadow, receives_shadow)");
+                                            "casts_shadow, receives_shadow, visible)");
             if (!value.is_boolean()) throw std::invalid_argument(at + "/" + key + ": expected true or false");
             o.*kFlagFields[i] = value.get<bool>();
         }
@@ -260,7 +261,7 @@ std::string presetToJson(const Settings& s) {
     Json regions = Json::object();
     for (const auto& [path, o] : s.regionFlags) {
         Json flags = Json::object();
-        for (int i = 0; i < 4; ++i)
+        for (int i = 0; i < kFlagCount; ++i)
             if (o.*kFlagFields[i]) flags[kFlagNames[i]] = *(o.*kFlagFields[i]);
         regions[path] = flags;
     }

@@ -25,6 +25,8 @@ struct LightSettings {
     Rgb color{1.0f, 1.0f, 1.0f};
     float intensity = 1.0f;
 
+    bool operator==(const LightSettings&) const = default;
+
     /// `direction` normalised in double; a zero or non-finite direction is no light: (0, 0, 0).
     /// Presets store directions as given, every pass takes them through here.
     Vec3f unitDirection() const {
@@ -38,7 +40,9 @@ struct LightSettings {
 /// Per-region flags; unset values inherit from the parent compartment (root default: true).
 struct RegionFlagOverrides {
     std::optional<bool> castsOcclusion, receivesOcclusion, castsShadow, receivesShadow;
-    bool empty() const { return !castsOcclusion && !receivesOcclusion && !castsShadow && !receivesShadow; }
+    std::optional<bool> visible; ///< false: the compartment's instances are not drawn at all
+    bool empty() const { return !castsOcclusion && !receivesOcclusion && !castsShadow && !receivesShadow && !visible; }
+    bool operator==(const RegionFlagOverrides&) const = default;
 };
 
 /// A saved view: the camera looks at the scene centre from `distance` Å along `viewDir`.
@@ -108,6 +112,9 @@ struct Settings {
 
     // Named camera views (`semshade render --bookmark NAME`, the studio's view list).
     std::vector<CameraBookmark> bookmarks;
+
+    /// Every field equal (the renderer restarts progressive refinement on any difference).
+    bool operator==(const Settings&) const = default;
 };
 
 /// Sample counts, march steps and blur radii of a quality level.

@@ -34,6 +34,7 @@ struct Camera {
         return {glm::dot(d, right), glm::dot(d, up), glm::dot(d, forward)};
     }
     glm::dmat3 viewRotation() const; ///< rows right, up, forward
+    bool operator==(const Camera&) const = default;
 };
 
 /// Builds the camera for an image of `width`×`height`. Throws std::invalid_argument for a zero

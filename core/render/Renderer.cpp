@@ -24,12 +24,37 @@ float linearToSrgb(float c) {
 // The screen-space effects and their buffers (occlusion, bounce, shadow, blurs).
 class ShadingPasses {
   public:
-    explicit ShadingPasses(cl::Context& ctx) : occlusion(ctx), bounce(ctx), shadow(ctx), blur(ctx) {}
+    explicit ShadingPasses(cl::Context& ctx)
+        : ctx(ctx), occlusion(ctx), bounce(ctx), shadow(ctx), blur(ctx) {}
+    cl::Context& ctx;
     OcclusionPass occlusion;
     BouncePass bounce;
     ShadowMarchPass shadow;
     BilateralBlurPass blur;
     cl::Buffer occlusionRaw, occlusionBlurred, bounceRaw, bounceBlurred, shadowRaw, shadowBlurred, blurTemp;
+    // Progressive refinement: each frame's raw effect (the *Raw buffers hold the means) and
+    // Welford's M2 of visibility (occlusion plane 3) and of shadow.
+    cl::Buffer occlusionFrame, bounceFrame, shadowFrame, visibilityM2, shadowM2;
+
+    /// Folds `frame` (planes × plane floats) into `mean` as frame n; with `m2`, plane
+    /// `m2Plane` also updates Welford's M2 (kernels/accumulate.cl).
+    void accumulate(const cl::Buffer& frame, cl::Buffer& mean, int planes, size_t plane, int n,
+                    cl::Buffer* m2, int m2Plane) {
+        ensureBuffer(ctx, mean, frame.bytes);
+        const float weight = 1.0f / float(n + 1);
+        const cl_uint first = n == 0 ? 1u : 0u;
+        cl_kernel km = ctx.kernel("accumulate.cl", "accumulate_mean");
+        for (int p = 0; p < planes; ++p) {
+            if (m2 && p == m2Plane) continue;
+            cl::setArgs(km, mean, frame, cl_uint(p * plane), weight, first);
+            ctx.launch("accumulate", km, {plane, 1}, {64, 1}, 1);
+        }
+        if (!m2) return;
+        ensureBuffer(ctx, *m2, plane * sizeof(float));
+        cl_kernel kw = ctx.kernel("accumulate.cl", "accumulate_welford");
+        cl::setArgs(kw, mean, *m2, frame, cl_uint(m2Plane * plane), weight, first);
+        ctx.launch("accumulate", kw, {plane, 1}, {64, 1}, 1);
+    }
 };
 
 Renderer::Renderer(cl::Context& ctx, const Scene& scene)
@@ -45,7 +70,18 @@ void Renderer::setSettings(const Settings& s) {
     auto levels = std::make_unique<RegionLevels>(scene_, s); // validates first: nothing changes on error
     unknownPaths_.clear();
     nodeFlags_ = resolveRegionFlags(scene_, s, &unknownPaths_);
+    // Hidden compartments (visible: false) are dropped from the G-buffer's instance list.
+    std::vector<uint8_t> shown;
+    for (const uint32_t f : nodeFlags_)
+        if (!(f & SEMSHADE_FLAG_VISIBLE)) {
+            shown.resize(scene_.instances.size());
+            for (size_t i = 0; i < shown.size(); ++i)
+                shown[i] = nodeFlags_[scene_.instances[i].node] & SEMSHADE_FLAG_VISIBLE ? 1 : 0;
+            break;
+        }
+    gbufferPass_.setInstanceFilter(std::move(shown));
     levels_ = std::move(levels);
+    if (!(s == settings_)) acc_.valid = false; // any change restarts progressive refinement
     settings_ = s;
 }
 
@@ -112,7 +148,95 @@ EffectState effectState(const Settings& s, const std::vector<uint32_t>& nodeFlag
 
 } // namespace
 
-FrameStats Renderer::render(const Camera& camera, const FrameSize& size, const std::vector<std::string>& aovs) {
+FrameStats Renderer::render(const Camera& camera, const FrameSize& size, const std::vector<std::string>& aovs,
+                            uint32_t frameIndex) {
+    acc_.valid = false; // the frame overwrites the estimate's buffers
+    return renderFrame(camera, size, aovs, frameIndex, false);
+}
+
+FrameStats Renderer::refine(const Camera& camera, const FrameSize& size, const std::vector<std::string>& aovs,
+                            const ProgressiveOptions& options) {
+    const int maxFrames = std::max(options.maxFrames, 1);
+    const bool same =
+        acc_.valid && acc_.camera == camera && acc_.width == size.width && acc_.height == size.height;
+    if (same && acc_.last.progress.converged) return acc_.last;
+    if (!same) {
+        acc_.valid = false;
+        acc_.frames = 0;
+    }
+    FrameStats stats = renderFrame(camera, size, aovs, uint32_t(acc_.frames), true);
+    const int n = ++acc_.frames;
+    acc_.valid = true;
+    acc_.camera = camera;
+    acc_.width = size.width;
+    acc_.height = size.height;
+
+    const auto ran = [&](const char* pass) {
+        return std::any_of(stats.passes.begin(), stats.passes.end(),
+                           [&](const PassTiming& p) { return p.pass == pass; });
+    };
+    const bool occlusionRan = ran(OcclusionPass::kName), shadowRan = ran(ShadowMarchPass::kName);
+    // Nothing that varies with the frame index ran (flat shading, every effect off): done.
+    const bool varies = occlusionRan || shadowRan || ran(BouncePass::kName);
+    Progress& p = stats.progress;
+    p.frames = n;
+    p.maxFrames = maxFrames;
+    p.restarted = n == 1;
+    if (!varies) {
+        p.standardError = p.blurredError = 0.0;
+    } else if (n >= 2) {
+        const auto [raw, blurred] = accumulatedError(n, occlusionRan, shadowRan);
+        p.standardError = raw;
+        p.blurredError = blurred;
+    }
+    p.converged = !varies || n >= maxFrames ||
+                  (n >= std::max(options.minFrames, 2) && p.blurredError >= 0.0 &&
+                   p.blurredError <= options.tolerance);
+    acc_.last = stats;
+    return stats;
+}
+
+namespace {
+
+// Fraction of independent per-pixel noise (standard deviation) a Gaussian blur of `radius`
+// (σ = radius / 2, taps −radius..radius per axis) leaves: Σ w² / (Σ w)² per axis, and for the
+// separable 2-D blur the square of that under the root, i.e. the same ratio.
+double blurNoiseFactor(int radius) {
+    if (radius <= 0) return 1.0;
+    const double sigma = radius / 2.0;
+    double sum = 0.0, sumSq = 0.0;
+    for (int d = -radius; d <= radius; ++d) {
+        const double w = std::exp(-double(d) * d / (2.0 * sigma * sigma));
+        sum += w;
+        sumSq += w * w;
+    }
+    return sumSq / (sum * sum);
+}
+
+} // namespace
+
+std::pair<double, double> Renderer::accumulatedError(int frames, bool occlusionRan, bool shadowRan) {
+    // Untracked bounce alone (occlusion strength 0): no estimate, run to maxFrames.
+    if (!occlusionRan && !shadowRan) return {-1.0, -1.0};
+    if (acc_.covered.empty()) return {0.0, 0.0};
+    const double norm = 1.0 / (double(frames - 1) * double(frames) * double(acc_.covered.size()));
+    const size_t plane = gbuffer_.size.plane();
+    double raw = 0.0, blurred = 0.0;
+    const auto add = [&](const cl::Buffer& m2, int blurRadius) {
+        const std::vector<float> v = ctx_.read<float>(m2, plane);
+        double sum = 0.0;
+        for (const uint32_t i : acc_.covered) sum += std::max(0.0f, v[i]);
+        const double e = std::sqrt(sum * norm);
+        raw = std::max(raw, e);
+        blurred = std::max(blurred, e * blurNoiseFactor(blurRadius));
+    };
+    if (occlusionRan) add(shading_->visibilityM2, settings_.occlusionBlurRadius);
+    if (shadowRan) add(shading_->shadowM2, settings_.shadowBlurRadius);
+    return {raw, blurred};
+}
+
+FrameStats Renderer::renderFrame(const Camera& camera, const FrameSize& size,
+                                 const std::vector<std::string>& aovs, uint32_t frameIndex, bool accumulate) {
     const auto t0 = std::chrono::steady_clock::now();
     ctx_.clearLaunches();
     FrameStats stats;
@@ -126,7 +250,11 @@ FrameStats Renderer::render(const Camera& camera, const FrameSize& size, const s
     // Without the region test both levels give the same answer: evaluate one.
     in.twoLevels = in.semantic && stats.levels.twoLevels();
     in.t = in.twoLevels ? stats.levels.t : 0.0f;
-    in.frameIndex = 0;
+    in.frameIndex = frameIndex;
+    // Frames after the first of an estimate see the same camera, size and settings: the
+    // G-buffer and regions of frame 0 are still in place.
+    const bool reuse = accumulate && frameIndex > 0;
+    const int n = int(frameIndex);
 
     const EffectState off = effectState(s, nodeFlags_);
     ShadingPasses& fx = *shading_;
@@ -149,13 +277,61 @@ FrameStats Renderer::render(const Camera& camera, const FrameSize& size, const s
     };
 
     PassGraph graph;
-    graph.add({GBufferPass::kName, {}, {"gbuffer"}, [&] { stats.gbuffer = gbufferPass_.render(camera, size, gbuffer_); }, ""});
-    graph.add({LabelRegionsPass::kName, {"gbuffer"}, {"regions"},
-               [&] { regionsPass_.run(scene_, *levels_, stats.levels, nodeFlags_, gbuffer_, regions_); }, ""});
-    graph.add({OcclusionPass::kName, {"gbuffer", "regions"}, {"occlusion"},
-               [&] { fx.occlusion.run(in, s, fx.occlusionRaw); }, off.occlusion});
-    graph.add({"bounce", {"gbuffer", "regions"}, {"bounce"}, [&] { fx.bounce.run(in, s, fx.bounceRaw); }, off.bounce});
-    graph.add({ShadowMarchPass::kName, {"gbuffer", "regions"}, {"shadow"}, [&] { fx.shadow.run(in, s, fx.shadowRaw); },
+    graph.add({GBufferPass::kName,
+               {},
+               {"gbuffer"},
+               [&] {
+                   if (reuse) {
+                       stats.gbuffer = acc_.last.gbuffer;
+                       return;
+                   }
+                   stats.gbuffer = gbufferPass_.render(camera, size, gbuffer_);
+                   if (!accumulate) return;
+                   // Covered pixels, for refine()'s error estimate.
+                   const size_t plane = gbuffer_.size.plane();
+                   const std::vector<uint32_t> ids = ctx_.read<uint32_t>(gbuffer_.instanceId, plane);
+                   acc_.covered.clear();
+                   for (int y = 0; y < size.height; ++y)
+                       for (int x = 0; x < size.width; ++x) {
+                           const size_t i = size_t(y) * size_t(gbuffer_.size.pitch) + size_t(x);
+                           if (ids[i] != SEMSHADE_BACKGROUND) acc_.covered.push_back(uint32_t(i));
+                       }
+               },
+               ""});
+    graph.add({LabelRegionsPass::kName,
+               {"gbuffer"},
+               {"regions"},
+               [&] {
+                   if (!reuse)
+                       regionsPass_.run(scene_, *levels_, stats.levels, nodeFlags_, gbuffer_, regions_);
+               },
+               ""});
+    // Progressive frames render into *Frame and fold into the *Raw means.
+    const size_t plane = size.plane();
+    graph.add({OcclusionPass::kName,
+               {"gbuffer", "regions"},
+               {"occlusion"},
+               [&] {
+                   fx.occlusion.run(in, s, accumulate ? fx.occlusionFrame : fx.occlusionRaw);
+                   if (accumulate)
+                       fx.accumulate(fx.occlusionFrame, fx.occlusionRaw, 4, plane, n, &fx.visibilityM2, 3);
+               },
+               off.occlusion});
+    graph.add({"bounce",
+               {"gbuffer", "regions"},
+               {"bounce"},
+               [&] {
+                   fx.bounce.run(in, s, accumulate ? fx.bounceFrame : fx.bounceRaw);
+                   if (accumulate) fx.accumulate(fx.bounceFrame, fx.bounceRaw, 3, plane, n, nullptr, 0);
+               },
+               off.bounce});
+    graph.add({ShadowMarchPass::kName,
+               {"gbuffer", "regions"},
+               {"shadow"},
+               [&] {
+                   fx.shadow.run(in, s, accumulate ? fx.shadowFrame : fx.shadowRaw);
+                   if (accumulate) fx.accumulate(fx.shadowFrame, fx.shadowRaw, 1, plane, n, &fx.shadowM2, 0);
+               },
                off.shadow});
     for (const Effect& e : effects) {
         const std::string pass = std::string("blur-") + e.name;

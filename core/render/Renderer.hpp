@@ -12,6 +12,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace semshade {
@@ -24,7 +25,25 @@ struct PassTiming {
     double deviceMs = 0.0; ///< sum of the pass's kernel profiling intervals
 };
 
+/// Progressive refinement: when Renderer::refine() stops adding frames to a resting view.
+struct ProgressiveOptions {
+    int maxFrames = 64;       ///< hard stop (64 frames × 16 samples = 1024 per radius and pixel)
+    int minFrames = 4;        ///< frames before the error estimate is trusted
+    double tolerance = 0.002; ///< blurredError at which the estimate counts as converged (half an 8-bit step)
+};
+
+/// Where a progressive estimate stands after a frame.
+struct Progress {
+    int frames = 1;    ///< frames in the estimate: frameIndex 0 .. frames − 1
+    int maxFrames = 1; ///< ProgressiveOptions::maxFrames (1 for a plain render())
+    double standardError = -1; ///< estimated RMS error of the raw means (see refine()); −1: unknown
+    double blurredError = -1;  ///< the same after the effects' blurs: the convergence criterion
+    bool converged = true;  ///< refine() renders nothing more until camera, size or settings change
+    bool restarted = false; ///< this frame began a new estimate
+};
+
 struct FrameStats {
+    Progress progress;
     std::vector<PassTiming> passes; ///< passes that ran, in order
     std::vector<PassGraph::Culled> culled;
     GBufferStats gbuffer;
@@ -46,7 +65,23 @@ class Renderer {
     const RegionLevels& levels() const { return *levels_; }
 
     /// Renders what `aovs` (names from aovNames()) and the final image need; culls the rest.
-    FrameStats render(const Camera& camera, const FrameSize& size, const std::vector<std::string>& aovs = {});
+    /// `frameIndex` picks the frame's sample rotation (kernels/shared/sampling.h).
+    FrameStats render(const Camera& camera, const FrameSize& size, const std::vector<std::string>& aovs = {},
+                      uint32_t frameIndex = 0);
+
+    /// Progressive refinement: renders frame n (frameIndex n) of the running estimate for this
+    /// camera, size and settings and folds its raw occlusion, bounce and shadow into their
+    /// means, which the blurs, the composite and readAov() then see (the G-buffer and regions
+    /// of frame 0 are reused). Any change of camera, size or settings, or a render() between,
+    /// restarts at n = 0. standardError: the RMS over covered pixels of the mean's estimated
+    /// standard error, sqrt(M2 / (N (N − 1))) after N frames from Welford's M2 across frames, of
+    /// raw visibility and of raw shadow (the larger). blurredError: each scaled by what its blur
+    /// leaves of independent per-pixel noise, Σ w² / (Σ w)² of the 1-D Gaussian taps (squared
+    /// for 2-D, then the root: the same ratio); bilateral weights near edges keep more noise
+    /// than this. Converged when N ≥ maxFrames, or N ≥ minFrames and blurredError ≤ tolerance.
+    /// Once converged, further calls render nothing and return the last stats.
+    FrameStats refine(const Camera& camera, const FrameSize& size, const std::vector<std::string>& aovs = {},
+                      const ProgressiveOptions& options = {});
 
     /// Buffer names: position normal depth id albedo region region-next occlusion visibility
     /// bounce shadow occlusion-blurred bounce-blurred shadow-blurred composite final.
@@ -60,6 +95,11 @@ class Renderer {
 
   private:
     const cl::Buffer* bufferOf(const std::string& aov, int& planes, bool& isUint);
+    /// accumulate: frame `frameIndex` of the running estimate (see refine()).
+    FrameStats renderFrame(const Camera& camera, const FrameSize& size, const std::vector<std::string>& aovs,
+                           uint32_t frameIndex, bool accumulate);
+    /// Raw and blurred error estimates (see refine()) after `frames` frames.
+    std::pair<double, double> accumulatedError(int frames, bool occlusionRan, bool shadowRan);
 
     cl::Context& ctx_;
     const Scene& scene_;
@@ -77,6 +117,16 @@ class Renderer {
     RegionBuffers regions_;
     cl::Buffer composite_, display_;
     std::vector<std::string> producedLastFrame_;
+
+    // The running estimate refine() extends; valid = its buffers hold frames 0..frames-1.
+    struct Accumulation {
+        bool valid = false;
+        Camera camera;
+        int width = 0, height = 0;
+        int frames = 0;
+        FrameStats last;
+        std::vector<uint32_t> covered; ///< padded-plane indices of non-background pixels
+    } acc_;
 };
 
 /// sRGB transfer functions (IEC 61966-2-1).

@@ -97,14 +97,15 @@ std::vector<uint32_t> resolveRegionFlags(const Scene& scene, const Settings& s,
     // Nodes are stored parents first (addNode takes an existing parent), so one pass suffices.
     for (size_t i = 0; i < scene.nodes.size(); ++i) {
         const int parent = scene.nodes[i].parent;
-        const uint32_t inherited = parent < 0 ? 15u : resolved[parent];
+        const uint32_t inherited = parent < 0 ? kAllRegionFlags : resolved[parent];
         const auto pick = [&](const std::optional<bool>& v, uint32_t bit) {
             return v ? (*v ? bit : 0u) : (inherited & bit);
         };
         resolved[i] = pick(own[i].receivesOcclusion, SEMSHADE_FLAG_RECEIVES_OCCLUSION) |
                       pick(own[i].receivesShadow, SEMSHADE_FLAG_RECEIVES_SHADOW) |
                       pick(own[i].castsShadow, SEMSHADE_FLAG_CASTS_SHADOW) |
-                      pick(own[i].castsOcclusion, SEMSHADE_FLAG_CASTS_OCCLUSION);
+                      pick(own[i].castsOcclusion, SEMSHADE_FLAG_CASTS_OCCLUSION) |
+                      pick(own[i].visible, SEMSHADE_FLAG_VISIBLE);
     }
     return resolved;
 }

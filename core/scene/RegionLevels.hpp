@@ -48,8 +48,11 @@ class RegionLevels {
     std::vector<float> thresholds_;
 };
 
+/// Every SEMSHADE_FLAG_* bit: the top-level default (cast, receive, visible).
+constexpr uint32_t kAllRegionFlags = 31u;
+
 /// SEMSHADE_FLAG_* of every hierarchy node after inheritance (unset → parent's; top-level
-/// defaults: everything on). Paths naming no node are returned in `unknownPaths`.
+/// defaults: everything on, visible included). Paths naming no node are returned in `unknownPaths`.
 std::vector<uint32_t> resolveRegionFlags(const Scene& scene, const Settings& settings,
                                          std::vector<std::string>* unknownPaths = nullptr);
 
