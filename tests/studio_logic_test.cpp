@@ -1,6 +1,7 @@
 // The studio's UI-free logic: undo/redo history, region flag editing and paint-node mapping,
 // orbit camera math, and how the buffer inspector colours buffers.
 #include "AovDisplay.hpp"
+#include "Bookmarks.hpp"
 #include "CameraController.hpp"
 #include "EditHistory.hpp"
 #include "RegionFlags.hpp"
@@ -9,9 +10,8 @@
 #include "scene/SceneSource.hpp"
 #include "shared/gbuffer_types.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 
 namespace semshade::studio {
 namespace {
@@ -94,7 +94,8 @@ TEST(EditHistory, RegionFlagEditsUndo) {
 class SpheresScene : public ::testing::Test {
   protected:
     Scene scene = makeSpheresScene(600, 3);
-    int cluster = scene.findNode("cluster"), core = scene.findNode("cluster/core"), satellite = scene.findNode("satellite");
+    int cluster = scene.findNode("cluster"), core = scene.findNode("cluster/core"),
+        satellite = scene.findNode("satellite");
 };
 
 TEST_F(SpheresScene, OwnFlagsInheritAndReset) {
@@ -123,22 +124,40 @@ TEST_F(SpheresScene, OwnFlagsInheritAndReset) {
     EXPECT_STREQ(flagKey(RegionFlag::ReceivesOcclusion), "receives_occlusion");
 }
 
+TEST_F(SpheresScene, VisibleIsAFifthInheritedFlag) {
+    Settings s;
+    EXPECT_TRUE(resolveFlags(scene, s).get(core, RegionFlag::Visible));
+    EXPECT_TRUE(setOwnFlag(s, "cluster", RegionFlag::Visible, false));
+    const ResolvedFlags r = resolveFlags(scene, s);
+    EXPECT_FALSE(r.get(cluster, RegionFlag::Visible));
+    EXPECT_FALSE(r.get(core, RegionFlag::Visible));    // inherited
+    EXPECT_TRUE(r.get(core, RegionFlag::CastsShadow)); // the other four are untouched
+    EXPECT_TRUE(r.get(satellite, RegionFlag::Visible));
+    EXPECT_NE(presetToJson(s).find("\"visible\": false"), std::string::npos);
+    EXPECT_STREQ(flagKey(RegionFlag::Visible), "visible");
+    setOwnFlag(s, "cluster", RegionFlag::Visible, std::nullopt);
+    EXPECT_TRUE(s.regionFlags.empty());
+}
+
 TEST_F(SpheresScene, PaintNodeFollowsTheLevel) {
     uint32_t inCore = 0;
-    while (inCore < scene.instances.size() && int(scene.instances[inCore].node) != core) ++inCore;
+    while (inCore < scene.instances.size() && int(scene.instances[inCore].node) != core)
+        ++inCore;
     ASSERT_LT(inCore, scene.instances.size());
     const RegionLevels lv(scene, Settings{});
-    EXPECT_EQ(paintNode(scene, inCore, 0), cluster);                 // compartment depth 0
-    EXPECT_EQ(paintNode(scene, inCore, 1), core);                    // depth 1
-    EXPECT_EQ(paintNode(scene, inCore, lv.moleculeLevel()), core);   // molecules: own compartment
-    EXPECT_EQ(paintNode(scene, inCore, lv.atomLevel()), core);       // atoms: own compartment
+    EXPECT_EQ(paintNode(scene, inCore, 0), cluster);               // compartment depth 0
+    EXPECT_EQ(paintNode(scene, inCore, 1), core);                  // depth 1
+    EXPECT_EQ(paintNode(scene, inCore, lv.moleculeLevel()), core); // molecules: own compartment
+    EXPECT_EQ(paintNode(scene, inCore, lv.atomLevel()), core);     // atoms: own compartment
     EXPECT_EQ(paintNode(scene, uint32_t(scene.instances.size()), 0), -1);
 }
 
 TEST_F(SpheresScene, BrushCollectsDistinctNodes) {
     uint32_t a = 0, b = 0;
-    while (int(scene.instances[a].node) != core) ++a;
-    while (int(scene.instances[b].node) != satellite) ++b;
+    while (int(scene.instances[a].node) != core)
+        ++a;
+    while (int(scene.instances[b].node) != satellite)
+        ++b;
     io::Image id;
     id.width = 8;
     id.height = 4;
@@ -168,7 +187,8 @@ TEST_F(SpheresScene, BrushCollectsDistinctNodes) {
 TEST_F(SpheresScene, InstanceCounts) {
     const auto own = instancesPerNode(scene, false), all = instancesPerNode(scene, true);
     size_t total = 0;
-    for (size_t n : own) total += n;
+    for (size_t n : own)
+        total += n;
     EXPECT_EQ(total, scene.instances.size());
     EXPECT_EQ(all[size_t(cluster)], own[size_t(cluster)] + own[size_t(core)]);
     EXPECT_EQ(all[size_t(core)], own[size_t(core)]);
@@ -191,7 +211,8 @@ TEST_F(SpheresScene, OrbitTurnsWithTheDrag) {
     EXPECT_LT(glm::dot(cam2.viewDir(), c0.up), -0.1);
     // Orthonormal after many turns; distance to the target unchanged.
     const double d = cam.orbitDistance();
-    for (int i = 0; i < 500; ++i) cam.orbitPixels(13, -7);
+    for (int i = 0; i < 500; ++i)
+        cam.orbitPixels(13, -7);
     EXPECT_NEAR(glm::length(cam.viewDir()), 1.0, 1e-12);
     EXPECT_NEAR(glm::length(cam.up()), 1.0, 1e-12);
     EXPECT_NEAR(glm::dot(cam.viewDir(), cam.up()), 0.0, 1e-12);
@@ -243,7 +264,8 @@ TEST(AovDisplay, IdsHashToVisibleColoursAndBackgroundStaysBlack) {
     EXPECT_EQ(hashColor(7), hashColor(7));
     EXPECT_NE(hashColor(7), hashColor(8));
     for (uint32_t i = 0; i < 1000; ++i)
-        for (int c = 0; c < 3; ++c) EXPECT_GE(hashColor(i) >> (8 * c) & 255u, 48u);
+        for (int c = 0; c < 3; ++c)
+            EXPECT_GE(hashColor(i) >> (8 * c) & 255u, 48u);
     io::Image id;
     id.width = 2;
     id.height = 1;
@@ -283,11 +305,95 @@ TEST(AovDisplay, FloatBuffersMapToDisplayRange) {
     depth.channels = {"Z"};
     depth.floats = {0.0f, 10.0f, 20.0f};
     const DisplayImage dd = toDisplay("depth", depth);
-    EXPECT_EQ(dd.rgba[0], 0);            // background black
-    EXPECT_EQ(dd.rgba[4], 255);          // nearest brightest
-    EXPECT_LT(dd.rgba[8], dd.rgba[4]);   // farther darker
+    EXPECT_EQ(dd.rgba[0], 0);          // background black
+    EXPECT_EQ(dd.rgba[4], 255);        // nearest brightest
+    EXPECT_LT(dd.rgba[8], dd.rgba[4]); // farther darker
     EXPECT_GT(dd.rgba[8], 0);
     EXPECT_EQ(probeText(depth, 1, 0), "Z 10");
+}
+
+TEST(Bookmarks, CurrentViewMatchesTheCliCameraAndComesBack) {
+    const Scene scene = makeSpheresScene(600, 3);
+    CameraController cam(scene, 1.5);
+    cam.orbit(0.7, -0.3);
+    cam.zoom(2.0);
+    Settings s;
+    const size_t i = addBookmark(s, cam, "side");
+    ASSERT_EQ(s.bookmarks.size(), 1u);
+    const CameraBookmark& b = s.bookmarks[i];
+    EXPECT_EQ(b.name, "side");
+    // The bookmark renders the same camera through `semshade render --bookmark` (makeCamera).
+    CameraSpec spec;
+    spec.distance = b.distance;
+    spec.viewDir = {b.viewDir[0], b.viewDir[1], b.viewDir[2]};
+    spec.up = {b.up[0], b.up[1], b.up[2]};
+    spec.fovYDegrees = cam.fovYDegrees();
+    const Camera cli = makeCamera(scene, spec, 300, 200), studio = cam.camera(300, 200);
+    EXPECT_LT(glm::length(cli.position - studio.position), 1e-4 * b.distance);
+    EXPECT_LT(glm::length(cli.forward - studio.forward), 1e-6);
+    EXPECT_LT(glm::length(cli.up - studio.up), 1e-6);
+    // Elsewhere and back.
+    const glm::dvec3 before = studio.position;
+    cam.orbit(-1.2, 0.4);
+    cam.panPixels(30, 10, 200);
+    cam.zoom(-3.0);
+    ASSERT_TRUE(applyBookmark(cam, b));
+    EXPECT_LT(glm::length(cam.camera(300, 200).position - before), 1e-4 * b.distance);
+    EXPECT_EQ(glm::length(cam.pan()), 0.0);
+    // Survives the preset round trip.
+    EXPECT_EQ(parsePreset(presetToJson(s), "b.json").bookmarks, s.bookmarks);
+    // Unusable vectors are refused and change nothing.
+    CameraBookmark bad = b;
+    bad.up = bad.viewDir;
+    EXPECT_FALSE(applyBookmark(cam, bad));
+    EXPECT_LT(glm::length(cam.camera(300, 200).position - before), 1e-4 * b.distance);
+}
+
+TEST(Bookmarks, NamesStayNonEmptyAndUnique) {
+    const Scene scene = makeSpheresScene(600, 3);
+    const CameraController cam(scene, 1.0);
+    Settings s;
+    addBookmark(s, cam, "view");
+    addBookmark(s, cam, "view");
+    addBookmark(s, cam, "");
+    ASSERT_EQ(s.bookmarks.size(), 3u);
+    EXPECT_EQ(s.bookmarks[1].name, "view 2");
+    EXPECT_EQ(s.bookmarks[2].name, "view 3");
+    EXPECT_NE(renameBookmark(s, 1, "view"), "");
+    EXPECT_NE(renameBookmark(s, 1, ""), "");
+    EXPECT_NE(renameBookmark(s, 7, "x"), "");
+    EXPECT_EQ(renameBookmark(s, 1, "view 2"), ""); // its own name
+    EXPECT_EQ(renameBookmark(s, 1, "close-up"), "");
+    EXPECT_EQ(s.bookmarks[1].name, "close-up");
+    EXPECT_TRUE(deleteBookmark(s, 0));
+    EXPECT_FALSE(deleteBookmark(s, 5));
+    ASSERT_EQ(s.bookmarks.size(), 2u);
+    EXPECT_EQ(s.bookmarks[0].name, "close-up");
+    EXPECT_EQ(uniqueBookmarkName(s, "view"), "view");
+}
+
+TEST(Thumbnails, ShrinkKeepsAspectAndSamplesPixelCentres) {
+    io::Image id;
+    id.width = 8;
+    id.height = 4;
+    id.isUint = true;
+    id.channels = {"instance", "atom"};
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 8; ++x) {
+            id.uints.push_back(uint32_t(y * 8 + x));
+            id.uints.push_back(7u);
+        }
+    const io::Image small = shrinkNearest(id, 4);
+    ASSERT_EQ(small.width, 4);
+    ASSERT_EQ(small.height, 2);
+    ASSERT_TRUE(small.isUint);
+    // Output pixel (x, y) samples input (2x + 1, 2y + 1): ids are copied, never blended.
+    for (int y = 0; y < 2; ++y)
+        for (int x = 0; x < 4; ++x) {
+            EXPECT_EQ(small.uints[(size_t(y) * 4 + size_t(x)) * 2], uint32_t((2 * y + 1) * 8 + 2 * x + 1));
+            EXPECT_EQ(small.uints[(size_t(y) * 4 + size_t(x)) * 2 + 1], 7u);
+        }
+    EXPECT_EQ(shrinkNearest(id, 16).width, 8); // never enlarged
 }
 
 } // namespace

@@ -20,6 +20,10 @@ struct DisplayImage {
 /// Display colours of buffer `name` (a Renderer::aovNames() entry) read into `image`.
 DisplayImage toDisplay(const std::string& name, const io::Image& image);
 
+/// `image` shrunk to `width` pixels wide (aspect kept; nearest sample, so ids stay ids), for
+/// the inspector's thumbnails. Narrower images are returned as they are.
+io::Image shrinkNearest(const io::Image& image, int width);
+
 /// Stable pseudo-random colour of an id (never black).
 uint32_t hashColor(uint32_t id);
 

@@ -3,6 +3,7 @@
 # ImGui, GLFW and OpenGL and is built only when they are found (see app/CMakeLists.txt).
 add_library(semshade_studio_logic STATIC
   AovDisplay.cpp
+  Bookmarks.cpp
   CameraController.cpp
   EditHistory.cpp
   RegionFlags.cpp)
@@ -22,6 +23,8 @@ if(SEMSHADE_BUILD_STUDIO)
     InspectorPanel.cpp
     ExportPanel.cpp
     PresetsPanel.cpp
+    ViewsPanel.cpp
+    ScenePanel.cpp
     TimingPanel.cpp)
   target_link_libraries(semshade-studio PRIVATE semshade_studio_logic PkgConfig::IMGUI glfw OpenGL::GL CLI11::CLI11)
   target_include_directories(semshade-studio PRIVATE /usr/include/imgui/backends)

@@ -14,7 +14,8 @@ glm::dvec3 rotate(const glm::dvec3& v, const glm::dvec3& k, double angle) {
 
 } // namespace
 
-CameraController::CameraController(const Scene& scene, double aspect) : scene_(&scene), centre_(scene.centre()) {
+CameraController::CameraController(const Scene& scene, double aspect)
+    : scene_(&scene), centre_(scene.centre()) {
     reset(aspect);
 }
 
@@ -60,11 +61,26 @@ void CameraController::panPixels(double dx, double dy, double viewportHeight) {
     pan_ += (-dx * right + dy * up_) * worldPerPixel;
 }
 
-void CameraController::zoom(double steps) { setDistance(distance_ * std::pow(kZoomFactor, steps)); }
+void CameraController::zoom(double steps) {
+    setDistance(distance_ * std::pow(kZoomFactor, steps));
+}
 
 void CameraController::setDistance(double d) {
     if (!std::isfinite(d)) return;
     distance_ = std::clamp(d, minDistance_, maxDistance_);
+}
+
+bool CameraController::setView(const glm::dvec3& viewDir, const glm::dvec3& up, double distance) {
+    const double lv = glm::length(viewDir), lu = glm::length(up);
+    if (!(lv > 0.0) || !(lu > 0.0) || !std::isfinite(lv) || !std::isfinite(lu) || !std::isfinite(distance))
+        return false;
+    if (glm::length(glm::cross(viewDir / lv, up / lu)) < 1e-6) return false;
+    viewDir_ = viewDir;
+    up_ = up;
+    orthonormalise();
+    pan_ = glm::dvec3(0.0);
+    setDistance(distance);
+    return true;
 }
 
 double CameraController::sceneDistance() const {

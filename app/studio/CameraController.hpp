@@ -27,6 +27,10 @@ class CameraController {
     /// Zoom by wheel steps (positive: closer); distance × zoomFactor^steps, clamped.
     void zoom(double steps);
     void setDistance(double d);
+    /// Looks at the scene centre (no pan) along `viewDir` with `up` from `distance` (clamped),
+    /// as a preset's camera bookmark does. Returns false, unchanged, for a zero, non-finite or
+    /// parallel pair of vectors.
+    bool setView(const glm::dvec3& viewDir, const glm::dvec3& up, double distance);
 
     /// Distance from the camera to the orbit target.
     double orbitDistance() const { return distance_; }

@@ -1,4 +1,5 @@
-// The hierarchy: every compartment with its instance count and its four region flags. A flag
+// The hierarchy: every compartment with its instance count and its five region flags (the
+// fifth, V, hides the compartment's instances). A flag
 // set on the node itself is drawn bright; an inherited one dim (its value comes from the
 // parent). Clicking sets it here; right-click resets it to inherit. Selecting a row highlights
 // the compartment in the viewport.
@@ -6,7 +7,6 @@
 #include "StudioApp.hpp"
 
 #include <imgui.h>
-
 #include <string>
 
 namespace semshade::studio {
@@ -14,10 +14,16 @@ namespace {
 
 const char* shortFlag(RegionFlag f) {
     switch (f) {
-    case RegionFlag::CastsOcclusion: return "CO";
-    case RegionFlag::ReceivesOcclusion: return "RO";
-    case RegionFlag::CastsShadow: return "CS";
-    case RegionFlag::ReceivesShadow: return "RS";
+    case RegionFlag::CastsOcclusion:
+        return "CO";
+    case RegionFlag::ReceivesOcclusion:
+        return "RO";
+    case RegionFlag::CastsShadow:
+        return "CS";
+    case RegionFlag::ReceivesShadow:
+        return "RS";
+    case RegionFlag::Visible:
+        return "V";
     }
     return "";
 }
@@ -47,10 +53,12 @@ void flagCell(StudioApp& app, const ResolvedFlags& resolved, int node, RegionFla
     ImGui::PopStyleVar();
     if (clicked) setFlag(app, node, f, value);
     if (ImGui::IsItemHovered())
-        ImGui::SetTooltip("%s: %s, %s\nclick: set here; right-click: options", flagLabel(f), resolved.get(node, f) ? "on" : "off",
+        ImGui::SetTooltip("%s: %s, %s\nclick: set here; right-click: options", flagLabel(f),
+                          resolved.get(node, f) ? "on" : "off",
                           own ? "set on this compartment" : "inherited from the parent");
     if (ImGui::BeginPopupContextItem("##flagmenu")) {
-        if (ImGui::MenuItem("Inherit from parent", nullptr, false, own.has_value())) setFlag(app, node, f, std::nullopt);
+        if (ImGui::MenuItem("Inherit from parent", nullptr, false, own.has_value()))
+            setFlag(app, node, f, std::nullopt);
         if (ImGui::MenuItem("Set on here")) setFlag(app, node, f, true);
         if (ImGui::MenuItem("Set off here")) setFlag(app, node, f, false);
         ImGui::EndPopup();
@@ -64,12 +72,13 @@ void nodeRow(StudioApp& app, const ResolvedFlags& resolved, const std::vector<si
     ImGui::TableNextRow();
     ImGui::TableNextColumn();
     ImGui::PushID(node);
-    ImGuiTreeNodeFlags tf = ImGuiTreeNodeFlags_DefaultOpen | ImGuiTreeNodeFlags_SpanFullWidth |
-                            ImGuiTreeNodeFlags_OpenOnArrow;
+    ImGuiTreeNodeFlags tf =
+        ImGuiTreeNodeFlags_DefaultOpen | ImGuiTreeNodeFlags_SpanFullWidth | ImGuiTreeNodeFlags_OpenOnArrow;
     if (n.children.empty()) tf |= ImGuiTreeNodeFlags_Leaf;
     if (app.selectedNode == node) tf |= ImGuiTreeNodeFlags_Selected;
     const bool open = ImGui::TreeNodeEx("##node", tf, "%s", n.name.c_str());
-    if (ImGui::IsItemClicked() && !ImGui::IsItemToggledOpen()) app.selectedNode = app.selectedNode == node ? -1 : node;
+    if (ImGui::IsItemClicked() && !ImGui::IsItemToggledOpen())
+        app.selectedNode = app.selectedNode == node ? -1 : node;
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s (depth %d)", scene.path(node).c_str(), n.depth);
     ImGui::TableNextColumn();
     ImGui::Text("%zu", counts[size_t(node)]);
@@ -85,10 +94,12 @@ void nodeRow(StudioApp& app, const ResolvedFlags& resolved, const std::vector<si
             next.regionFlags.erase(scene.path(node));
             app.applyEdit("reset flags: " + scene.path(node), next);
         }
-        if (ImGui::IsItemHovered()) ImGui::SetTooltip("reset all four flags of %s to inherit", scene.path(node).c_str());
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("reset every flag of %s to inherit", scene.path(node).c_str());
     }
     if (open) {
-        for (int c : n.children) nodeRow(app, resolved, counts, c);
+        for (int c : n.children)
+            nodeRow(app, resolved, counts, c);
         ImGui::TreePop();
     }
     ImGui::PopID();
@@ -103,14 +114,15 @@ void drawHierarchyPanel(StudioApp& app) {
     ImGui::TextDisabled("bright: set here, dim: inherited; right-click a box");
     const ResolvedFlags resolved = resolveFlags(scene, app.settings());
     const std::vector<size_t> counts = instancesPerNode(scene, true);
-    const ImGuiTableFlags tf = ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_ScrollY |
-                               ImGuiTableFlags_SizingFixedFit;
+    const ImGuiTableFlags tf = ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV |
+                               ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingFixedFit;
     const float h = ImGui::GetContentRegionAvail().y - (app.unknownRegionPaths().empty() ? 0.0f : 80.0f);
-    if (ImGui::BeginTable("##hierarchy", 7, tf, ImVec2(0, std::max(h, 60.0f)))) {
+    if (ImGui::BeginTable("##hierarchy", 8, tf, ImVec2(0, std::max(h, 60.0f)))) {
         ImGui::TableSetupScrollFreeze(0, 1);
         ImGui::TableSetupColumn("compartment", ImGuiTableColumnFlags_WidthStretch);
         ImGui::TableSetupColumn("n");
-        for (RegionFlag f : kRegionFlags) ImGui::TableSetupColumn(shortFlag(f));
+        for (RegionFlag f : kRegionFlags)
+            ImGui::TableSetupColumn(shortFlag(f));
         ImGui::TableSetupColumn("");
         ImGui::TableHeadersRow();
         for (size_t i = 0; i < scene.nodes.size(); ++i)

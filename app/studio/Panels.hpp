@@ -14,5 +14,8 @@ void drawInspectorPanel(StudioApp& app);  ///< InspectorPanel.cpp: buffer choice
 void drawExportPanel(StudioApp& app);     ///< ExportPanel.cpp: PNG/EXR with chosen buffers
 void drawPresetsPanel(StudioApp& app);    ///< PresetsPanel.cpp: list, load, save, revert
 void drawTimingPanel(StudioApp& app);     ///< TimingPanel.cpp: per-pass device time, culled passes
+void drawViewsPanel(StudioApp& app);      ///< ViewsPanel.cpp: camera bookmarks of the preset
+void drawThumbnailsPanel(StudioApp& app); ///< InspectorPanel.cpp: every buffer as a thumbnail (Fig. 4)
+void drawScenePanel(StudioApp& app);      ///< ScenePanel.cpp: open a scene file or a built-in
 
 } // namespace semshade::studio

@@ -1,17 +1,17 @@
 // Parameter widgets generated from the one parameter table: sliders or drags with the table's
 // range and unit, combos for enums, colour editors, text for lists; the description as the
-// tooltip; right-click resets to the default. Plus quality presets, render scale and device.
+// tooltip; right-click resets to the default. Plus quality presets, render scale, progressive
+// refinement and device.
 #include "Panels.hpp"
 #include "StudioApp.hpp"
 #include "preset/ParameterTable.hpp"
-
-#include <imgui.h>
-#include <imgui_stdlib.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <imgui.h>
+#include <imgui_stdlib.h>
 #include <map>
 #include <string>
 
@@ -30,7 +30,8 @@ std::string fmtWithUnit(const char* number, std::string_view unit) {
     if (!unit.empty()) {
         std::string u(unit);
         // Escape '%' for ImGui's printf-style formats.
-        for (size_t p = 0; (p = u.find('%', p)) != std::string::npos; p += 2) u.insert(p, "%");
+        for (size_t p = 0; (p = u.find('%', p)) != std::string::npos; p += 2)
+            u.insert(p, "%");
         f += " " + u;
     }
     return f;
@@ -57,7 +58,8 @@ bool widget(const ParamDef& def, Settings& next, const std::string& label, Studi
             return ImGui::SliderInt(label.c_str(), v, int(def.min), int(def.max), fmt.c_str(), clamp);
         return ImGui::DragInt(label.c_str(), v, 1.0f, int(def.min), int(def.max), fmt.c_str(), clamp);
     }
-    case ParamKind::Bool: return ImGui::Checkbox(label.c_str(), static_cast<bool*>(field));
+    case ParamKind::Bool:
+        return ImGui::Checkbox(label.c_str(), static_cast<bool*>(field));
     case ParamKind::Enum: {
         int* v = static_cast<int*>(field); // every Enum field is an int-sized scoped enum
         bool changed = false;
@@ -78,7 +80,8 @@ bool widget(const ParamDef& def, Settings& next, const std::string& label, Studi
         auto* c = static_cast<std::array<float, 3>*>(field);
         const bool changed =
             ImGui::ColorEdit3(label.c_str(), c->data(), ImGuiColorEditFlags_Float | ImGuiColorEditFlags_HDR);
-        for (float& x : *c) x = std::clamp(x, fmin, fmax);
+        for (float& x : *c)
+            x = std::clamp(x, fmin, fmax);
         return changed;
     }
     case ParamKind::Direction: {
@@ -138,8 +141,10 @@ void parameterRow(const ParamDef& def, StudioApp& app, size_t prefixLen) {
 
 void qualityAndDevice(StudioApp& app) {
     ImGui::TextUnformatted("quality");
-    static const std::array<std::pair<const char*, Quality>, 4> levels = {
-        {{"low", Quality::Low}, {"medium", Quality::Medium}, {"high", Quality::High}, {"ultra", Quality::Ultra}}};
+    static const std::array<std::pair<const char*, Quality>, 4> levels = {{{"low", Quality::Low},
+                                                                           {"medium", Quality::Medium},
+                                                                           {"high", Quality::High},
+                                                                           {"ultra", Quality::Ultra}}};
     for (const auto& [name, q] : levels) {
         ImGui::SameLine();
         if (ImGui::SmallButton(name)) {
@@ -147,16 +152,30 @@ void qualityAndDevice(StudioApp& app) {
             applyQuality(next, q);
             app.applyEdit(std::string("quality ") + name, next);
         }
-        if (ImGui::IsItemHovered()) ImGui::SetTooltip("Sample counts, march steps and blur radii of the %s level", name);
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("Sample counts, march steps and blur radii of the %s level", name);
     }
     float scale = float(app.renderScale);
     if (ImGui::SliderFloat("render scale", &scale, 0.25f, 1.5f, "%.2f x viewport"))
         app.renderScale = double(scale);
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Frame size relative to the viewport (not part of the preset)");
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Frame size relative to the viewport (not part of the preset)");
+    ImGui::SliderInt("refine frames", &app.progressive.maxFrames, 1, 256);
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip(
+            "Progressive refinement: at most this many frames (each with new sample rotations)\n"
+            "are averaged while the camera rests; 1 turns it off (not part of the preset)");
+    float tol = float(app.progressive.tolerance);
+    if (ImGui::SliderFloat("refine error", &tol, 0.0005f, 0.02f, "%.4f", ImGuiSliderFlags_Logarithmic))
+        app.progressive.tolerance = double(tol);
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Stop refining once the estimated RMS standard error of visibility and shadow\n"
+                          "(over covered pixels) is at most this (0.002: half an 8-bit step)");
     const auto devices = app.worker().devices();
     const std::string current = app.worker().deviceName().empty() ? "(default)" : app.worker().deviceName();
     if (ImGui::BeginCombo("device", current.c_str())) {
-        if (ImGui::Selectable("(default: first GPU, else CPU)", app.deviceSpec.empty())) app.deviceSpec.clear();
+        if (ImGui::Selectable("(default: first GPU, else CPU)", app.deviceSpec.empty()))
+            app.deviceSpec.clear();
         for (const auto& d : devices) {
             const std::string index = d.substr(0, d.find(':'));
             if (ImGui::Selectable(d.c_str(), app.deviceSpec == index)) app.deviceSpec = index;

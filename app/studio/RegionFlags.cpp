@@ -10,40 +10,64 @@ namespace semshade::studio {
 
 const char* flagKey(RegionFlag f) {
     switch (f) {
-    case RegionFlag::CastsOcclusion: return "casts_occlusion";
-    case RegionFlag::ReceivesOcclusion: return "receives_occlusion";
-    case RegionFlag::CastsShadow: return "casts_shadow";
-    case RegionFlag::ReceivesShadow: return "receives_shadow";
+    case RegionFlag::CastsOcclusion:
+        return "casts_occlusion";
+    case RegionFlag::ReceivesOcclusion:
+        return "receives_occlusion";
+    case RegionFlag::CastsShadow:
+        return "casts_shadow";
+    case RegionFlag::ReceivesShadow:
+        return "receives_shadow";
+    case RegionFlag::Visible:
+        return "visible";
     }
     return "";
 }
 
 const char* flagLabel(RegionFlag f) {
     switch (f) {
-    case RegionFlag::CastsOcclusion: return "casts occlusion";
-    case RegionFlag::ReceivesOcclusion: return "receives occlusion";
-    case RegionFlag::CastsShadow: return "casts shadow";
-    case RegionFlag::ReceivesShadow: return "receives shadow";
+    case RegionFlag::CastsOcclusion:
+        return "casts occlusion";
+    case RegionFlag::ReceivesOcclusion:
+        return "receives occlusion";
+    case RegionFlag::CastsShadow:
+        return "casts shadow";
+    case RegionFlag::ReceivesShadow:
+        return "receives shadow";
+    case RegionFlag::Visible:
+        return "visible";
     }
     return "";
 }
 
 uint32_t flagBit(RegionFlag f) {
     switch (f) {
-    case RegionFlag::CastsOcclusion: return SEMSHADE_FLAG_CASTS_OCCLUSION;
-    case RegionFlag::ReceivesOcclusion: return SEMSHADE_FLAG_RECEIVES_OCCLUSION;
-    case RegionFlag::CastsShadow: return SEMSHADE_FLAG_CASTS_SHADOW;
-    case RegionFlag::ReceivesShadow: return SEMSHADE_FLAG_RECEIVES_SHADOW;
+    case RegionFlag::CastsOcclusion:
+        return SEMSHADE_FLAG_CASTS_OCCLUSION;
+    case RegionFlag::ReceivesOcclusion:
+        return SEMSHADE_FLAG_RECEIVES_OCCLUSION;
+    case RegionFlag::CastsShadow:
+        return SEMSHADE_FLAG_CASTS_SHADOW;
+    case RegionFlag::ReceivesShadow:
+        return SEMSHADE_FLAG_RECEIVES_SHADOW;
+    case RegionFlag::Visible:
+        return SEMSHADE_FLAG_VISIBLE;
     }
     return 0;
 }
 
 std::optional<bool>& flagField(RegionFlagOverrides& o, RegionFlag f) {
     switch (f) {
-    case RegionFlag::CastsOcclusion: return o.castsOcclusion;
-    case RegionFlag::ReceivesOcclusion: return o.receivesOcclusion;
-    case RegionFlag::CastsShadow: return o.castsShadow;
-    case RegionFlag::ReceivesShadow: break;
+    case RegionFlag::CastsOcclusion:
+        return o.castsOcclusion;
+    case RegionFlag::ReceivesOcclusion:
+        return o.receivesOcclusion;
+    case RegionFlag::CastsShadow:
+        return o.castsShadow;
+    case RegionFlag::Visible:
+        return o.visible;
+    case RegionFlag::ReceivesShadow:
+        break;
     }
     return o.receivesShadow;
 }
@@ -65,7 +89,9 @@ bool setOwnFlag(Settings& s, const std::string& path, RegionFlag f, std::optiona
     return true;
 }
 
-ResolvedFlags resolveFlags(const Scene& scene, const Settings& s) { return {resolveRegionFlags(scene, s)}; }
+ResolvedFlags resolveFlags(const Scene& scene, const Settings& s) {
+    return {resolveRegionFlags(scene, s)};
+}
 
 std::vector<size_t> instancesPerNode(const Scene& scene, bool includeDescendants) {
     std::vector<size_t> n(scene.nodes.size(), 0);
@@ -81,18 +107,21 @@ std::vector<size_t> instancesPerNode(const Scene& scene, bool includeDescendants
 int paintNode(const Scene& scene, uint32_t instance, int level) {
     if (instance >= scene.instances.size()) return -1;
     int node = int(scene.instances[instance].node);
-    while (node >= 0 && scene.nodes[size_t(node)].depth > level) node = scene.nodes[size_t(node)].parent;
+    while (node >= 0 && scene.nodes[size_t(node)].depth > level)
+        node = scene.nodes[size_t(node)].parent;
     return node;
 }
 
 std::optional<uint32_t> instanceAt(const io::Image& id, int x, int y) {
-    if (!id.isUint || id.channelCount() < 1 || x < 0 || y < 0 || x >= id.width || y >= id.height) return std::nullopt;
+    if (!id.isUint || id.channelCount() < 1 || x < 0 || y < 0 || x >= id.width || y >= id.height)
+        return std::nullopt;
     const uint32_t inst = id.uints[(size_t(y) * size_t(id.width) + size_t(x)) * size_t(id.channelCount())];
     if (inst == SEMSHADE_BACKGROUND) return std::nullopt;
     return inst;
 }
 
-std::vector<int> nodesUnderBrush(const Scene& scene, const io::Image& id, int level, int cx, int cy, int radius) {
+std::vector<int> nodesUnderBrush(const Scene& scene, const io::Image& id, int level, int cx, int cy,
+                                 int radius) {
     std::vector<int> nodes;
     radius = std::max(radius, 0);
     for (int y = cy - radius; y <= cy + radius; ++y)
@@ -101,7 +130,8 @@ std::vector<int> nodesUnderBrush(const Scene& scene, const io::Image& id, int le
             const auto inst = instanceAt(id, x, y);
             if (!inst) continue;
             const int node = paintNode(scene, *inst, level);
-            if (node >= 0 && std::find(nodes.begin(), nodes.end(), node) == nodes.end()) nodes.push_back(node);
+            if (node >= 0 && std::find(nodes.begin(), nodes.end(), node) == nodes.end())
+                nodes.push_back(node);
         }
     return nodes;
 }
@@ -111,7 +141,8 @@ std::vector<int> paintNodeImage(const Scene& scene, const io::Image& id, int lev
     if (!id.isUint || id.channelCount() < 1) return out;
     // Instance → node once per instance, not per pixel.
     std::vector<int> nodeOf(scene.instances.size());
-    for (size_t i = 0; i < scene.instances.size(); ++i) nodeOf[i] = paintNode(scene, uint32_t(i), level);
+    for (size_t i = 0; i < scene.instances.size(); ++i)
+        nodeOf[i] = paintNode(scene, uint32_t(i), level);
     const size_t stride = size_t(id.channelCount());
     for (size_t p = 0; p < out.size(); ++p) {
         const uint32_t inst = id.uints[p * stride];

@@ -15,11 +15,12 @@
 
 namespace semshade::studio {
 
-enum class RegionFlag { CastsOcclusion, ReceivesOcclusion, CastsShadow, ReceivesShadow };
-constexpr std::array<RegionFlag, 4> kRegionFlags = {RegionFlag::CastsOcclusion, RegionFlag::ReceivesOcclusion,
-                                                     RegionFlag::CastsShadow, RegionFlag::ReceivesShadow};
+enum class RegionFlag { CastsOcclusion, ReceivesOcclusion, CastsShadow, ReceivesShadow, Visible };
+constexpr std::array<RegionFlag, 5> kRegionFlags = {RegionFlag::CastsOcclusion, RegionFlag::ReceivesOcclusion,
+                                                    RegionFlag::CastsShadow, RegionFlag::ReceivesShadow,
+                                                    RegionFlag::Visible};
 
-/// The preset key ("casts_occlusion", ...).
+/// The preset key ("casts_occlusion", ..., "visible").
 const char* flagKey(RegionFlag f);
 /// Short UI label ("casts occl.", ...).
 const char* flagLabel(RegionFlag f);
@@ -56,7 +57,8 @@ std::optional<uint32_t> instanceAt(const io::Image& id, int x, int y);
 
 /// Distinct paint nodes under a round brush of `radius` pixels centred at (cx, cy), in order of
 /// first appearance (row-major).
-std::vector<int> nodesUnderBrush(const Scene& scene, const io::Image& id, int level, int cx, int cy, int radius);
+std::vector<int> nodesUnderBrush(const Scene& scene, const io::Image& id, int level, int cx, int cy,
+                                 int radius);
 
 /// Per pixel: the paint node at `level` (-1 on background), for highlighting the hovered region.
 std::vector<int> paintNodeImage(const Scene& scene, const io::Image& id, int level);

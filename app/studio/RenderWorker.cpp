@@ -2,17 +2,19 @@
 
 #include "cl/Device.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <exception>
 #include <sys/resource.h>
 #include <sys/syscall.h>
 #include <unistd.h>
-
-#include <exception>
 
 namespace semshade::studio {
 namespace {
 
 int64_t nowNs() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::steady_clock::now().time_since_epoch())
         .count();
 }
 
@@ -25,7 +27,8 @@ void lowerThreadPriority() {
 
 } // namespace
 
-RenderWorker::RenderWorker(std::shared_ptr<const Scene> scene, std::string deviceSpec, std::function<void()> wake)
+RenderWorker::RenderWorker(std::shared_ptr<const Scene> scene, std::string deviceSpec,
+                           std::function<void()> wake)
     : scene_(std::move(scene)), wake_(std::move(wake)), initialSpec_(std::move(deviceSpec)) {
     thread_ = std::thread([this] { run(); });
 }
@@ -37,6 +40,17 @@ RenderWorker::~RenderWorker() {
     }
     cv_.notify_all();
     if (thread_.joinable()) thread_.join();
+}
+
+void RenderWorker::setScene(std::shared_ptr<const Scene> scene) {
+    {
+        std::lock_guard lock(mutex_);
+        nextScene_ = std::move(scene);
+        pending_.reset();
+        refining_.reset();
+        finished_.reset();
+    }
+    cv_.notify_all();
 }
 
 uint64_t RenderWorker::submit(RenderRequest r) {
@@ -77,7 +91,7 @@ double RenderWorker::busySeconds() const {
 
 bool RenderWorker::idle() const {
     std::lock_guard lock(mutex_);
-    return !busy_.load() && !pending_ && exports_.empty();
+    return !busy_.load() && !pending_ && !refining_ && exports_.empty();
 }
 
 std::string RenderWorker::deviceStatus() const {
@@ -96,7 +110,7 @@ std::vector<std::string> RenderWorker::devices() const {
 }
 
 bool RenderWorker::ensureContext(const std::string& spec) {
-    if (ctx_ && spec == contextSpec_) return true;
+    if (ctx_ && renderer_ && spec == contextSpec_) return true;
     renderer_.reset();
     ctx_.reset();
     try {
@@ -133,22 +147,40 @@ bool RenderWorker::ensureContext(const std::string& spec) {
     }
 }
 
-RenderResult RenderWorker::renderView(const RenderRequest& r, uint64_t id) {
+RenderResult RenderWorker::renderView(const RenderRequest& r, uint64_t id, bool continuing) {
     RenderResult res;
     res.id = id;
     res.viewAov = r.viewAov;
     res.camera = r.camera;
     const auto t0 = std::chrono::steady_clock::now();
     try {
-        renderer_->setSettings(r.settings);
+        renderer_->setSettings(r.settings); // unchanged settings keep the running estimate
+        if (continuing) res.continued = true;
         res.unknownRegionPaths = renderer_->unknownRegionPaths();
         std::vector<std::string> aovs = {"id", "region"};
         if (r.viewAov != "final" && r.viewAov != "id" && r.viewAov != "region") aovs.push_back(r.viewAov);
-        res.stats = renderer_->render(r.camera, FrameSize::of(r.width, r.height), aovs);
+        if (r.thumbnailWidth > 0) aovs = Renderer::aovNames(); // every buffer: the Fig. 4 grid
+        res.stats = renderer_->refine(r.camera, FrameSize::of(r.width, r.height), aovs, r.progressive);
         res.ids = renderer_->readAov("id");
         res.region = renderer_->readAov("region");
-        res.view = r.viewAov == "id" ? res.ids : r.viewAov == "region" ? res.region : renderer_->readAov(r.viewAov);
+        res.view = r.viewAov == "id"       ? res.ids
+                   : r.viewAov == "region" ? res.region
+                                           : renderer_->readAov(r.viewAov);
         res.display = toDisplay(r.viewAov, res.view);
+        for (const std::string& name :
+             r.thumbnailWidth > 0 ? Renderer::aovNames() : std::vector<std::string>{}) {
+            Thumbnail t;
+            t.name = name;
+            try {
+                const io::Image full = name == "id"        ? res.ids
+                                       : name == r.viewAov ? res.view
+                                                           : renderer_->readAov(name);
+                t.display = toDisplay(name, shrinkNearest(full, r.thumbnailWidth));
+            } catch (const std::exception& e) {
+                t.note = e.what();
+            }
+            res.thumbnails.push_back(std::move(t));
+        }
         res.ok = true;
     } catch (const std::exception& e) {
         res.ok = false;
@@ -163,7 +195,13 @@ std::vector<std::string> RenderWorker::runExport(const ExportRequest& e) {
     try {
         const RenderRequest& r = e.view;
         renderer_->setSettings(r.settings);
-        renderer_->render(r.camera, FrameSize::of(r.width, r.height), e.aovs);
+        // Exports are the converged estimate (or a single frame when refinement is off).
+        FrameStats st;
+        do
+            st = renderer_->refine(r.camera, FrameSize::of(r.width, r.height), e.aovs, r.progressive);
+        while (!st.progress.converged);
+        if (r.progressive.maxFrames > 1)
+            msgs.push_back("export: " + std::to_string(st.progress.frames) + " frames accumulated");
         const auto write = [&](const std::filesystem::path& p, const std::string& aov) {
             io::writeImage(p, renderer_->readAov(aov));
             msgs.push_back("wrote " + p.string());
@@ -176,7 +214,8 @@ std::vector<std::string> RenderWorker::runExport(const ExportRequest& e) {
         };
         if (e.png) write(sibling(".png"), "final");
         if (e.exr) write(sibling(".exr"), "composite");
-        for (const auto& a : e.aovs) write(sibling("." + a + ".exr"), a);
+        for (const auto& a : e.aovs)
+            write(sibling("." + a + ".exr"), a);
     } catch (const std::exception& ex) {
         msgs.push_back(std::string("export failed: ") + ex.what());
     }
@@ -190,35 +229,61 @@ void RenderWorker::run() {
     for (;;) {
         std::optional<ExportRequest> job;
         std::optional<std::pair<uint64_t, RenderRequest>> view;
+        bool continuing = false;
+        bool sceneChanged = false;
         {
             std::unique_lock lock(mutex_);
-            cv_.wait(lock, [&] { return stop_ || pending_ || !exports_.empty(); });
+            cv_.wait(lock, [&] { return stop_ || pending_ || refining_ || !exports_.empty(); });
             if (stop_) return;
             if (!exports_.empty()) {
                 job = std::move(exports_.front());
                 exports_.pop_front();
-            } else {
+            } else if (pending_) {
                 view = std::move(pending_);
                 pending_.reset();
+                refining_.reset();
+            } else {
+                view = std::move(refining_); // no new request: one more step of the shown view
+                refining_.reset();
+                continuing = true;
             }
             busySinceNs_ = nowNs();
             busy_ = true;
+            if (nextScene_) {
+                // A new scene: a new Renderer on the same context (kernels stay built).
+                scene_ = std::move(nextScene_);
+                nextScene_.reset();
+                renderer_.reset();
+                if (ctx_) sceneChanged = true;
+            }
+        }
+        if (sceneChanged) {
+            try {
+                renderer_ = std::make_unique<Renderer>(*ctx_, *scene_);
+            } catch (const std::exception&) {
+                ctx_.reset(); // ensureContext builds context and renderer again and reports errors
+                contextSpec_.clear();
+            }
         }
         const std::string& spec = job ? job->view.device : view->second.device;
         const bool ready = ensureContext(spec);
         if (job) {
-            auto msgs = ready ? runExport(*job) : std::vector<std::string>{"export failed: " + deviceStatus()};
+            auto msgs =
+                ready ? runExport(*job) : std::vector<std::string>{"export failed: " + deviceStatus()};
             std::lock_guard lock(mutex_);
-            for (auto& m : msgs) messages_.push_back(std::move(m));
+            for (auto& m : msgs)
+                messages_.push_back(std::move(m));
         } else {
             RenderResult res;
             if (ready) {
-                res = renderView(view->second, view->first);
+                res = renderView(view->second, view->first, continuing);
             } else {
                 res.id = view->first;
                 res.error = deviceStatus();
             }
             std::lock_guard lock(mutex_);
+            // Refine further unless converged or a newer request replaces this view anyway.
+            if (res.ok && !res.stats.progress.converged && !pending_) refining_ = std::move(view);
             finished_ = std::move(res);
         }
         busy_ = false;

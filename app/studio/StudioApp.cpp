@@ -7,16 +7,15 @@
 #include "scene/SceneSource.hpp"
 
 #include <GLFW/glfw3.h>
-#include <imgui.h>
-#include <imgui_impl_glfw.h>
-#include <imgui_impl_opengl3.h>
-
 #include <algorithm>
 #include <chrono>
 #include <climits>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -24,11 +23,14 @@
 namespace semshade::studio {
 namespace {
 
-double now() { return glfwGetTime(); }
+double now() {
+    return glfwGetTime();
+}
 
 std::filesystem::path userConfigDir() {
     if (const char* x = std::getenv("XDG_CONFIG_HOME"); x && *x) return std::filesystem::path(x) / "semshade";
-    if (const char* h = std::getenv("HOME"); h && *h) return std::filesystem::path(h) / ".config" / "semshade";
+    if (const char* h = std::getenv("HOME"); h && *h)
+        return std::filesystem::path(h) / ".config" / "semshade";
     return std::filesystem::temp_directory_path() / "semshade-config";
 }
 
@@ -48,7 +50,9 @@ std::filesystem::path resolvePreset(const std::string& arg) {
     return p; // loading reports the missing file
 }
 
-void glfwErrorCallback(int code, const char* text) { std::fprintf(stderr, "semshade-studio: GLFW error %d: %s\n", code, text); }
+void glfwErrorCallback(int code, const char* text) {
+    std::fprintf(stderr, "semshade-studio: GLFW error %d: %s\n", code, text);
+}
 
 } // namespace
 
@@ -56,10 +60,12 @@ StudioApp::StudioApp(StudioOptions options) : options_(std::move(options)) {
     viewAov = options_.view;
     renderScale = std::clamp(options_.renderScale, 0.1, 2.0);
     deviceSpec = options_.device;
+    progressive.maxFrames = std::max(options_.refineFrames, 1);
     if (options_.paint) mode = ViewportMode::Paint;
     configDir_ = userConfigDir();
 
     // Scene: a broken scene file is reported in the UI; a single sphere keeps the studio usable.
+    sceneSpec_ = options_.scene;
     try {
         Scene s = loadScene(options_.scene);
         s.validate();
@@ -67,8 +73,10 @@ StudioApp::StudioApp(StudioOptions options) : options_(std::move(options)) {
     } catch (const std::exception& e) {
         error = std::string("scene: ") + e.what();
         scene_ = std::make_shared<const Scene>(makeSphereScene());
+        sceneSpec_ = "builtin:sphere";
     }
-    camera_ = std::make_unique<CameraController>(*scene_, double(options_.width) / std::max(options_.height, 1));
+    camera_ =
+        std::make_unique<CameraController>(*scene_, double(options_.width) / std::max(options_.height, 1));
     levels_ = std::make_unique<RegionLevels>(*scene_, settings_);
     savedJson_ = presetToJson(settings_);
     if (!options_.preset.empty()) loadPresetFile(resolvePreset(options_.preset));
@@ -78,7 +86,9 @@ StudioApp::StudioApp(StudioOptions options) : options_(std::move(options)) {
     if (options_.frames == 0 && std::filesystem::exists(recovery)) recoveryText_ = readText(recovery);
 }
 
-StudioApp::~StudioApp() { shutdownWindow(); }
+StudioApp::~StudioApp() {
+    shutdownWindow();
+}
 
 void StudioApp::addMessage(const std::string& m) {
     std::printf("studio: %s\n", m.c_str());
@@ -94,7 +104,8 @@ bool StudioApp::applyEdit(const std::string& label, const Settings& next, const 
         // Every table parameter must survive its own validation (ranges, non-zero directions);
         // levels and thresholds are checked by RegionLevels exactly as the Renderer will.
         Settings scratch = next;
-        for (const auto& def : parameterTable()) def.set(scratch, def.get(next));
+        for (const auto& def : parameterTable())
+            def.set(scratch, def.get(next));
         auto lv = std::make_unique<RegionLevels>(*scene_, next);
         const size_t entries = history_.size(), position = history_.position();
         history_.record(label, settings_, next, mergeKey);
@@ -131,14 +142,30 @@ void StudioApp::setDocument(const Settings& s, const std::filesystem::path& path
 }
 
 void StudioApp::undo() {
-    if (auto s = history_.undo()) adopt(*s, std::make_unique<RegionLevels>(*scene_, *s));
+    if (auto s = history_.undo()) {
+        try {
+            adopt(*s, std::make_unique<RegionLevels>(*scene_, *s));
+        } catch (const std::invalid_argument& e) { // a step recorded on another scene
+            history_.redo();
+            error = std::string("cannot undo on this scene: ") + e.what();
+        }
+    }
 }
 
 void StudioApp::redo() {
-    if (auto s = history_.redo()) adopt(*s, std::make_unique<RegionLevels>(*scene_, *s));
+    if (auto s = history_.redo()) {
+        try {
+            adopt(*s, std::make_unique<RegionLevels>(*scene_, *s));
+        } catch (const std::invalid_argument& e) {
+            history_.undo();
+            error = std::string("cannot redo on this scene: ") + e.what();
+        }
+    }
 }
 
-bool StudioApp::dirty() const { return presetToJson(settings_) != savedJson_; }
+bool StudioApp::dirty() const {
+    return presetToJson(settings_) != savedJson_;
+}
 
 bool StudioApp::loadPresetFile(const std::filesystem::path& path) {
     try {
@@ -147,7 +174,8 @@ bool StudioApp::loadPresetFile(const std::filesystem::path& path) {
         setDocument(s, path, true);
         addMessage("loaded " + path.string());
         for (const auto& p : unknownPaths_)
-            addMessage("region flags for '" + p + "' name no node of " + scene_->name + " (kept, written back)");
+            addMessage("region flags for '" + p + "' name no node of " + scene_->name +
+                       " (kept, written back)");
         return true;
     } catch (const std::exception& e) {
         error = e.what();
@@ -200,7 +228,67 @@ void StudioApp::confirmDiscard(const std::string& what, std::function<void()> ac
     confirmOpen_ = true;
 }
 
-void StudioApp::rebuildLevels() { levels_ = std::make_unique<RegionLevels>(*scene_, settings_); }
+void StudioApp::openScene(const std::string& spec) {
+    if (spec.empty()) {
+        error = "scene: give a file path or a builtin: name";
+        return;
+    }
+    if (!loadingSpec_.empty()) {
+        error = "scene: still loading " + loadingSpec_;
+        return;
+    }
+    loadingSpec_ = spec;
+    addMessage("loading scene " + spec);
+    sceneLoad_ = std::async(std::launch::async, [spec] {
+        Scene s = loadScene(spec);
+        s.validate();
+        return s;
+    });
+}
+
+void StudioApp::pollSceneLoad() {
+    if (loadingSpec_.empty() || !sceneLoad_.valid() ||
+        sceneLoad_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
+        return;
+    const std::string spec = std::exchange(loadingSpec_, {});
+    std::shared_ptr<const Scene> next;
+    std::unique_ptr<RegionLevels> levels;
+    try {
+        next = std::make_shared<const Scene>(sceneLoad_.get());
+        try {
+            levels = std::make_unique<RegionLevels>(*next, settings_);
+        } catch (const std::exception& e) {
+            throw std::invalid_argument(std::string("the preset's levels do not fit it: ") + e.what());
+        }
+    } catch (const std::exception& e) {
+        error = "scene " + spec + ": " + e.what() + " (kept " + sceneSpec_ + ")";
+        addMessage("scene " + spec + " not opened: " + e.what());
+        return;
+    }
+    // Everything that points into the old scene goes; the document stays.
+    worker_->setScene(next);
+    scene_ = std::move(next);
+    sceneSpec_ = spec;
+    camera_ = std::make_unique<CameraController>(*scene_, double(std::max(viewportWidth, 1)) /
+                                                              std::max(viewportHeight, 1));
+    framed_ = false;
+    frame_.reset();
+    pixelNodes_.clear();
+    thumbnails_.clear();
+    selectedNode = highlighted_ = -1;
+    probeX = probeY = -1;
+    sceneFirstId_ = lastSubmittedId_ + 1;
+    submitted_ = Submitted{};
+    adopt(settings_, std::move(levels));
+    addMessage("opened scene " + spec + " (" + std::to_string(scene_->instances.size()) + " instances, " +
+               std::to_string(scene_->nodes.size()) + " compartments)");
+    for (const auto& p : unknownPaths_)
+        addMessage("region flags for '" + p + "' name no node of " + scene_->name + " (kept, written back)");
+}
+
+void StudioApp::rebuildLevels() {
+    levels_ = std::make_unique<RegionLevels>(*scene_, settings_);
+}
 
 void StudioApp::updateTitle() {
     if (!window_) return;
@@ -226,10 +314,12 @@ void StudioApp::setHighlight(int node, bool withDescendants) {
     std::vector<char> under(scene_->nodes.size(), 0);
     for (size_t i = 0; i < under.size(); ++i) {
         if (withDescendants) {
-            under[i] = int(i) == node || (scene_->nodes[i].parent >= 0 && under[size_t(scene_->nodes[i].parent)]);
+            under[i] =
+                int(i) == node || (scene_->nodes[i].parent >= 0 && under[size_t(scene_->nodes[i].parent)]);
         } else {
             int a = int(i);
-            while (a >= 0 && scene_->nodes[size_t(a)].depth > paintLevel_) a = scene_->nodes[size_t(a)].parent;
+            while (a >= 0 && scene_->nodes[size_t(a)].depth > paintLevel_)
+                a = scene_->nodes[size_t(a)].parent;
             under[i] = a == node;
         }
     }
@@ -240,29 +330,46 @@ void StudioApp::setHighlight(int node, bool withDescendants) {
         const int n = pixelNodes_[p];
         uint8_t* px = &rgba[p * 4];
         const bool in = n >= 0 && under[size_t(n)];
-        for (int c = 0; c < 3; ++c) px[c] = in ? uint8_t((px[c] * 3 + 255) / 4) : uint8_t(px[c] * 2 / 5);
+        for (int c = 0; c < 3; ++c)
+            px[c] = in ? uint8_t((px[c] * 3 + 255) / 4) : uint8_t(px[c] * 2 / 5);
     }
     viewTexture_.upload(d.width, d.height, rgba);
 }
 
 void StudioApp::pollWorker() {
-    for (auto& m : worker_->takeMessages()) addMessage(m);
+    for (auto& m : worker_->takeMessages())
+        addMessage(m);
     auto r = worker_->take();
-    if (!r) return;
+    if (!r || r->id < sceneFirstId_) return; // none, or a frame of the previous scene
     if (!r->ok) {
         error = r->error;
         addMessage("frame " + std::to_string(r->id) + " failed: " + r->error);
         return;
     }
     frame_ = std::move(r);
+    if (!frame_->thumbnails.empty()) {
+        thumbnails_.resize(frame_->thumbnails.size());
+        for (size_t i = 0; i < thumbnails_.size(); ++i) {
+            const Thumbnail& t = frame_->thumbnails[i];
+            ThumbnailTexture& tt = thumbnails_[i];
+            tt.name = t.name;
+            tt.note = t.note;
+            if (!tt.texture) tt.texture = std::make_unique<GlTexture>();
+            if (t.display.width > 0) tt.texture->upload(t.display.width, t.display.height, t.display.rgba);
+        }
+        frame_->thumbnails.clear(); // uploaded; the frame keeps only what panels read
+    }
     pixelNodes_ = paintNodeImage(*scene_, frame_->ids, INT_MAX);
     paintLevel_ = dominantLevel(frame_->stats.levels);
     const int h = highlighted_;
     highlighted_ = -2; // force the upload
     setHighlight(h, highlightDescendants_);
-    char line[160];
-    std::snprintf(line, sizeof line, "frame %llu %dx%d %.1f ms %s", static_cast<unsigned long long>(frame_->id),
-                  frame_->display.width, frame_->display.height, frame_->renderMs, frame_->viewAov.c_str());
+    const Progress& p = frame_->stats.progress;
+    char line[200];
+    std::snprintf(line, sizeof line, "frame %llu %dx%d %.1f ms %s refine %d/%d err %.5f%s",
+                  static_cast<unsigned long long>(frame_->id), frame_->display.width, frame_->display.height,
+                  frame_->renderMs, frame_->viewAov.c_str(), p.frames, p.maxFrames, p.blurredError,
+                  p.converged ? " converged" : "");
     std::printf("studio: %s\n", line);
     std::fflush(stdout);
 }
@@ -282,8 +389,18 @@ void StudioApp::submitIfChanged() {
     }
     const int w = std::max(1, int(viewportWidth * renderScale));
     const int h = std::max(1, int(viewportHeight * renderScale));
-    Submitted now{settingsVersion_, camera_->viewDir(), camera_->up(), camera_->pan(), camera_->orbitDistance(),
-                  w, h, viewAov, deviceSpec};
+    Submitted now{settingsVersion_,
+                  camera_->viewDir(),
+                  camera_->up(),
+                  camera_->pan(),
+                  camera_->orbitDistance(),
+                  w,
+                  h,
+                  viewAov,
+                  deviceSpec,
+                  progressive.maxFrames,
+                  progressive.tolerance,
+                  thumbnailsWanted};
     if (now == submitted_) return;
     RenderRequest r;
     r.settings = settings_;
@@ -298,6 +415,8 @@ void StudioApp::submitIfChanged() {
     r.height = h;
     r.viewAov = viewAov;
     r.device = deviceSpec;
+    r.progressive = progressive;
+    r.thumbnailWidth = thumbnailsWanted ? kThumbnailWidth : 0;
     lastSubmittedId_ = worker_->submit(std::move(r));
     submitted_ = now;
 }
@@ -331,7 +450,8 @@ void StudioApp::autosave() {
 
 void StudioApp::initWindow() {
     glfwSetErrorCallback(glfwErrorCallback);
-    if (!glfwInit()) throw std::runtime_error("cannot initialise GLFW (is DISPLAY set? run under xvfb-run for tests)");
+    if (!glfwInit())
+        throw std::runtime_error("cannot initialise GLFW (is DISPLAY set? run under xvfb-run for tests)");
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
@@ -373,6 +493,8 @@ void StudioApp::shutdownWindow() {
     ImGui_ImplGlfw_Shutdown();
     ImGui::DestroyContext();
     viewTexture_.release();
+    for (auto& t : thumbnails_)
+        if (t.texture) t.texture->release();
     glfwDestroyWindow(window_);
     glfwTerminate();
     window_ = nullptr;
@@ -386,7 +508,8 @@ void StudioApp::keyCallback(GLFWwindow* w, int key, int /*scancode*/, int action
 void StudioApp::handleShortcuts() {
     const std::vector<KeyPress> presses = std::exchange(keyPresses_, {});
     enterPressed_ = false;
-    for (const KeyPress& k : presses) enterPressed_ |= k.key == GLFW_KEY_ENTER || k.key == GLFW_KEY_KP_ENTER;
+    for (const KeyPress& k : presses)
+        enterPressed_ |= k.key == GLFW_KEY_ENTER || k.key == GLFW_KEY_KP_ENTER;
     ImGuiIO& io = ImGui::GetIO();
     if (io.WantTextInput || ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) return;
     for (const KeyPress& k : presses) {
@@ -397,7 +520,8 @@ void StudioApp::handleShortcuts() {
             if (k.key == GLFW_KEY_S && !shift) save();
             if (k.key == GLFW_KEY_S && shift) {
                 saveAsOpen = true;
-                if (saveAsPath.empty()) saveAsPath = presetPath_.empty() ? "untitled.json" : presetPath_.string();
+                if (saveAsPath.empty())
+                    saveAsPath = presetPath_.empty() ? "untitled.json" : presetPath_.string();
             }
             if (k.key == GLFW_KEY_Q) glfwSetWindowShouldClose(window_, GLFW_TRUE);
             continue;
@@ -405,18 +529,37 @@ void StudioApp::handleShortcuts() {
         // Arrows orbit 5 degrees, as a drag in the arrow's direction would.
         const double step = glm::radians(5.0);
         switch (k.key) {
-        case GLFW_KEY_P: mode = mode == ViewportMode::Paint ? ViewportMode::Navigate : ViewportMode::Paint; break;
-        case GLFW_KEY_R: camera_->reset(double(std::max(viewportWidth, 1)) / std::max(viewportHeight, 1)); break;
-        case GLFW_KEY_LEFT: camera_->orbitPixels(-1.0, 0.0, step); break;
-        case GLFW_KEY_RIGHT: camera_->orbitPixels(1.0, 0.0, step); break;
-        case GLFW_KEY_UP: camera_->orbitPixels(0.0, -1.0, step); break;
-        case GLFW_KEY_DOWN: camera_->orbitPixels(0.0, 1.0, step); break;
+        case GLFW_KEY_P:
+            mode = mode == ViewportMode::Paint ? ViewportMode::Navigate : ViewportMode::Paint;
+            break;
+        case GLFW_KEY_R:
+            camera_->reset(double(std::max(viewportWidth, 1)) / std::max(viewportHeight, 1));
+            break;
+        case GLFW_KEY_LEFT:
+            camera_->orbitPixels(-1.0, 0.0, step);
+            break;
+        case GLFW_KEY_RIGHT:
+            camera_->orbitPixels(1.0, 0.0, step);
+            break;
+        case GLFW_KEY_UP:
+            camera_->orbitPixels(0.0, -1.0, step);
+            break;
+        case GLFW_KEY_DOWN:
+            camera_->orbitPixels(0.0, 1.0, step);
+            break;
         case GLFW_KEY_EQUAL:
-        case GLFW_KEY_KP_ADD: camera_->zoom(1.0); break;
+        case GLFW_KEY_KP_ADD:
+            camera_->zoom(1.0);
+            break;
         case GLFW_KEY_MINUS:
-        case GLFW_KEY_KP_SUBTRACT: camera_->zoom(-1.0); break;
-        case GLFW_KEY_ESCAPE: selectedNode = -1; break;
-        default: break;
+        case GLFW_KEY_KP_SUBTRACT:
+            camera_->zoom(-1.0);
+            break;
+        case GLFW_KEY_ESCAPE:
+            selectedNode = -1;
+            break;
+        default:
+            break;
         }
     }
 }
@@ -485,7 +628,8 @@ void StudioApp::drawModals() {
         if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
         char buf[1024];
         std::snprintf(buf, sizeof buf, "%s", saveAsPath.c_str());
-        const bool enter = ImGui::InputText("##saveas", buf, sizeof buf, ImGuiInputTextFlags_EnterReturnsTrue);
+        const bool enter =
+            ImGui::InputText("##saveas", buf, sizeof buf, ImGuiInputTextFlags_EnterReturnsTrue);
         saveAsPath = buf;
         if (ImGui::Button("Save") || enter || enterPressed_) {
             std::filesystem::path p = saveAsPath;
@@ -504,10 +648,12 @@ void StudioApp::layoutAndDraw() {
     const float W = std::max(ds.x, 1.0f), H = std::max(ds.y, 1.0f);
     // Fixed columns (deterministic for scripted tests): hierarchy + presets | viewport +
     // inspector | parameters + timing. Side columns shrink on small windows.
+    thumbnailsWanted = false; // the grid sets it while it is shown
     const float left = std::min(340.0f, W * 0.22f), right = std::min(420.0f, W * 0.26f);
     const float centre = std::max(W - left - right, 1.0f);
     const float strip = std::min(210.0f, H * 0.25f);
-    const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse;
+    const ImGuiWindowFlags fixed =
+        ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse;
     const auto place = [](float x, float y, float w, float h) {
         ImGui::SetNextWindowPos(ImVec2(x, y), ImGuiCond_Always);
         ImGui::SetNextWindowSize(ImVec2(std::max(w, 1.0f), std::max(h, 1.0f)), ImGuiCond_Always);
@@ -520,7 +666,8 @@ void StudioApp::layoutAndDraw() {
     ImGui::End();
     place(left, 0, centre, H - strip);
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(4, 4));
-    if (ImGui::Begin("Viewport", nullptr, fixed | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse))
+    if (ImGui::Begin("Viewport", nullptr,
+                     fixed | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse))
         drawViewportPanel(*this);
     else
         viewportWidth = viewportHeight = 0;
@@ -531,6 +678,18 @@ void StudioApp::layoutAndDraw() {
         if (ImGui::BeginTabBar("##strip")) {
             if (ImGui::BeginTabItem("Buffers")) {
                 drawInspectorPanel(*this);
+                ImGui::EndTabItem();
+            }
+            if (ImGui::BeginTabItem("Thumbnails")) {
+                drawThumbnailsPanel(*this);
+                ImGui::EndTabItem();
+            }
+            if (ImGui::BeginTabItem("Views")) {
+                drawViewsPanel(*this);
+                ImGui::EndTabItem();
+            }
+            if (ImGui::BeginTabItem("Scene")) {
+                drawScenePanel(*this);
                 ImGui::EndTabItem();
             }
             if (ImGui::BeginTabItem("Export")) {
@@ -606,6 +765,7 @@ int StudioApp::run() {
             confirmDiscard("Quit", [this] { glfwSetWindowShouldClose(window_, GLFW_TRUE); });
         }
         pollWorker();
+        pollSceneLoad();
         if (glfwGetWindowAttrib(window_, GLFW_ICONIFIED)) continue; // minimised: nothing to draw
 
         ImGui_ImplOpenGL3_NewFrame();
@@ -624,7 +784,8 @@ int StudioApp::run() {
             glClear(GL_COLOR_BUFFER_BIT);
             ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
             if (screenshotNow) {
-                if (!options_.screenshot.empty() && !takeScreenshot(options_.screenshot, fbw, fbh)) status = 1;
+                if (!options_.screenshot.empty() && !takeScreenshot(options_.screenshot, fbw, fbh))
+                    status = 1;
                 break;
             }
             glfwSwapBuffers(window_);
@@ -634,10 +795,13 @@ int StudioApp::run() {
         if (options_.frames > 0) {
             // Scripted runs: exit once N frames ran and the newest request is on screen.
             if (worker_->deviceFailed()) {
-                std::fprintf(stderr, "semshade-studio: error: no OpenCL device: %s\n", worker_->deviceStatus().c_str());
+                std::fprintf(stderr, "semshade-studio: error: no OpenCL device: %s\n",
+                             worker_->deviceStatus().c_str());
                 status = 1;
-                if (!options_.screenshot.empty()) screenshotNow = true;
-                else break;
+                if (!options_.screenshot.empty())
+                    screenshotNow = true;
+                else
+                    break;
             }
             // (A window too small for a viewport has nothing to wait for.)
             const bool noViewport = viewportWidth <= 0 || viewportHeight <= 0;
@@ -651,8 +815,8 @@ int StudioApp::run() {
         }
     }
     if (busyFrames_ > 0 && busyTime_ > 0.0)
-        std::printf("studio: ui %.1f frames/s while rendering (%ld frames in %.2f s)\n", double(busyFrames_) / busyTime_,
-                    busyFrames_, busyTime_);
+        std::printf("studio: ui %.1f frames/s while rendering (%ld frames in %.2f s)\n",
+                    double(busyFrames_) / busyTime_, busyFrames_, busyTime_);
     // A clean exit (saved, or changes discarded on purpose) leaves nothing to recover; only a
     // crash leaves the autosave behind.
     if (options_.frames == 0) {

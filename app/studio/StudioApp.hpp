@@ -15,6 +15,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -35,6 +36,7 @@ struct StudioOptions {
     bool paint = false;     ///< start in paint mode
     std::string view = "final";
     double renderScale = 1.0;
+    int refineFrames = 64; ///< progressive refinement: most frames accumulated at rest (1: off)
 };
 
 enum class ViewportMode { Navigate, Paint };
@@ -44,6 +46,7 @@ enum class PaintValue { Off, On, Inherit };
 
 class StudioApp {
   public:
+    static constexpr int kThumbnailWidth = 160; ///< pixels of each buffer thumbnail (Fig. 4 grid)
     explicit StudioApp(StudioOptions options);
     ~StudioApp();
     /// Runs until the window closes; returns the exit status.
@@ -73,11 +76,28 @@ class StudioApp {
 
     // ---- scene, camera, frame -----------------------------------------------------------
     const Scene& scene() const { return *scene_; }
+    /// The spec the current scene was opened from ("builtin:hiv?scale=0.5", a file path).
+    const std::string& sceneSpec() const { return sceneSpec_; }
+    /// Loads a scene in the background; once loaded it replaces the current one (camera
+    /// reframed, document kept: flags for paths the new scene lacks are kept and listed). A
+    /// scene that fails to load, or that the preset's levels do not fit, is reported in the
+    /// error line and the current scene stays.
+    void openScene(const std::string& spec);
+    /// The spec being loaded ("" when none).
+    const std::string& loadingScene() const { return loadingSpec_; }
     CameraController& camera() { return *camera_; }
     RenderWorker& worker() { return *worker_; }
     /// The last finished frame (nullopt before the first).
     const std::optional<RenderResult>& frame() const { return frame_; }
+    /// Number of the newest view request (frame()->id equals it once that view is shown).
+    uint64_t lastSubmitted() const { return lastSubmittedId_; }
     GlTexture& viewTexture() { return viewTexture_; }
+    /// The inspector's grid: one texture per buffer of the last frame that carried thumbnails.
+    struct ThumbnailTexture {
+        std::string name, note;
+        std::unique_ptr<GlTexture> texture;
+    };
+    const std::vector<ThumbnailTexture>& thumbnails() const { return thumbnails_; }
     /// Compartment holding the molecule of every pixel of the last frame (-1: background).
     const std::vector<int>& pixelNodes() const { return pixelNodes_; }
     /// Semantic level paint mode works at (from the last frame).
@@ -97,6 +117,8 @@ class StudioApp {
     std::string viewAov = "final";
     double renderScale = 1.0;
     std::string deviceSpec;
+    ProgressiveOptions progressive;            ///< refinement while the camera rests (maxFrames 1: off)
+    bool thumbnailsWanted = false;             ///< set each UI frame by the visible thumbnail grid
     int viewportWidth = 0, viewportHeight = 0; ///< size of the image area in window pixels
     int selectedNode = -1;                     ///< hierarchy selection, highlighted in the viewport
     int probeX = -1, probeY = -1;              ///< frame pixel under the cursor (last hovered)
@@ -117,6 +139,7 @@ class StudioApp {
     void layoutAndDraw();
     void handleShortcuts();
     void pollWorker();
+    void pollSceneLoad();
     void submitIfChanged();
     void drawModals();
     void autosave();
@@ -132,6 +155,10 @@ class StudioApp {
     std::filesystem::path configDir_;
 
     std::shared_ptr<const Scene> scene_;
+    std::string sceneSpec_;
+    std::string loadingSpec_;
+    std::future<Scene> sceneLoad_;
+    uint64_t sceneFirstId_ = 0; ///< results numbered below belong to an earlier scene
     std::unique_ptr<CameraController> camera_;
     std::unique_ptr<RenderWorker> worker_;
 
@@ -150,6 +177,9 @@ class StudioApp {
         double distance = 0.0;
         int width = 0, height = 0;
         std::string viewAov, device;
+        int refineFrames = 0;
+        double refineTolerance = 0.0;
+        bool thumbnails = false;
         bool operator==(const Submitted&) const = default;
     } submitted_;
     uint64_t lastSubmittedId_ = 0;
@@ -158,6 +188,7 @@ class StudioApp {
 
     std::optional<RenderResult> frame_;
     GlTexture viewTexture_;
+    std::vector<ThumbnailTexture> thumbnails_;
     std::vector<int> pixelNodes_;
     int paintLevel_ = 0;
     int highlighted_ = -1;

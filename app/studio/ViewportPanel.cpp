@@ -5,20 +5,22 @@
 #include "StudioApp.hpp"
 
 #include <GLFW/glfw3.h>
-#include <imgui.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <imgui.h>
 
 namespace semshade::studio {
 namespace {
 
 const char* paintValueName(PaintValue v) {
     switch (v) {
-    case PaintValue::Off: return "off";
-    case PaintValue::On: return "on";
-    case PaintValue::Inherit: return "inherit";
+    case PaintValue::Off:
+        return "off";
+    case PaintValue::On:
+        return "on";
+    case PaintValue::Inherit:
+        return "inherit";
     }
     return "";
 }
@@ -27,12 +29,14 @@ void drawToolbar(StudioApp& app) {
     int m = app.mode == ViewportMode::Paint ? 1 : 0;
     ImGui::RadioButton("Navigate", &m, 0);
     if (ImGui::IsItemHovered())
-        ImGui::SetTooltip("Left drag: orbit; middle or Shift+left drag: pan; wheel or +/-: zoom; arrows: orbit; R: reset");
+        ImGui::SetTooltip(
+            "Left drag: orbit; middle or Shift+left drag: pan; wheel or +/-: zoom; arrows: orbit; R: reset");
     ImGui::SameLine();
     ImGui::RadioButton("Paint (P)", &m, 1);
     if (ImGui::IsItemHovered())
-        ImGui::SetTooltip("Left click/drag: set the flag on the compartment under the brush at the active level;\n"
-                          "right drag: orbit; middle drag: pan; Ctrl+Z / Ctrl+Shift+Z: undo / redo");
+        ImGui::SetTooltip(
+            "Left click/drag: set the flag on the compartment under the brush at the active level;\n"
+            "right drag: orbit; middle drag: pan; Ctrl+Z / Ctrl+Shift+Z: undo / redo");
     app.mode = m == 1 ? ViewportMode::Paint : ViewportMode::Navigate;
     if (app.mode == ViewportMode::Paint) {
         ImGui::SameLine();
@@ -55,22 +59,41 @@ void drawToolbar(StudioApp& app) {
         ImGui::SliderInt("brush px", &app.brushRadius, 0, 60);
     }
     ImGui::SameLine();
-    const float progressW = 150.0f;
+    const float progressW = 250.0f;
     ImGui::SetCursorPosX(std::max(ImGui::GetCursorPosX(), ImGui::GetWindowContentRegionMax().x - progressW));
     RenderWorker& w = app.worker();
-    if (w.busy()) {
+    const std::optional<RenderResult>& f = app.frame();
+    const Progress* p = f ? &f->stats.progress : nullptr;
+    char label[96];
+    if (w.busy() && p && f->id == app.lastSubmitted() && !p->converged) {
+        // Refining the shown view: frames accumulated of at most maxFrames, and the error estimate.
+        if (p->blurredError >= 0.0)
+            std::snprintf(label, sizeof label, "refining %d/%d  err %.4f", p->frames, p->maxFrames,
+                          p->blurredError);
+        else
+            std::snprintf(label, sizeof label, "refining %d/%d", p->frames, p->maxFrames);
+        ImGui::ProgressBar(float(p->frames) / float(std::max(p->maxFrames, 1)), ImVec2(progressW, 0), label);
+    } else if (w.busy()) {
         // Renderer::render is one blocking call: progress is elapsed time against the last frame's.
-        const double expected = app.frame() ? std::max(app.frame()->renderMs, 1.0) : 1000.0;
-        const float f = float(std::min(w.busySeconds() * 1000.0 / expected, 0.99));
-        char label[48];
+        const double expected = f ? std::max(f->renderMs, 1.0) : 1000.0;
+        const float fr = float(std::min(w.busySeconds() * 1000.0 / expected, 0.99));
         std::snprintf(label, sizeof label, "rendering... %.1f s", w.busySeconds());
-        ImGui::ProgressBar(f, ImVec2(progressW, 0), label);
-    } else if (app.frame()) {
-        ImGui::TextDisabled("%dx%d  %.0f ms", app.frame()->display.width, app.frame()->display.height,
-                            app.frame()->renderMs);
+        ImGui::ProgressBar(fr, ImVec2(progressW, 0), label);
+    } else if (f) {
+        if (p->maxFrames > 1)
+            ImGui::TextDisabled("%dx%d %.0f ms  %s %d", f->display.width, f->display.height,
+                                f->renderMs, p->converged ? "converged at" : "stopped at", p->frames);
+        else
+            ImGui::TextDisabled("%dx%d  %.0f ms", f->display.width, f->display.height, f->renderMs);
     } else {
         ImGui::TextDisabled("starting..."); // the line must end in an item, or the image starts beside it
     }
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip(
+            "Progressive refinement: while the camera rests, frames with new sample rotations are\n"
+            "averaged until the estimated error of visibility and shadow is below %.4f or %d\n"
+            "frames are in; any change restarts. The Parameters panel sets both.",
+            app.progressive.tolerance, app.progressive.maxFrames);
 }
 
 // Window pixel → frame pixel (nullopt outside the image).
@@ -89,36 +112,44 @@ void paintAt(StudioApp& app, const RenderResult& f, int x, int y, float framePer
     const auto nodes = nodesUnderBrush(scene, f.ids, app.paintLevel(), x, y, radius);
     if (nodes.empty()) return;
     Settings next = app.settings();
-    const std::optional<bool> value =
-        app.paintValue == PaintValue::Inherit ? std::nullopt : std::optional<bool>(app.paintValue == PaintValue::On);
+    const std::optional<bool> value = app.paintValue == PaintValue::Inherit
+                                          ? std::nullopt
+                                          : std::optional<bool>(app.paintValue == PaintValue::On);
     bool changed = false;
-    for (int n : nodes) changed |= setOwnFlag(next, scene.path(n), app.paintFlag, value);
+    for (int n : nodes)
+        changed |= setOwnFlag(next, scene.path(n), app.paintFlag, value);
     if (!changed) return;
-    std::string label = std::string("paint ") + flagLabel(app.paintFlag) + " " + paintValueName(app.paintValue) + ": ";
-    for (size_t i = 0; i < nodes.size(); ++i) label += (i ? ", " : "") + scene.path(nodes[i]);
+    std::string label =
+        std::string("paint ") + flagLabel(app.paintFlag) + " " + paintValueName(app.paintValue) + ": ";
+    for (size_t i = 0; i < nodes.size(); ++i)
+        label += (i ? ", " : "") + scene.path(nodes[i]);
     app.applyEdit(label, next, "paint");
 }
 
 void drawStatus(StudioApp& app, ImVec2 areaMin, ImVec2 areaSize) {
     ImDrawList* dl = ImGui::GetWindowDrawList();
-    dl->AddRectFilled(areaMin, ImVec2(areaMin.x + areaSize.x, areaMin.y + areaSize.y), IM_COL32(12, 12, 14, 255));
+    dl->AddRectFilled(areaMin, ImVec2(areaMin.x + areaSize.x, areaMin.y + areaSize.y),
+                      IM_COL32(12, 12, 14, 255));
     RenderWorker& w = app.worker();
     const ImVec2 after = ImGui::GetCursorScreenPos();
     ImGui::SetCursorScreenPos(ImVec2(areaMin.x + 20, areaMin.y + 20));
     // A child keeps wrapped lines inside the image area.
-    if (ImGui::BeginChild("##status", ImVec2(std::max(areaSize.x - 40, 1.0f), std::max(areaSize.y - 40, 1.0f)), false,
+    if (ImGui::BeginChild("##status",
+                          ImVec2(std::max(areaSize.x - 40, 1.0f), std::max(areaSize.y - 40, 1.0f)), false,
                           ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoBackground)) {
         if (w.deviceFailed()) {
             ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "No OpenCL device");
             ImGui::Spacing();
             ImGui::TextWrapped("%s", w.deviceStatus().c_str());
             ImGui::Spacing();
-            ImGui::TextWrapped("semshade renders through OpenCL. On Debian/Ubuntu install the portable CPU driver:");
+            ImGui::TextWrapped(
+                "semshade renders through OpenCL. On Debian/Ubuntu install the portable CPU driver:");
             ImGui::TextUnformatted("    sudo apt-get install pocl-opencl-icd ocl-icd-libopencl1 clinfo");
             ImGui::TextWrapped("then check with `clinfo -l` (or `semshade devices`) and restart the studio.");
         } else {
-            ImGui::TextUnformatted(w.deviceStatus() == "ready" ? "rendering the first frame..."
-                                                               : (w.deviceStatus() + " (building kernels)...").c_str());
+            ImGui::TextUnformatted(w.deviceStatus() == "ready"
+                                       ? "rendering the first frame..."
+                                       : (w.deviceStatus() + " (building kernels)...").c_str());
         }
     }
     ImGui::EndChild();
@@ -184,12 +215,15 @@ void drawViewportPanel(StudioApp& app) {
     const ImVec2 md = io.MouseDelta;
     const bool paint = app.mode == ViewportMode::Paint;
     if (active && (md.x != 0.0f || md.y != 0.0f)) {
-        const bool left = ImGui::IsMouseDown(ImGuiMouseButton_Left), right = ImGui::IsMouseDown(ImGuiMouseButton_Right),
+        const bool left = ImGui::IsMouseDown(ImGuiMouseButton_Left),
+                   right = ImGui::IsMouseDown(ImGuiMouseButton_Right),
                    middle = ImGui::IsMouseDown(ImGuiMouseButton_Middle);
         const bool pan = middle || (!paint && left && io.KeyShift) || (!paint && right);
         const bool orbit = !pan && ((!paint && left) || (paint && right));
-        if (pan) cam.panPixels(md.x, md.y, areaSize.y);
-        else if (orbit) cam.orbitPixels(md.x, md.y);
+        if (pan)
+            cam.panPixels(md.x, md.y, areaSize.y);
+        else if (orbit)
+            cam.orbitPixels(md.x, md.y);
     }
 
     // Hover and paint.
@@ -199,11 +233,14 @@ void drawViewportPanel(StudioApp& app) {
     if (onImage && hovered) {
         app.probeX = px;
         app.probeY = py;
-        if (const auto inst = instanceAt(frame->ids, px, py)) hoverNode = paintNode(app.scene(), *inst, app.paintLevel());
+        if (const auto inst = instanceAt(frame->ids, px, py))
+            hoverNode = paintNode(app.scene(), *inst, app.paintLevel());
     }
     if (paint) {
-        if (hovered) app.setHighlight(hoverNode, false);
-        else app.setHighlight(app.selectedNode, true);
+        if (hovered)
+            app.setHighlight(hoverNode, false);
+        else
+            app.setHighlight(app.selectedNode, true);
         if (onImage && active && ImGui::IsMouseDown(ImGuiMouseButton_Left) && !io.KeyShift)
             paintAt(app, *frame, px, py, float(frame->display.width) / areaSize.x);
         if (ImGui::IsMouseReleased(ImGuiMouseButton_Left)) app.endGesture();
@@ -213,8 +250,9 @@ void drawViewportPanel(StudioApp& app) {
             const std::string path = app.scene().path(hoverNode);
             const auto own = ownFlag(app.settings(), path, app.paintFlag);
             const bool eff = resolveFlags(app.scene(), app.settings()).get(hoverNode, app.paintFlag);
-            ImGui::SetTooltip("%s\n%s: %s (%s)\nclick: %s", path.c_str(), flagLabel(app.paintFlag), eff ? "on" : "off",
-                              own ? "set here" : "inherited", paintValueName(app.paintValue));
+            ImGui::SetTooltip("%s\n%s: %s (%s)\nclick: %s", path.c_str(), flagLabel(app.paintFlag),
+                              eff ? "on" : "off", own ? "set here" : "inherited",
+                              paintValueName(app.paintValue));
         }
     } else {
         app.setHighlight(app.selectedNode, true);

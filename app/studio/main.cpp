@@ -3,31 +3,44 @@
 #include "StudioApp.hpp"
 
 #include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <exception>
 
 int main(int argc, char** argv) {
     semshade::studio::StudioOptions o;
-    CLI::App app{"semshade-studio: paint which regions cast occlusion and shadows, tune levels, inspect buffers, "
-                 "edit presets"};
+    CLI::App app{
+        "semshade-studio: paint which regions cast occlusion and shadows, tune levels, inspect buffers, "
+        "edit presets"};
     app.set_version_flag("--version", "semshade-studio 0.1.0");
-    app.add_option("--scene", o.scene, "Scene: builtin:sphere, builtin:spheres[?atoms=N&seed=S], builtin:hiv, or a file")
+    app.add_option("--scene", o.scene,
+                   "Scene: builtin:sphere, builtin:spheres[?atoms=N&seed=S], builtin:hiv, or a file")
         ->capture_default_str();
-    app.add_option("--preset", o.preset, "Preset JSON file to edit, or the name of a shipped preset in presets/");
+    app.add_option("--preset", o.preset,
+                   "Preset JSON file to edit, or the name of a shipped preset in presets/");
     app.add_option("--device", o.device, "OpenCL device: index or name part (see `semshade devices`)");
-    app.add_option("--width", o.width, "Window width in pixels")->capture_default_str()->check(CLI::Range(200, 16384));
-    app.add_option("--height", o.height, "Window height in pixels")->capture_default_str()->check(CLI::Range(150, 16384));
-    app.add_option("--view", o.view, "Buffer shown in the viewport (final, depth, normal, id, region, occlusion, ...)")
+    app.add_option("--width", o.width, "Window width in pixels")
+        ->capture_default_str()
+        ->check(CLI::Range(200, 16384));
+    app.add_option("--height", o.height, "Window height in pixels")
+        ->capture_default_str()
+        ->check(CLI::Range(150, 16384));
+    app.add_option("--view", o.view,
+                   "Buffer shown in the viewport (final, depth, normal, id, region, occlusion, ...)")
         ->capture_default_str();
     app.add_option("--render-scale", o.renderScale, "Frame size relative to the viewport")
         ->capture_default_str()
         ->check(CLI::Range(0.1, 2.0));
+    app.add_option("--refine", o.refineFrames,
+                   "Progressive refinement: most frames accumulated while the camera rests (1: off)")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 4096));
     app.add_flag("--paint", o.paint, "Start in paint mode");
-    app.add_option("--frames", o.frames,
-                   "Testing: exit after this many UI frames once the newest frame is on screen (0: run until closed)")
+    app.add_option(
+           "--frames", o.frames,
+           "Testing: exit after this many UI frames once the newest frame is on screen (0: run until closed)")
         ->check(CLI::NonNegativeNumber);
-    app.add_option("--screenshot", o.screenshot, "Testing: with --frames, write the window as PNG before exiting");
+    app.add_option("--screenshot", o.screenshot,
+                   "Testing: with --frames, write the window as PNG before exiting");
     app.add_flag("--no-ini", o.noIni, "Do not read or write the window layout file (tests)");
     try {
         app.parse(argc, argv);
@@ -37,7 +50,8 @@ int main(int argc, char** argv) {
         return 1;
     }
     bool validView = false;
-    for (const auto& n : semshade::Renderer::aovNames()) validView |= n == o.view;
+    for (const auto& n : semshade::Renderer::aovNames())
+        validView |= n == o.view;
     if (!validView) {
         std::fprintf(stderr, "semshade-studio: error: --view %s: unknown buffer\n", o.view.c_str());
         return 1;
