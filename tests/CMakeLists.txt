@@ -41,6 +41,9 @@ if(TARGET semshade-studio AND SEMSHADE_XVFB_RUN)
   # Real X events: paint a region in the viewport, Ctrl+S, check the saved preset and a screenshot.
   add_test(NAME studio_e2e COMMAND ${CMAKE_SOURCE_DIR}/tests/studio_e2e.sh $<TARGET_FILE:semshade-studio> ${CMAKE_SOURCE_DIR})
   set_tests_properties(studio_e2e PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}" TIMEOUT 600)
+  # Refinement converges and idles, visible flag, views, thumbnails, scene opening (real X events).
+  add_test(NAME studio_features_e2e COMMAND ${CMAKE_SOURCE_DIR}/tests/studio_features_e2e.sh $<TARGET_FILE:semshade-studio> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(studio_features_e2e PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}" TIMEOUT 600)
 endif()
 
 # libFuzzer targets of the loaders (clang only, off by default; README "Fuzzing").

@@ -161,9 +161,15 @@ TEST(Progressive, ChangesRestartAndConvergedViewsRenderNothing) {
     for (const auto& r : ctx.launches())
         gbufferRan |= r.pass == "gbuffer";
     EXPECT_FALSE(gbufferRan);
-    // The same settings again: the estimate continues.
+    // The same settings again, or ones that differ only in what renders no pixel (name,
+    // description, camera bookmarks): the estimate continues.
     f.renderer.setSettings(Settings{});
     EXPECT_EQ(f.renderer.refine(f.camera, f.size, {}, o).progress.frames, 5);
+    Settings named;
+    named.presetName = "renamed";
+    named.bookmarks.push_back({"view", 100.0, {0.0f, 0.0f, -1.0f}, {0.0f, 1.0f, 0.0f}});
+    f.renderer.setSettings(named);
+    EXPECT_EQ(f.renderer.refine(f.camera, f.size, {}, o).progress.frames, 6);
     // A settings change restarts.
     Settings s;
     s.shadowStrength = 0.5f;

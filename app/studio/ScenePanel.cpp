@@ -19,9 +19,11 @@ void drawScenePanel(StudioApp& app) {
                         scene.instances.size());
     static char path[1024] = "";
     ImGui::SetNextItemWidth(std::max(ImGui::GetContentRegionAvail().x - 170.0f, 120.0f));
-    const bool enter =
+    const bool typedEnter =
         ImGui::InputTextWithHint("##scenepath", "scene file (.json, .pdb, .cif[.gz]) or builtin:NAME?k=v",
                                  path, sizeof path, ImGuiInputTextFlags_EnterReturnsTrue);
+    // Enter while typing opens it (also a press and release within one UI frame).
+    const bool enter = typedEnter || (ImGui::IsItemActive() && app.enterPressed());
     ImGui::SameLine();
     const bool loading = !app.loadingScene().empty();
     ImGui::BeginDisabled(loading);

@@ -131,6 +131,8 @@ class StudioApp {
     double uiFpsWhileRendering() const { return busyTime_ > 0.0 ? double(busyFrames_) / busyTime_ : 0.0; }
 
     void addMessage(const std::string& m);
+    /// Enter went down this UI frame (ImGui 1.86 misses a press and release inside one frame).
+    bool enterPressed() const { return enterPressed_; }
 
   private:
     void initWindow();

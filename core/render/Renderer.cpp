@@ -66,6 +66,22 @@ Renderer::Renderer(cl::Context& ctx, const Scene& scene)
 
 Renderer::~Renderer() = default;
 
+namespace {
+
+// Whether two settings render the same pixels: all but the preset's name, description and
+// camera bookmarks must be equal.
+bool sameImage(const Settings& a, const Settings& b) {
+    Settings x = a, y = b;
+    for (Settings* s : {&x, &y}) {
+        s->presetName.clear();
+        s->presetDescription.clear();
+        s->bookmarks.clear();
+    }
+    return x == y;
+}
+
+} // namespace
+
 void Renderer::setSettings(const Settings& s) {
     auto levels = std::make_unique<RegionLevels>(scene_, s); // validates first: nothing changes on error
     unknownPaths_.clear();
@@ -81,7 +97,7 @@ void Renderer::setSettings(const Settings& s) {
         }
     gbufferPass_.setInstanceFilter(std::move(shown));
     levels_ = std::move(levels);
-    if (!(s == settings_)) acc_.valid = false; // any change restarts progressive refinement
+    if (!sameImage(s, settings_)) acc_.valid = false; // any change of the image restarts refinement
     settings_ = s;
 }
 

@@ -72,7 +72,8 @@ class Renderer {
     /// Progressive refinement: renders frame n (frameIndex n) of the running estimate for this
     /// camera, size and settings and folds its raw occlusion, bounce and shadow into their
     /// means, which the blurs, the composite and readAov() then see (the G-buffer and regions
-    /// of frame 0 are reused). Any change of camera, size or settings, or a render() between,
+    /// of frame 0 are reused). Any change of camera, size or settings (but for the preset name,
+    /// description and bookmarks, which render no pixel), or a render() between,
     /// restarts at n = 0. standardError: the RMS over covered pixels of the mean's estimated
     /// standard error, sqrt(M2 / (N (N − 1))) after N frames from Welford's M2 across frames, of
     /// raw visibility and of raw shadow (the larger). blurredError: each scaled by what its blur
