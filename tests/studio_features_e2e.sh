@@ -91,7 +91,7 @@ wait_for '^studio: view view' 10 || fail "go did not move to the view"
 # Thumbnails: the grid, then the depth thumbnail into the viewport.
 m=$(mark)
 click 423 826
-wait_new "$m" '^studio: frame .* final ' 300 || fail "no frame with the grid open"
+wait_new "$m" '^studio: frame .* final .*thumbnails' 300 || fail "no frame with the grid open"
 sleep 3
 import -window root "$tmp/thumbs.png"
 m=$(mark)

@@ -17,7 +17,7 @@ fail() { echo "studio_smoke: FAIL: $*" >&2; [ -f "$tmp/out.txt" ] && sed 's/^/  
 
 status=0
 xvfb-run -a -s '-screen 0 1600x1000x24' "$studio" --scene 'builtin:spheres' --width 1600 --height 1000 \
-    --refine 8 --frames 10 --screenshot "$tmp/shot.png" --no-ini >"$tmp/out.txt" 2>&1 || status=$?
+    --frames 10 --screenshot "$tmp/shot.png" --no-ini >"$tmp/out.txt" 2>&1 || status=$?
 [ "$status" -eq 0 ] || fail "exit status $status"
 [ -s "$tmp/shot.png" ] || fail "no screenshot written"
 grep -q '^studio: frame [0-9]* [0-9]*x[0-9]* ' "$tmp/out.txt" || fail "no frame was rendered"

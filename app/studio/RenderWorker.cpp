@@ -19,10 +19,11 @@ int64_t nowNs() {
 }
 
 // The UI thread must stay responsive while a frame renders on the same two cores: the worker
-// (and the OpenCL threads it creates, which inherit its nice value) yield to it.
+// (and the OpenCL threads it creates, which inherit its nice value) yield to it; nice 19, as
+// continuous refinement otherwise takes the UI below 16 frames/s on a loaded 2-core machine.
 void lowerThreadPriority() {
     const pid_t tid = pid_t(syscall(SYS_gettid));
-    (void)setpriority(PRIO_PROCESS, id_t(tid), 8);
+    (void)setpriority(PRIO_PROCESS, id_t(tid), 19);
 }
 
 } // namespace

@@ -347,7 +347,8 @@ void StudioApp::pollWorker() {
         return;
     }
     frame_ = std::move(r);
-    if (!frame_->thumbnails.empty()) {
+    const bool withThumbnails = !frame_->thumbnails.empty();
+    if (withThumbnails) {
         thumbnails_.resize(frame_->thumbnails.size());
         for (size_t i = 0; i < thumbnails_.size(); ++i) {
             const Thumbnail& t = frame_->thumbnails[i];
@@ -359,17 +360,19 @@ void StudioApp::pollWorker() {
         }
         frame_->thumbnails.clear(); // uploaded; the frame keeps only what panels read
     }
-    pixelNodes_ = paintNodeImage(*scene_, frame_->ids, INT_MAX);
+    // A further refinement step of the same view has the same ids: keep the node image.
+    if (!frame_->continued || pixelNodes_.size() != frame_->ids.pixelCount())
+        pixelNodes_ = paintNodeImage(*scene_, frame_->ids, INT_MAX);
     paintLevel_ = dominantLevel(frame_->stats.levels);
     const int h = highlighted_;
     highlighted_ = -2; // force the upload
     setHighlight(h, highlightDescendants_);
     const Progress& p = frame_->stats.progress;
     char line[200];
-    std::snprintf(line, sizeof line, "frame %llu %dx%d %.1f ms %s refine %d/%d err %.5f%s",
+    std::snprintf(line, sizeof line, "frame %llu %dx%d %.1f ms %s refine %d/%d err %.5f%s%s",
                   static_cast<unsigned long long>(frame_->id), frame_->display.width, frame_->display.height,
                   frame_->renderMs, frame_->viewAov.c_str(), p.frames, p.maxFrames, p.blurredError,
-                  p.converged ? " converged" : "");
+                  p.converged ? " converged" : "", withThumbnails ? " thumbnails" : "");
     std::printf("studio: %s\n", line);
     std::fflush(stdout);
 }

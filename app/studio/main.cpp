@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
         ->capture_default_str()
         ->check(CLI::Range(0.1, 2.0));
     app.add_option("--refine", o.refineFrames,
-                   "Progressive refinement: most frames accumulated while the camera rests (1: off)")
+                   "Progressive refinement: most frames accumulated while the camera rests (1: off; the Parameters panel sets it too)")
         ->capture_default_str()
         ->check(CLI::Range(1, 4096));
     app.add_flag("--paint", o.paint, "Start in paint mode");
