@@ -38,6 +38,7 @@ add_library(semshade_core STATIC
   scene/BuiltinScenes.cpp
   scene/CellpackRecipe.cpp
   scene/HivScene.cpp
+  scene/LodSpheres.cpp
   scene/Packer.cpp
   scene/ProceduralMolecule.cpp
   scene/RegionLevels.cpp

@@ -210,7 +210,8 @@ __kernel void gbuffer_bin_fill(const SemshadeGBufferParams P, __global const Sem
  * (scalar stores into ten planes were a fifth of the shade time). */
 static void write_row(const SemshadeGBufferParams* P, __global const SemshadeChunk* chunks,
                       __global const float4* spheres, __global const SemshadeVisibleInstance* instances,
-                      __global const uint* atomColors, uint plane, int x0, int y, floatL u, float v,
+                      __global const uint* atomColors, __global const uint* sphereAtom, uint plane,
+                      int x0, int y, floatL u, float v,
                       floatL bestT, uintL bestIdx, __global float* position, __global float* normal,
                       __global float* depth, __global uint* instanceId, __global uint* atomId,
                       __global uint* albedo) {
@@ -248,8 +249,11 @@ static void write_row(const SemshadeGBufferParams* P, __global const SemshadeChu
         cy[l] = sp.y;
         cz[l] = sp.z;
         inst[l] = vi.instanceId;
-        atom[l] = ch.firstAtom + idx % SEMSHADE_CHUNK;
-        col[l] = (vi.color >> 24) != 0u ? vi.color : atomColors[vi.atomOffset + atom[l]];
+        /* The sphere's place in its level; the id is the template atom it is (level 0) or
+         * stands for (a cluster's representative member). */
+        const uint sphere = vi.atomOffset + ch.firstAtom + idx % SEMSHADE_CHUNK;
+        atom[l] = sphereAtom[sphere];
+        col[l] = (vi.color >> 24) != 0u ? vi.color : atomColors[sphere];
     }
     const floatL t = bestT;
     const floatL px = P->orthographic ? u : u * t, py = P->orthographic ? (floatL)(v) : v * t;
@@ -279,7 +283,8 @@ __kernel void gbuffer_shade(const SemshadeGBufferParams P, __global const uint* 
                             __global const uint* entries, __global const SemshadeChunk* chunks,
                             __global const float4* spheres, __global const uint2* rects,
                             __global const SemshadeVisibleInstance* instances,
-                            __global const uint* atomColors, const uint plane, __global float* position,
+                            __global const uint* atomColors, __global const uint* sphereAtom,
+                            const uint plane, __global float* position,
                             __global float* normal, __global float* depth, __global uint* instanceId,
                             __global uint* atomId, __global uint* albedo) {
     const int x0 = (int)get_global_id(0) * SEMSHADE_LANES;
@@ -376,6 +381,6 @@ __kernel void gbuffer_shade(const SemshadeGBufferParams P, __global const uint* 
     }
 
     for (int row = 0; row < SHADE_ROWS; ++row)
-        write_row(&P, chunks, spheres, instances, atomColors, plane, x0, y0 + row, u, vRow[row], bestT[row],
+        write_row(&P, chunks, spheres, instances, atomColors, sphereAtom, plane, x0, y0 + row, u, vRow[row], bestT[row],
                   bestEntry[row], position, normal, depth, instanceId, atomId, albedo);
 }

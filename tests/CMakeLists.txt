@@ -6,6 +6,7 @@ add_executable(semshade_tests
   clutter_test.cpp
   gbuffer_test.cpp
   levels_test.cpp
+  lod_test.cpp
   pipeline_test.cpp
   occlusion_test.cpp
   reference_test.cpp

@@ -180,6 +180,9 @@ expect_error "--runs" bench accuracy --runs 2
 expect_error "reference mode 'foo';matched" bench accuracy --reference-mode foo
 expect_error "--views;'stage9'" bench accuracy --views stage1,stage9
 expect_error "--reference-rays" bench accuracy --reference-rays 2
+expect_error "--runs" bench lod --runs 2
+expect_error "--quality;fancy" bench lod --quality fancy
+expect_error "--lod-pixels 0;[0.01, 64]" "${R[@]}" --lod-pixels 0
 printf '{"version":1,"occlusion":{"samples":999}}' > "$WORK/bad-preset.json"
 expect_error "bad-preset.json: /occlusion/samples;[0, 256]" preset check "$WORK/bad-preset.json"
 expect_error "bad-preset.json: /occlusion/samples" "${R[@]}" --preset "$WORK/bad-preset.json"
@@ -237,7 +240,7 @@ EOF
 fi
 
 # --help of every (sub)command exits 0 and prints usage.
-for cmd in "" devices render bench "bench gbuffer" "bench passes" "bench accuracy" preset "preset check" "preset diff" info export-scene clutter experiment "experiment clutter-zoom"; do
+for cmd in "" devices render bench "bench gbuffer" "bench passes" "bench accuracy" "bench lod" preset "preset check" "preset diff" info export-scene clutter experiment "experiment clutter-zoom"; do
     cases=$((cases + 1))
     # shellcheck disable=SC2086
     run_in "$WORK" $cmd --help

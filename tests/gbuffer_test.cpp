@@ -9,6 +9,7 @@
 // background fully cleared, no NaN anywhere (padding included).
 #include "TestDevice.hpp"
 #include "passes/GBufferPass.hpp"
+#include "scene/ProceduralMolecule.hpp"
 #include "scene/SceneSource.hpp"
 
 #include <algorithm>
@@ -40,16 +41,32 @@ struct RefSphere {
 /// Every atom's sphere in view space. Spheres identical in double (the same atom of two
 /// instances placed identically) are kept once, under the smaller index: the kernel computes
 /// them bit-identically, so they tie exactly and the tie rule keeps the smaller index.
-std::vector<RefSphere> viewSpheres(const Scene& scene, const Camera& cam) {
+/// With `lod`, each instance's spheres are those of coarse level `lodLevel` of its template (or
+/// its coarsest), each reporting its representative atom and its cluster colour.
+std::vector<RefSphere> viewSpheres(const Scene& scene, const Camera& cam,
+                                   const std::vector<TemplateLod>* lod = nullptr, int lodLevel = 0) {
     std::vector<RefSphere> out;
     std::map<std::array<double, 4>, bool> seen;
     for (size_t i = 0; i < scene.instances.size(); ++i) {
         const Instance& inst = scene.instances[i];
         const MoleculeTemplate& t = scene.templates[inst.templateIndex];
-        for (size_t a = 0; a < t.atoms.size(); ++a) {
-            const glm::dvec3 world = inst.position + inst.rotation * glm::dvec3(t.atoms[a]);
-            const RefSphere s{cam.toView(world), double(t.atoms[a].w), uint32_t(i), uint32_t(a),
-                              (inst.color >> 24) != 0 ? inst.color : t.colors[a]};
+        const std::vector<glm::vec4>* spheres = &t.atoms;
+        const std::vector<PackedColor>* colors = &t.colors;
+        const std::vector<uint32_t>* atomOf = nullptr;
+        if (lod && lodLevel > 0) {
+            const auto& levels = (*lod)[inst.templateIndex].levels;
+            if (!levels.empty()) {
+                const LodLevel& L = levels[std::min<size_t>(size_t(lodLevel), levels.size()) - 1];
+                spheres = &L.spheres;
+                colors = &L.colors;
+                atomOf = &L.atom;
+            }
+        }
+        for (size_t a = 0; a < spheres->size(); ++a) {
+            const glm::vec4& sp = (*spheres)[a];
+            const glm::dvec3 world = inst.position + inst.rotation * glm::dvec3(sp);
+            const RefSphere s{cam.toView(world), double(sp.w), uint32_t(i), atomOf ? (*atomOf)[a] : uint32_t(a),
+                              (inst.color >> 24) != 0 ? inst.color : (*colors)[a]};
             if (seen.emplace(std::array<double, 4>{s.c.x, s.c.y, s.c.z, s.r}, true).second) out.push_back(s);
         }
     }
@@ -242,11 +259,13 @@ std::string describe(const RefPixel& e, const std::vector<RefSphere>& s, const C
     return os.str();
 }
 
-/// Compares the pass's last frame with the reference for `scene` seen by `cam`.
-Report compareWithReference(Rig& r, const Scene& scene, const Camera& cam, const Tolerance& tol = {}) {
+/// Compares the pass's last frame with the reference for `scene` seen by `cam` (at coarse level
+/// `lodLevel` of `lod` when given).
+Report compareWithReference(Rig& r, const Scene& scene, const Camera& cam, const Tolerance& tol = {},
+                            const std::vector<TemplateLod>* lod = nullptr, int lodLevel = 0) {
     const Frame f = readFrame(r);
     const int W = f.W, H = f.H;
-    const auto spheres = viewSpheres(scene, cam);
+    const auto spheres = viewSpheres(scene, cam, lod, lodLevel);
     const auto ref = referenceImage(spheres, cam, W, H);
     Report rep;
     rep.pixels = size_t(W) * H;
@@ -597,6 +616,43 @@ TEST(GBufferTest, ScalarLanesMatchTheReferenceToo) {
     const Camera cam = makeCamera(inside, spec, 40, 24);
     const Report rep = renderAndCompare(ri, inside, cam, 40, 24);
     EXPECT_EQ(rep.hits + rep.ambiguous, rep.pixels);
+}
+
+TEST(GBufferTest, CoarseLevelsMatchTheReferenceOfTheirSpheres) {
+    // Every instance forced to coarse level L: the frame must be the exact ray-sphere image of
+    // that level's cluster spheres (the reference reads them from the LOD sets, not the
+    // kernel's packing), ids naming each cluster's representative atom, albedo its colour.
+    // Automatic choice: with a huge pixel budget every instance takes its coarsest level.
+    Scene scene = makeSpheresScene(4000, 13);
+    ProceduralSpec spec;
+    spec.massDa = 30000.0;
+    scene.templates.push_back(makeProceduralMolecule("protein", spec)); // ~1800 atoms: three levels
+    for (size_t i = 0; i < scene.instances.size(); i += 7) scene.instances[i].templateIndex = 3;
+    scene.finalize();
+    Rig r(scene);
+    const auto& lod = r.pass.lodLevels();
+    ASSERT_EQ(lod[3].levels.size(), 3u);
+    const int W = 160, H = 112;
+    for (int level = 1; level <= 3; ++level) {
+        SCOPED_TRACE("level " + std::to_string(level));
+        r.pass.setLod({true, 1.0f, level});
+        const Camera cam = cameraFor(scene, W, H, {0.3, -0.2, -1});
+        const GBufferStats st = r.render(cam, W, H);
+        EXPECT_EQ(st.instancesAtLevel[0], 0u);
+        const Report rep = compareWithReference(r, scene, cam, {}, &lod, level);
+        EXPECT_EQ(rep.mismatches, 0u) << summary(rep);
+        EXPECT_LE(double(rep.ambiguous), 0.002 * double(rep.pixels)) << summary(rep);
+        EXPECT_GT(rep.hits, rep.pixels / 20);
+    }
+    r.pass.setLod({true, 1e4f, -1});
+    const Camera cam = cameraFor(scene, W, H, {-1, 0.2, 0.3});
+    const GBufferStats st = r.render(cam, W, H);
+    EXPECT_EQ(st.instancesAtLevel[0], 0u);
+    const Report rep = compareWithReference(r, scene, cam, {}, &lod, 3);
+    EXPECT_EQ(rep.mismatches, 0u) << summary(rep);
+    // LOD off again: atoms, exactly as before.
+    r.pass.setLod({});
+    renderAndCompare(r, scene, cam, W, H);
 }
 
 } // namespace

@@ -233,6 +233,9 @@ TEST(PipelineHardCases, BlendSweepChangesVisibilityContinuously) {
         // Levels 0 (compartments) and 3 (molecules) bracket the camera: t = (T0 - d) / (T0 - T1).
         s.levels = {0, 3};
         s.thresholds = {d + 100.0f * t, d + 100.0f * t - 100.0f};
+        // Level 3 is the atom level, where LOD draws atoms only: with LOD on, t > 0 would also
+        // change the geometry (that switch is bounded in lod_test); here only t may change.
+        s.lodEnabled = false;
         r.setSettings(s);
         const FrameStats st = r.render(cam, FrameSize::of(48, 32), {"visibility"});
         EXPECT_NEAR(st.levels.t == 0.0f && i == steps ? 1.0f : st.levels.t, t, 1e-3f);

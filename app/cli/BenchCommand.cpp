@@ -79,8 +79,10 @@ Action addBenchCommand(CLI::App& app) {
     addDeviceOption(*g, o->device);
     const Action passes = addPassesBenchCommand(*bench);
     const Action accuracy = addAccuracyBenchCommand(*bench);
-    return [o, g, bench, passes, accuracy] {
+    const Action lod = addLodBenchCommand(*bench);
+    return [o, g, bench, passes, accuracy, lod] {
         if (g->parsed()) return runGBufferBench(*o);
+        if (bench->got_subcommand("lod")) return lod();
         return bench->got_subcommand("accuracy") ? accuracy() : passes();
     };
 }

@@ -22,5 +22,7 @@ Action addExperimentCommand(CLI::App& app);
 Action addPassesBenchCommand(CLI::App& bench);
 /// `bench accuracy`, registered under the bench subcommand.
 Action addAccuracyBenchCommand(CLI::App& bench);
+/// `bench lod`, registered under the bench subcommand.
+Action addLodBenchCommand(CLI::App& bench);
 
 } // namespace semshade::cli

@@ -200,7 +200,10 @@ int runRender(const RenderOptions& o) {
         j["gbuffer"] = {{"visible_instances", stats.gbuffer.visibleInstances},
                         {"visible_atoms", stats.gbuffer.visibleAtoms},
                         {"bin_entries", stats.gbuffer.binEntries},
-                        {"device_bytes", stats.gbuffer.deviceBytes}};
+                        {"device_bytes", stats.gbuffer.deviceBytes},
+                        {"lod_enabled", renderer.gbufferPass().lod().enabled},
+                        {"instances_per_lod_level", stats.gbuffer.instancesAtLevel},
+                        {"host_ms", stats.gbuffer.hostMs}};
         j["peak_host_bytes"] = peakHostBytes();
         io::writeFileAtomically(o.stats, j.dump(2) + "\n");
         std::printf("wrote %s\n", o.stats.c_str());

@@ -3,7 +3,9 @@
 #include "shared/gbuffer_types.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace semshade {
@@ -44,26 +46,72 @@ void GBufferPass::ensure(cl::Buffer& b, size_t bytes) {
     b = ctx_.createBuffer(std::max(bytes, b.bytes + b.bytes / 2));
 }
 
-void GBufferPass::setScene(const Scene& scene) {
+void GBufferPass::setScene(const Scene& scene, const LodBuildOptions& lodBuild) {
     scene_ = &scene;
+    lodBuild_ = lodBuild;
+    lodSets_.clear();
+    lodBuilt_ = false;
+    lodBuildMs_ = 0.0;
+    upload();
+}
+
+const std::vector<TemplateLod>& GBufferPass::lodLevels() {
+    if (!scene_) throw std::logic_error("GBufferPass::lodLevels before setScene");
+    if (!lodBuilt_) {
+        const auto t0 = std::chrono::steady_clock::now();
+        lodSets_ = buildSceneLod(*scene_, lodBuild_);
+        lodBuildMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        lodBuilt_ = true;
+        upload();
+    }
+    return lodSets_;
+}
+
+void GBufferPass::upload() {
+    const Scene& scene = *scene_;
     std::vector<glm::vec4> atoms;
-    std::vector<uint32_t> colors;
-    templateAtomOffset_.clear();
-    for (const auto& t : scene.templates) {
-        templateAtomOffset_.push_back(static_cast<uint32_t>(atoms.size()));
-        atoms.insert(atoms.end(), t.atoms.begin(), t.atoms.end());
-        colors.insert(colors.end(), t.colors.begin(), t.colors.end());
+    std::vector<uint32_t> colors, sphereAtom;
+    levelRange_.assign(scene.templates.size(), {});
+    templateLevels_.assign(scene.templates.size(), 0);
+    templateReach_.assign(scene.templates.size(), 0.0f);
+    for (size_t t = 0; t < scene.templates.size(); ++t) {
+        const MoleculeTemplate& m = scene.templates[t];
+        levelRange_[t][0] = {uint32_t(atoms.size()), uint32_t(m.atoms.size()), 0.0f};
+        atoms.insert(atoms.end(), m.atoms.begin(), m.atoms.end());
+        colors.insert(colors.end(), m.colors.begin(), m.colors.end());
+        for (uint32_t a = 0; a < m.atoms.size(); ++a) sphereAtom.push_back(a);
+        templateReach_[t] = m.boundsRadius;
+    }
+    // Coarse levels after all atoms, so level-0 offsets do not depend on whether they exist.
+    for (size_t t = 0; t < lodSets_.size(); ++t) {
+        const auto& levels = lodSets_[t].levels;
+        templateLevels_[t] = std::min<int>(int(levels.size()), kMaxLodLevels);
+        for (int l = 0; l < templateLevels_[t]; ++l) {
+            const LodLevel& L = levels[size_t(l)];
+            levelRange_[t][size_t(l) + 1] = {uint32_t(atoms.size()), uint32_t(L.spheres.size()), L.typicalRadius};
+            atoms.insert(atoms.end(), L.spheres.begin(), L.spheres.end());
+            colors.insert(colors.end(), L.colors.begin(), L.colors.end());
+            sphereAtom.insert(sphereAtom.end(), L.atom.begin(), L.atom.end());
+            // A cluster sphere may bulge past the atoms' bounding sphere: culling uses both.
+            for (const auto& sp : L.spheres)
+                templateReach_[t] = std::max(templateReach_[t],
+                                             glm::length(glm::vec3(sp) - scene.templates[t].boundsCentre) + sp.w);
+        }
     }
     // The transform reads whole vectors of SEMSHADE_CHUNK atoms; the last chunk may read past
     // the end (those lanes are masked).
     atoms.resize(atoms.size() + SEMSHADE_CHUNK, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+    colors.resize(std::max<size_t>(colors.size(), 1));
+    sphereAtom.resize(std::max<size_t>(sphereAtom.size(), 1));
     atoms_ = ctx_.createBuffer(atoms.size() * sizeof(glm::vec4), CL_MEM_READ_ONLY);
     atomColors_ = ctx_.createBuffer(colors.size() * 4, CL_MEM_READ_ONLY);
+    sphereAtom_ = ctx_.createBuffer(sphereAtom.size() * 4, CL_MEM_READ_ONLY);
     ctx_.write(atoms_, atoms);
     ctx_.write(atomColors_, colors);
+    ctx_.write(sphereAtom_, sphereAtom);
 }
 
-void GBufferPass::cull(const Camera& cam, GBufferStats& stats) {
+void GBufferPass::cull(const Camera& cam, int height, GBufferStats& stats) {
     // Frustum-cull instances by bounding sphere, in double, camera-relative.
     const Scene& scene = *scene_;
     const glm::dmat3 view = cam.viewRotation();
@@ -71,6 +119,10 @@ void GBufferPass::cull(const Camera& cam, GBufferStats& stats) {
     const double sy = cam.orthographic ? cam.orthoHalfHeight : cam.tanHalfFovY;
     const double nx = std::sqrt(1.0 + sx * sx), ny = std::sqrt(1.0 + sy * sy);
     constexpr uint64_t kMaxSlots = uint64_t(1) << 30;
+    const bool lod = lod_.enabled;
+    if (lod) lodLevels();
+    // Pixels per Å: at unit depth (perspective, divided by the depth below) or everywhere.
+    const double pixelsPerUnit = 0.5 * height / (cam.orthographic ? cam.orthoHalfHeight : cam.tanHalfFovY);
     visible_.clear();
     centres_.clear();
     zmin_ = std::numeric_limits<double>::max();
@@ -80,7 +132,7 @@ void GBufferPass::cull(const Camera& cam, GBufferStats& stats) {
         const MoleculeTemplate& t = scene.templates[inst.templateIndex];
         if (t.atoms.empty() || (i < shown_.size() && !shown_[i])) continue;
         const glm::dvec3 c = cam.toView(inst.position + inst.rotation * glm::dvec3(t.boundsCentre));
-        const double R = t.boundsRadius;
+        const double R = templateReach_[inst.templateIndex];
         if (c.z + R < cam.nearClip) continue;
         if (cam.orthographic) {
             if (std::abs(c.x) > sx + R || std::abs(c.y) > sy + R) continue;
@@ -91,6 +143,25 @@ void GBufferPass::cull(const Camera& cam, GBufferStats& stats) {
         zmin_ = std::min(zmin_, c.z - R);
         zmax_ = std::max(zmax_, c.z + R);
 
+        // Level of detail: the coarsest level whose spheres project no larger than
+        // lod_.pixels at the instance's nearest point (the camera inside its bounds: atoms).
+        const auto& range = levelRange_[inst.templateIndex];
+        int level = 0;
+        if (lod) {
+            const int levels = templateLevels_[inst.templateIndex];
+            if (lod_.forceLevel >= 0) {
+                level = std::min(lod_.forceLevel, levels);
+            } else {
+                const double nearest = c.z - R;
+                const double scale = cam.orthographic ? pixelsPerUnit
+                                     : nearest > cam.nearClip ? pixelsPerUnit / nearest
+                                                              : std::numeric_limits<double>::infinity();
+                for (int l = levels; l > 0 && level == 0; --l)
+                    if (double(range[size_t(l)].radius) * scale <= double(lod_.pixels)) level = l;
+            }
+        }
+        stats.instancesAtLevel[size_t(level)]++;
+
         SemshadeVisibleInstance vi{};
         const glm::dmat3 m = view * glm::mat3_cast(inst.rotation);
         for (int r = 0; r < 3; ++r)
@@ -100,14 +171,14 @@ void GBufferPass::cull(const Camera& cam, GBufferStats& stats) {
         vi.trans[0] = float(tr.x);
         vi.trans[1] = float(tr.y);
         vi.trans[2] = float(tr.z);
-        vi.atomOffset = templateAtomOffset_[inst.templateIndex];
+        vi.atomOffset = range[size_t(level)].offset;
         vi.instanceId = uint32_t(i);
         vi.color = inst.color;
         // Slots are dense, in scene order: they are the tie-break between equal depths.
         vi.firstSlot = uint32_t(stats.visibleAtoms);
         visible_.push_back(vi);
         centres_.push_back(c);
-        stats.visibleAtoms += t.atoms.size();
+        stats.visibleAtoms += range[size_t(level)].count;
         if (stats.visibleAtoms > kMaxSlots)
             throw std::runtime_error("the view holds more than " + std::to_string(kMaxSlots) +
                                      " visible atoms, the G-buffer's limit (move closer or use LOD)");
@@ -177,9 +248,10 @@ GBufferStats GBufferPass::render(const Camera& cam, const FrameSize& size, GBuff
     P.aspect = float(cam.aspect);
     P.nearZ = float(cam.nearClip);
 
+    const auto hostStart = std::chrono::steady_clock::now();
     GBufferStats stats;
     stats.slices = kSlices;
-    cull(cam, stats);
+    cull(cam, size.height, stats);
     const size_t slots = size_t(stats.visibleAtoms);
     P.sphereSlots = uint32_t(slots);
     if (visible_.empty()) zmin_ = zmax_ = cam.nearClip; // nothing to slice; keeps the params finite
@@ -190,6 +262,7 @@ GBufferStats GBufferPass::render(const Camera& cam, const FrameSize& size, GBuff
     P.invSliceDepth = 1.0f / P.sliceDepth;
     makeChunks(cam, P);
     P.chunks = uint32_t(chunks_.size());
+    stats.hostMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - hostStart).count();
 
     const size_t bins = size_t(P.tilesX) * P.tilesY * kSlices;
     ensure(instancesBuf_, sorted_.size() * sizeof(SemshadeVisibleInstance));
@@ -238,7 +311,7 @@ GBufferStats GBufferPass::render(const Camera& cam, const FrameSize& size, GBuff
 
     cl_kernel k = ctx_.kernel("gbuffer.cl", "gbuffer_shade");
     const uint32_t plane = uint32_t(size.plane());
-    cl::setArgs(k, P, binStart_, entries_, chunksBuf_, spheres_, rects_, instancesBuf_, atomColors_, plane,
+    cl::setArgs(k, P, binStart_, entries_, chunksBuf_, spheres_, rects_, instancesBuf_, atomColors_, sphereAtom_, plane,
                 out.position, out.normal, out.depth, out.instanceId, out.atomId, out.albedo);
     const size_t lanes = size_t(ctx_.lanes());
     // One work-item per tile on CPUs (16 lanes × 16 rows), per pixel on GPUs: see SHADE_ROWS.
@@ -246,7 +319,7 @@ GBufferStats GBufferPass::render(const Camera& cam, const FrameSize& size, GBuff
     ctx_.launch(kName, k, {size_t(size.pitch) / lanes, size_t(size.paddedHeight) / rows},
                 {SEMSHADE_TILE / lanes, SEMSHADE_TILE / rows}, 2);
 
-    stats.deviceBytes = out.deviceBytes() + atoms_.bytes + atomColors_.bytes + instancesBuf_.bytes +
+    stats.deviceBytes = out.deviceBytes() + atoms_.bytes + atomColors_.bytes + sphereAtom_.bytes + instancesBuf_.bytes +
                         chunksBuf_.bytes + spheres_.bytes + rects_.bytes + lists_.bytes + binCounts_.bytes +
                         binStart_.bytes + cursor_.bytes + entries_.bytes;
     return stats;

@@ -25,6 +25,10 @@ std::vector<ParamDef> buildTable() {
          FIELD(thresholds)},
         {"levels.list", K::IntList, 0, 64, "", "Explicit level numbers (0..D compartment depth, D+1 molecules, "
          "D+2 atoms); empty: every level in order", {}, FIELD(levels)},
+        {"lod.enabled", K::Bool, 0, 1, "", "Level of detail: far instances are drawn with coarser k-means sphere "
+         "sets of their template (never while the atom level is active)", {}, FIELD(lodEnabled)},
+        {"lod.pixels", K::Float, 0.01, 64, "px", "Largest projected sphere radius a coarse level may have; larger "
+         "values draw coarser spheres sooner (faster, visible switches)", {}, FIELD(lodPixels)},
         {"occlusion.samples", K::Int, 0, 256, "", "Hemisphere samples per radius and pixel", {}, FIELD(samples)},
         {"occlusion.near_radius", K::Float, 0.01, 1e5, "Å", "Sampling radius for atom-scale occlusion", {},
          FIELD(nearRadius)},

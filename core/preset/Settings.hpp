@@ -66,6 +66,12 @@ struct Settings {
     std::vector<float> thresholds;
     std::vector<int> levels;
 
+    // Level of detail of the G-buffer: an instance is drawn with its template's coarsest
+    // k-means sphere set whose spheres project to at most lodPixels pixels (radius). Never at
+    // the atom level, where each atom is its own region.
+    bool lodEnabled = true;
+    float lodPixels = 1.0f;
+
     // Occlusion (semantic SSDO).
     int samples = 16;           ///< per radius
     float nearRadius = 6.0f;    ///< Å, atom-scale occlusion

@@ -292,6 +292,15 @@ FrameStats Renderer::renderFrame(const Camera& camera, const FrameSize& size,
         return e.blurRadius > 0 ? std::string(e.name) + "-blurred" : std::string(e.name);
     };
 
+    // Coarse spheres stand for several atoms: where atoms are regions (the atom level, at
+    // either blended level) the G-buffer draws atoms only, so LOD never changes a region.
+    LodOptions lod;
+    lod.enabled = s.lodEnabled && stats.levels.levelK != levels_->atomLevel() &&
+                  stats.levels.levelK1 != levels_->atomLevel();
+    lod.pixels = s.lodPixels;
+    lod.forceLevel = lodForceLevel_;
+    gbufferPass_.setLod(lod);
+
     PassGraph graph;
     graph.add({GBufferPass::kName,
                {},

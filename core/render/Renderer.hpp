@@ -92,6 +92,10 @@ class Renderer {
     io::Image readAov(const std::string& name);
 
     const GBuffer& gbuffer() const { return gbuffer_; }
+    GBufferPass& gbufferPass() { return gbufferPass_; }
+    /// Tests and benchmarks: every instance drawn at this LOD level (-1: chosen per instance).
+    /// The atom level still draws atoms only.
+    void setLodForceLevel(int level) { lodForceLevel_ = level; }
     cl::Context& context() { return ctx_; }
 
   private:
@@ -108,6 +112,7 @@ class Renderer {
     std::unique_ptr<RegionLevels> levels_;
     std::vector<uint32_t> nodeFlags_;
     std::vector<std::string> unknownPaths_;
+    int lodForceLevel_ = -1;
 
     GBufferPass gbufferPass_;
     LabelRegionsPass regionsPass_;

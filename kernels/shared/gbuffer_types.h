@@ -19,7 +19,7 @@
 typedef struct {
     ss_float rot[9];   /* row-major 3×3 */
     ss_float trans[3];
-    ss_uint atomOffset; /* first atom of its template in the packed template atom array */
+    ss_uint atomOffset; /* first sphere of its level of detail in the packed sphere array */
     ss_uint instanceId; /* index into Scene::instances */
     ss_uint color;      /* 0xAABBGGRR; alpha 0 → per-atom colours */
     ss_uint firstSlot;  /* sphere slot of its atom 0; its atoms' slots follow densely */
