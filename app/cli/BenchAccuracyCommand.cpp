@@ -441,6 +441,9 @@ int runAccuracyBench(AccuracyOptions o) {
         const View& view = views[vi];
         Settings base = loadPreset(shippedPreset(view.preset));
         base.bounceStrength = 0.0f;
+        // The reference traces atoms: the G-buffer draws atoms too, so the errors measured
+        // are the screen-space approximation's, not level of detail's (bench lod, lod_test).
+        base.lodEnabled = false;
         applyQuality(base, Quality::Medium);
         const Camera cam = makeCamera(scene, view.camera, o.width, o.height);
         const FrameSize full = FrameSize::of(o.width, o.height);
