@@ -328,14 +328,13 @@ TEST(SceneHiv, HierarchyAsInThePaper) {
     EXPECT_EQ(colors.size(), s.nodes.size());
 }
 
-TEST(SceneHiv, DefaultSizeDimensionsAndBuildTime) {
+TEST(SceneHiv, DefaultSizeAndDimensions) {
     const DefaultHiv& h = defaultHiv();
     const Scene& s = h.scene;
     std::printf("builtin:hiv: %.2f s, %zu instances, %llu atoms, %zu templates\n", h.seconds, s.instances.size(),
                 static_cast<unsigned long long>(s.atomCount()), s.templates.size());
     EXPECT_GE(s.atomCount(), 1'000'000u);
     EXPECT_LE(s.atomCount(), 3'000'000u);
-    EXPECT_LT(h.seconds, 10.0); // ~1-2 s on 2 cores; generous for loaded CI machines
     const HivLayout& L = h.report.layout;
     const uint32_t envelope = uint32_t(s.findNode("virion/envelope")), capsid = uint32_t(s.findNode("virion/capsid"));
 
