@@ -139,19 +139,6 @@ std::vector<Config> sweep(bool quick) {
     return c;
 }
 
-SemshadeView viewOf(const Camera& c, const FrameSize& size) {
-    SemshadeView v{};
-    v.width = uint32_t(size.width);
-    v.height = uint32_t(size.height);
-    v.pitch = uint32_t(size.pitch);
-    v.orthographic = c.orthographic ? 1u : 0u;
-    const double half = c.orthographic ? c.orthoHalfHeight : c.tanHalfFovY;
-    v.sx = float(half * c.aspect);
-    v.sy = float(half);
-    v.nearZ = float(c.nearClip);
-    return v;
-}
-
 // A W×H target image: visibility and display RGB (sRGB-encoded values in [0, 1]).
 struct Target {
     std::vector<float> vis, rgb;
@@ -268,7 +255,7 @@ void convergedScreenSpace(cl::Context& ctx, Renderer& r, const Scene& scene, con
     RegionBuffers rb;
     label.run(scene, r.levels(), sel, resolveRegionFlags(scene, base), g, rb);
     FrameInputs in{g, rb};
-    in.view = viewOf(cam, fs);
+    in.view = shaderView(cam, fs);
     in.semantic = base.mode == ShadingMode::Semantic;
     in.twoLevels = in.semantic && sel.twoLevels();
     in.t = in.twoLevels ? sel.t : 0.0f;

@@ -120,19 +120,6 @@ std::string resourceOf(const std::string& aov, const Settings& s) {
     return it->second;
 }
 
-SemshadeView viewOf(const Camera& c, const FrameSize& size) {
-    SemshadeView v{};
-    v.width = uint32_t(size.width);
-    v.height = uint32_t(size.height);
-    v.pitch = uint32_t(size.pitch);
-    v.orthographic = c.orthographic ? 1u : 0u;
-    const double half = c.orthographic ? c.orthoHalfHeight : c.tanHalfFovY;
-    v.sx = float(half * c.aspect);
-    v.sy = float(half);
-    v.nearZ = float(c.nearClip);
-    return v;
-}
-
 // Why an effect contributes nothing with these settings (empty: it is on).
 struct EffectState {
     std::string occlusion, bounce, shadow;
@@ -261,7 +248,7 @@ FrameStats Renderer::renderFrame(const Camera& camera, const FrameSize& size,
     const Settings& s = settings_;
 
     FrameInputs in{gbuffer_, regions_};
-    in.view = viewOf(camera, size);
+    in.view = shaderView(camera, size);
     in.semantic = s.mode == ShadingMode::Semantic;
     // Without the region test both levels give the same answer: evaluate one.
     in.twoLevels = in.semantic && stats.levels.twoLevels();
@@ -492,6 +479,19 @@ io::Image Renderer::readAov(const std::string& name) {
         unpad(ctx_.read<float>(*b, plane * planes), img.floats, planes);
     }
     return img;
+}
+
+SemshadeView shaderView(const Camera& c, const FrameSize& size) {
+    SemshadeView v{};
+    v.width = uint32_t(size.width);
+    v.height = uint32_t(size.height);
+    v.pitch = uint32_t(size.pitch);
+    v.orthographic = c.orthographic ? 1u : 0u;
+    const double half = c.orthographic ? c.orthoHalfHeight : c.tanHalfFovY;
+    v.sx = float(half * c.aspect);
+    v.sy = float(half);
+    v.nearZ = float(c.nearClip);
+    return v;
 }
 
 } // namespace semshade

@@ -139,4 +139,8 @@ class Renderer {
 float srgbToLinear(float c);
 float linearToSrgb(float c);
 
+/// What the kernels know of a camera at a frame size (kernels/shared/view.h): extent, pitch,
+/// projection half-extents in float, near plane. Shared by the renderer and the accuracy bench.
+SemshadeView shaderView(const Camera& camera, const FrameSize& size);
+
 } // namespace semshade
