@@ -105,6 +105,19 @@ struct ReferenceTracer::Query {
     uint32_t flagBit = 0; ///< SEMSHADE_FLAG_CASTS_*
     uint32_t selfInstance = kNone, selfAtom = kNone;
     uint32_t self[2] = {0, 0}; ///< receiver's full region ids at the two levels
+
+    /// Atom `a` of instance `inst` blocks: it decides the levels its whole instance counts for
+    /// (`all`) and, where regions are atoms (`perAtom`), those whose atom region differs from the
+    /// receiver's. Returns whether any level is still open in this instance.
+    bool record(uint32_t inst, uint32_t a, uint32_t& all, uint32_t& perAtom, uint32_t& found) const {
+        uint32_t m = all;
+        for (uint32_t l = 0; l < 2; ++l)
+            if ((perAtom & (1u << l)) && semshade_atom_region(inst, a) != self[l]) m |= 1u << l;
+        found |= m;
+        all &= ~found;
+        perAtom &= ~found;
+        return (all | perAtom) != 0;
+    }
 };
 
 ReferenceTracer::ReferenceTracer(const Scene& scene) : scene_(scene), templateBvh_(scene.templates.size()) {
@@ -207,13 +220,7 @@ uint32_t ReferenceTracer::pointOccluders(const glm::dvec3& q, const Query& query
             const glm::dvec3 d = local - glm::dvec3(atoms[a]);
             const double r = atoms[a].w;
             if (glm::dot(d, d) >= r * r || (inst == query.selfInstance && a == query.selfAtom)) return true;
-            uint32_t m = all;
-            for (uint32_t l = 0; l < 2; ++l)
-                if ((perAtom & (1u << l)) && semshade_atom_region(inst, a) != query.self[l]) m |= 1u << l;
-            found |= m;
-            all &= ~found;
-            perAtom &= ~found;
-            return (all | perAtom) != 0;
+            return query.record(inst, a, all, perAtom, found);
         });
         return found != query.need;
     });
@@ -241,13 +248,7 @@ uint32_t ReferenceTracer::rayBlockers(const glm::dvec3& o, const glm::dvec3& d, 
             if (inst == query.selfInstance && a == query.selfAtom) return true;
             if (!raySphere(lo, ld, glm::dvec3(atoms[a]), atoms[a].w, a0, a1) || a0 > tMax || a1 <= 0.0)
                 return true;
-            uint32_t m = all;
-            for (uint32_t l = 0; l < 2; ++l)
-                if ((perAtom & (1u << l)) && semshade_atom_region(inst, a) != query.self[l]) m |= 1u << l;
-            found |= m;
-            all &= ~found;
-            perAtom &= ~found;
-            return (all | perAtom) != 0;
+            return query.record(inst, a, all, perAtom, found);
         });
         return found != query.need;
     });
