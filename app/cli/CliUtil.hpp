@@ -1,10 +1,12 @@
 // Small helpers shared by the CLI subcommands.
 #pragma once
 
-#include <glm/glm.hpp>
+#include "preset/Settings.hpp"
 
 #include <CLI/CLI.hpp>
-
+#include <filesystem>
+#include <glm/glm.hpp>
+#include <map>
 #include <string>
 
 namespace semshade::cli {
@@ -27,6 +29,19 @@ void addStructureOptions(CLI::App& cmd, StructureFlags& flags);
 /// naming the flag when the scene is no structure file, a value is out of range, or the spec
 /// already sets the parameter to another value.
 std::string withStructureFlags(const std::string& scene, const StructureFlags& flags);
+
+/// The shading flags of render and bench passes: --preset, --quality, --shading and one flag
+/// per parameter of the table, applied in that order onto the defaults.
+struct SettingsFlags {
+    std::string preset, quality, shading;
+    std::map<std::string, std::string> params; ///< table name → text, from the generated flags
+};
+void addSettingsOptions(CLI::App& cmd, SettingsFlags& flags);
+/// Defaults → preset → quality level → shading mode → individual parameter flags; throws
+/// std::invalid_argument naming the flag.
+Settings settingsFrom(const SettingsFlags& flags);
+/// A preset argument is a path, or the name of a shipped preset ("ssao-baseline").
+std::filesystem::path resolvePresetPath(const std::string& arg);
 
 /// Peak resident host memory of this process so far, in bytes.
 size_t peakHostBytes();

@@ -7,28 +7,18 @@
 #include "render/Renderer.hpp"
 #include "scene/SceneSource.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
 
 namespace semshade::cli {
 namespace {
-
-// A preset argument is a path, or the name of a shipped preset ("ssao-baseline").
-std::filesystem::path resolvePresetPath(const std::string& arg) {
-    const std::filesystem::path p = arg;
-    if (std::filesystem::exists(p)) return p;
-    const std::filesystem::path shipped = std::filesystem::path(SEMSHADE_PRESET_DIR) / (arg + ".json");
-    if (p.extension().empty() && std::filesystem::exists(shipped)) return shipped;
-    throw std::invalid_argument("--preset " + arg + ": no such file (shipped presets are in " SEMSHADE_PRESET_DIR ")");
-}
 
 constexpr int kMaxSide = 16384;
 constexpr long long kMaxPixels = 8192LL * 8192LL;
@@ -44,35 +34,15 @@ struct RenderOptions {
     std::string aovs;
     std::string stats;
     std::string device;
-    std::string preset;
+    SettingsFlags shading; ///< --preset, --quality, --shading, parameter flags
     std::string bookmark;
-    std::string quality;
-    std::string shading;
     int refine = 1; ///< progressive refinement: at most this many frames (Renderer::refine)
-    std::map<std::string, std::string> params; ///< table name → text, from the generated flags
     StructureFlags structure;
     CLI::Option* distanceOpt = nullptr;
     CLI::Option* orthoOpt = nullptr;
     CLI::Option* viewDirOpt = nullptr;
     CLI::Option* upOpt = nullptr;
 };
-
-// Defaults → preset → quality level → shading mode → individual parameter flags.
-Settings settingsFrom(const RenderOptions& o) {
-    Settings s;
-    if (!o.preset.empty()) s = loadPreset(resolvePresetPath(o.preset));
-    if (!o.quality.empty()) applyQuality(s, parseQuality(o.quality));
-    if (!o.shading.empty()) s.mode = parseShadingMode(o.shading);
-    for (const auto& [name, text] : o.params) {
-        const ParamDef* def = findParameter(name);
-        try {
-            def->set(s, text);
-        } catch (const std::invalid_argument& e) {
-            throw std::invalid_argument(def->flag() + " " + text + ": " + std::string(e.what()).substr(name.size() + 2));
-        }
-    }
-    return s;
-}
 
 std::vector<std::string> splitList(const std::string& text) {
     std::vector<std::string> items;
@@ -95,8 +65,9 @@ int runRender(const RenderOptions& o) {
             throw std::invalid_argument(std::string(flag) + " " + std::to_string(value) + ": must be 1.." +
                                         std::to_string(kMaxSide) + " pixels");
     if ((long long)o.width * o.height > kMaxPixels)
-        throw std::invalid_argument("--width x --height " + std::to_string(o.width) + "x" + std::to_string(o.height) +
-                                    ": at most " + std::to_string(kMaxPixels) + " pixels (8192x8192) per image");
+        throw std::invalid_argument("--width x --height " + std::to_string(o.width) + "x" +
+                                    std::to_string(o.height) + ": at most " + std::to_string(kMaxPixels) +
+                                    " pixels (8192x8192) per image");
     const std::filesystem::path out = o.out;
     if (!io::isSupportedImagePath(out))
         throw std::invalid_argument("--out " + o.out + ": the extension must be .png or .exr");
@@ -107,7 +78,8 @@ int runRender(const RenderOptions& o) {
         const auto& known = Renderer::aovNames();
         if (std::find(known.begin(), known.end(), a) == known.end()) {
             std::string list;
-            for (const auto& k : known) list += (list.empty() ? "" : ",") + k;
+            for (const auto& k : known)
+                list += (list.empty() ? "" : ",") + k;
             throw std::invalid_argument("--aov: unknown buffer '" + a + "' (known: " + list + ")");
         }
     }
@@ -118,19 +90,21 @@ int runRender(const RenderOptions& o) {
     if (o.distanceOpt->count()) camSpec.distance = o.distance;
     if (o.orthoOpt->count()) camSpec.orthoHeight = o.ortho;
 
-    const Settings settings = settingsFrom(o);
+    const Settings settings = settingsFrom(o.shading);
     if (!o.bookmark.empty()) {
         // The preset's named view; explicit camera flags still win.
         const auto it = std::find_if(settings.bookmarks.begin(), settings.bookmarks.end(),
                                      [&](const CameraBookmark& b) { return b.name == o.bookmark; });
         if (it == settings.bookmarks.end()) {
             std::string names;
-            for (const auto& b : settings.bookmarks) names += (names.empty() ? "" : ", ") + b.name;
+            for (const auto& b : settings.bookmarks)
+                names += (names.empty() ? "" : ", ") + b.name;
             throw std::invalid_argument("--bookmark " + o.bookmark + ": the preset has no such view (has: " +
                                         (names.empty() ? "none" : names) + ")");
         }
         if (!o.distanceOpt->count()) camSpec.distance = it->distance;
-        if (!o.viewDirOpt->count()) camSpec.viewDir = glm::dvec3(it->viewDir[0], it->viewDir[1], it->viewDir[2]);
+        if (!o.viewDirOpt->count())
+            camSpec.viewDir = glm::dvec3(it->viewDir[0], it->viewDir[1], it->viewDir[2]);
         if (!o.upOpt->count()) camSpec.up = glm::dvec3(it->up[0], it->up[1], it->up[2]);
     }
 
@@ -142,13 +116,14 @@ int runRender(const RenderOptions& o) {
     Renderer renderer(ctx, scene);
     renderer.setSettings(settings);
     for (const auto& path : renderer.unknownRegionPaths())
-        std::fprintf(stderr, "semshade: warning: region flags for '%s' name no node of %s (kept)\n", path.c_str(),
-                     scene.name.c_str());
+        std::fprintf(stderr, "semshade: warning: region flags for '%s' name no node of %s (kept)\n",
+                     path.c_str(), scene.name.c_str());
     FrameStats stats;
     if (o.refine > 1) {
         ProgressiveOptions po;
         po.maxFrames = o.refine;
-        do stats = renderer.refine(camera, FrameSize::of(o.width, o.height), aovs, po);
+        do
+            stats = renderer.refine(camera, FrameSize::of(o.width, o.height), aovs, po);
         while (!stats.progress.converged);
         std::printf("refined %d frames (estimated error %.5f raw, %.5f blurred)\n", stats.progress.frames,
                     stats.progress.standardError, stats.progress.blurredError);
@@ -187,7 +162,8 @@ int runRender(const RenderOptions& o) {
         }
         j["passes_run"] = passes;
         auto culled = nlohmann::ordered_json::array();
-        for (const auto& c : stats.culled) culled.push_back({{"name", c.pass}, {"reason", c.reason}});
+        for (const auto& c : stats.culled)
+            culled.push_back({{"name", c.pass}, {"reason", c.reason}});
         j["passes_culled"] = culled;
         const auto& lv = renderer.levels();
         j["levels"] = {{"k", lv.levelName(stats.levels.levelK)},
@@ -216,7 +192,10 @@ int runRender(const RenderOptions& o) {
 Action addRenderCommand(CLI::App& app) {
     auto o = std::make_shared<RenderOptions>();
     CLI::App* cmd = app.add_subcommand("render", "Render a still image (and any buffer as EXR)");
-    cmd->add_option("--scene", o->scene, "Scene: builtin:hiv[?scale=S&seed=N&cut=0|1], builtin:sphere[?radius=R], builtin:spheres[?atoms=N&seed=S], a scene .json, a cellPACK recipe .json, or a PDB/mmCIF file[?model=N&assembly=N]")
+    cmd->add_option("--scene", o->scene,
+                    "Scene: builtin:hiv[?scale=S&seed=N&cut=0|1], builtin:sphere[?radius=R], "
+                    "builtin:spheres[?atoms=N&seed=S], a scene .json, a cellPACK recipe .json, or a "
+                    "PDB/mmCIF file[?model=N&assembly=N]")
         ->capture_default_str();
     cmd->add_option("--out", o->out, "Output image, .png (display) or .exr (float)")->required();
     cmd->add_option("--width", o->width, "Image width in pixels")->capture_default_str();
@@ -231,24 +210,17 @@ Action addRenderCommand(CLI::App& app) {
     o->orthoOpt = cmd->add_option("--ortho", o->ortho, "Orthographic projection with this view height in Å");
     fov->excludes(o->orthoOpt);
     std::string aovList;
-    for (const auto& a : Renderer::aovNames()) aovList += (aovList.empty() ? "" : ",") + a;
-    cmd->add_option("--aov", o->aovs, "Comma-separated buffers written next to --out as STEM.NAME.exr: " + aovList);
-    cmd->add_option("--preset", o->preset, "Preset JSON file, or the name of a shipped preset in presets/");
+    for (const auto& a : Renderer::aovNames())
+        aovList += (aovList.empty() ? "" : ",") + a;
+    cmd->add_option("--aov", o->aovs,
+                    "Comma-separated buffers written next to --out as STEM.NAME.exr: " + aovList);
+    addSettingsOptions(*cmd, o->shading);
     cmd->add_option("--bookmark", o->bookmark, "A named camera view of the preset (camera.bookmarks)");
-    cmd->add_option("--quality", o->quality, "Quality level: low|medium|high|ultra (sample counts, steps, blur)");
-    cmd->add_option("--shading", o->shading, "Shading mode: semantic|ssdo|ssao|flat");
-    // One flag per parameter of the table; applied last, validated by the table.
-    for (const auto& def : parameterTable()) {
-        const std::string name(def.name);
-        std::string help = std::string(def.description) + " " + def.rangeText();
-        cmd->add_option_function<std::string>(
-               def.flag(), [o, name](const std::string& v) { o->params[name] = v; }, help)
-            ->group("Shading parameters");
-    }
     addStructureOptions(*cmd, o->structure);
-    cmd->add_option("--refine", o->refine,
-                    "Progressive refinement: average up to N frames with new sample rotations until the estimated "
-                    "error of blurred visibility and shadow is <= 0.002 (1: one frame)")
+    cmd->add_option(
+           "--refine", o->refine,
+           "Progressive refinement: average up to N frames with new sample rotations until the estimated "
+           "error of blurred visibility and shadow is <= 0.002 (1: one frame)")
         ->capture_default_str()
         ->check(CLI::Range(1, 4096));
     cmd->add_option("--stats", o->stats, "Write frame statistics (device, per-pass ms, memory) as JSON");
