@@ -70,8 +70,7 @@ SEMSHADE_STATIC_ASSERT(sizeof(SemshadeBounceParams) == 176, "BounceParams layout
 #define SS_LANES16(F)                                                                                        \
     (F(0), F(1), F(2), F(3), F(4), F(5), F(6), F(7), F(8), F(9), F(a), F(b), F(c), F(d), F(e), F(f))
 #define SS_GATHER_AT(k) buf[idx.s##k]
-#define SS_GATHER_X(k) buf[idx.s##k].x
-#define SS_GATHER_Y(k) buf[idx.s##k].y
+#define SS_GATHER_Q(k) q[idx.s##k]
 static inline floatL semshade_gather_float(__global const float* buf, intL idx) {
     return (float16)SS_LANES16(SS_GATHER_AT);
 }
@@ -81,8 +80,12 @@ static inline uintL semshade_gather_uint(__global const uint* buf, intL idx) {
 /* depthRegion: one 8-byte load per lane gives depth bits and both regions. */
 static inline void semshade_gather_depth_region(__global const uint2* buf, intL idx, uintL* bits,
                                                 uintL* regions) {
-    *bits = (uint16)SS_LANES16(SS_GATHER_X);
-    *regions = (uint16)SS_LANES16(SS_GATHER_Y);
+    /* As 64-bit words, split once: per-component gathers made LLVM assemble two vectors
+     * from the same sixteen loads with ~100 shuffles, most of the sample loop. */
+    __global const ulong* q = (__global const ulong*)buf;
+    const ulong16 v = (ulong16)SS_LANES16(SS_GATHER_Q);
+    *bits = convert_uint16(v);
+    *regions = convert_uint16(v >> 32);
 }
 /* Contiguous load of LANES pixels starting at `o` (a multiple of 16). */
 static inline void semshade_load_depth_region(__global const uint2* buf, uint o, uintL* bits,
