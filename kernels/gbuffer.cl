@@ -43,19 +43,29 @@ static void load_atoms(__global const float4* p, floatL* x, floatL* y, floatL* z
 #endif
 }
 
-/* Pixel rectangles of LANES camera-space spheres, inclusive, clamped to the image; off screen:
- * x0 = 0xffff > x1, which every column test rejects. */
+/* Pixel rectangles of LANES camera-space spheres, inclusive, clamped to the image; off screen
+ * or covering no pixel centre: x0 = 0xffff > x1, which every column test rejects.
+ *
+ * Tight: the pixels whose centres the projected disc may cover, widened only by a bound on the
+ * float error of the bounds (plus 0.01 px). Shade intersects each sphere with every row of its
+ * rectangle, and LOD spheres are about a pixel across, so the one-pixel padding this replaced
+ * tripled their rows. */
 static void sphere_rects(const SemshadeGBufferParams* P, floatL x, floatL y, floatL z, floatL r, intL* x0,
                          intL* y0, intL* x1, intL* y1) {
     const float W = (float)P->width, H = (float)P->height;
     floatL xlo, xhi, ylo, yhi; /* in units of the screen half-extent: [-1, 1] spans the image */
+    floatL ex, ey;             /* error bounds of those, same units */
     intL cut;                  /* reaches the near plane: may cover any pixel */
+    /* ~16 ulps per operand magnitude: the bounds take a handful of roundings each. */
+    const float eps = 16.0f * FLT_EPSILON;
     if (P->orthographic) {
         const float hx = P->orthoHalfHeight * P->aspect, hy = P->orthoHalfHeight;
         xlo = (x - r) / hx;
         xhi = (x + r) / hx;
         ylo = (y - r) / hy;
         yhi = (y + r) / hy;
+        ex = eps * (fabs(x) + r) / hx;
+        ey = eps * (fabs(y) + r) / hy;
         cut = (intL)(0);
     } else {
         cut = z - r <= P->nearZ;
@@ -69,19 +79,25 @@ static void sphere_rects(const SemshadeGBufferParams* P, floatL x, floatL y, flo
         xhi = (x * z + sqx) / (den * hx);
         ylo = (y * z - sqy) / (den * hy);
         yhi = (y * z + sqy) / (den * hy);
+        /* Numerators round relative to |xz| + sq; the denominator z² − r² relative to
+         * (z² + r²), which scales the whole quotient. */
+        const floatL rel = eps * (z * z + r * r) / den;
+        ex = eps * (fabs(x * z) + sqx) / (den * hx) + rel * (fabs(x * z) + sqx) / (den * hx);
+        ey = eps * (fabs(y * z) + sqy) / (den * hy) + rel * (fabs(y * z) + sqy) / (den * hy);
     }
-    /* Pixel centre x+0.5 maps to ndc 2(x+0.5)/W-1; pad one pixel for rounding. */
-    floatL fx0 = floor((xlo + 1.0f) * 0.5f * W - 0.5f) - 1.0f;
-    floatL fx1 = ceil((xhi + 1.0f) * 0.5f * W - 0.5f) + 1.0f;
-    floatL fy0 = floor((1.0f - yhi) * 0.5f * H - 0.5f) - 1.0f;
-    floatL fy1 = ceil((1.0f - ylo) * 0.5f * H - 0.5f) + 1.0f;
+    /* Pixel p's centre p + 0.5 lies at (ndc + 1) W / 2: the first and last centres inside. */
+    const floatL mx = ex * 0.5f * W + 0.01f, my = ey * 0.5f * H + 0.01f;
+    floatL fx0 = ceil((xlo + 1.0f) * 0.5f * W - 0.5f - mx);
+    floatL fx1 = floor((xhi + 1.0f) * 0.5f * W - 0.5f + mx);
+    floatL fy0 = ceil((1.0f - yhi) * 0.5f * H - 0.5f - my);
+    floatL fy1 = floor((1.0f - ylo) * 0.5f * H - 0.5f + my);
     fx0 = LANE_SEL(fx0, (floatL)(0.0f), cut);
     fy0 = LANE_SEL(fy0, (floatL)(0.0f), cut);
     fx1 = LANE_SEL(fx1, (floatL)(W - 1.0f), cut);
     fy1 = LANE_SEL(fy1, (floatL)(H - 1.0f), cut);
     /* Comparisons are false on NaN: such a lane is off screen. */
-    const intL on =
-        (z + r >= P->nearZ) & (fx1 >= 0.0f) & (fy1 >= 0.0f) & (fx0 <= W - 1.0f) & (fy0 <= H - 1.0f);
+    const intL on = (z + r >= P->nearZ) & (fx1 >= 0.0f) & (fy1 >= 0.0f) & (fx0 <= W - 1.0f) & (fy0 <= H - 1.0f) &
+                    (fx0 <= fx1) & (fy0 <= fy1);
     *x0 = LANE_SEL((intL)(0xffff), CONVERT_INTL(fmax(fx0, 0.0f)), on);
     *y0 = LANE_SEL((intL)(0), CONVERT_INTL(fmax(fy0, 0.0f)), on);
     *x1 = LANE_SEL((intL)(0), CONVERT_INTL(fmin(fx1, W - 1.0f)), on);
