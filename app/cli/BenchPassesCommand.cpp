@@ -121,18 +121,37 @@ int runPassesBench(const PassesOptions& o) {
             std::printf("  %-16s %9.2f %12s %14s\n", name.c_str(), t, gb.c_str(), rate.c_str());
         }
         // Semantic overhead: the occlusion kernel with and without the region test, alternated.
-        std::vector<double> semantic, plain;
-        for (int i = 0; i < 2 * o.runs + 2; ++i) {
-            Settings t = base;
-            t.mode = i % 2 ? ShadingMode::Ssdo : ShadingMode::Semantic;
-            r.setSettings(t);
+        // Between two level thresholds the semantic kernel evaluates both levels in one sample
+        // loop (the blend); a third setting, the nearer level alone, then separates the region
+        // test's own cost from the blend's.
+        Settings semanticSettings = base, plainSettings = base, oneLevelSettings = base;
+        semanticSettings.mode = oneLevelSettings.mode = ShadingMode::Semantic;
+        plainSettings.mode = ShadingMode::Ssdo;
+        r.setSettings(semanticSettings);
+        const LevelSelection sel = r.render(cam, size).levels;
+        const bool blended = sel.twoLevels();
+        oneLevelSettings.levels = {sel.levelK};
+        oneLevelSettings.thresholds.clear();
+        std::vector<const Settings*> settings = {&semanticSettings, &plainSettings};
+        if (blended) settings.push_back(&oneLevelSettings);
+        std::vector<std::vector<double>> occlusionMs(settings.size());
+        for (int i = 0; i < int(settings.size()) * (o.runs + 1); ++i) {
+            const size_t which = size_t(i) % settings.size();
+            r.setSettings(*settings[which]);
             const FrameStats st = r.render(cam, size);
-            if (i < 2) continue;
+            if (i < int(settings.size())) continue; // each setting's first frame compiles its kernel
             for (const auto& p : st.passes)
-                if (p.pass == "occlusion") (i % 2 ? plain : semantic).push_back(p.deviceMs);
+                if (p.pass == "occlusion") occlusionMs[which].push_back(p.deviceMs);
         }
-        std::printf("  semantic overhead (occlusion semantic / region test off): %.3f  (%.2f / %.2f ms)\n\n",
-                    median(semantic) / median(plain), median(semantic), median(plain));
+        const double sem = median(occlusionMs[0]), plain = median(occlusionMs[1]);
+        std::printf("  semantic overhead (occlusion semantic / region test off): %.3f  (%.2f / %.2f ms)\n", sem / plain,
+                    sem, plain);
+        if (blended) {
+            const double one = median(occlusionMs[2]);
+            std::printf("    levels %d and %d blended (t = %.2f) in one sample loop; level %d alone: %.3f (%.2f ms)\n",
+                        sel.levelK, sel.levelK1, sel.t, sel.levelK, one / plain, one);
+        }
+        std::printf("\n");
     }
     std::printf("peak host memory: %.1f MB\n", double(peakHostBytes()) / 1e6);
     return 0;
