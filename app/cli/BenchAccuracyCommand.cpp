@@ -9,6 +9,7 @@
 // drawn from the JSON by tests/bench/pareto_plot.py.
 #include "CliUtil.hpp"
 #include "Commands.hpp"
+#include "ZoomStages.hpp"
 #include "cl/Context.hpp"
 #include "io/AtomicFile.hpp"
 #include "passes/CompositePass.hpp"
@@ -59,28 +60,13 @@ struct View {
     CameraSpec camera;
 };
 
-View viewNamed(const std::string& name, const Settings& presetSettings, const std::string& preset) {
-    View v{name, preset, {}};
-    for (const auto& b : presetSettings.bookmarks)
-        if (b.name == name) {
-            v.camera.distance = b.distance;
-            v.camera.viewDir = glm::dvec3(b.viewDir[0], b.viewDir[1], b.viewDir[2]);
-            v.camera.up = glm::dvec3(b.up[0], b.up[1], b.up[2]);
-        }
-    return v;
-}
-
-std::filesystem::path shippedPreset(const std::string& name) {
-    return std::filesystem::path(SEMSHADE_PRESET_DIR) / (name + ".json");
-}
-
 std::vector<View> parseViews(const std::string& list) {
     std::vector<View> out;
     std::stringstream ss(list);
     for (std::string name; std::getline(ss, name, ',');) {
         if (name.size() == 6 && name.rfind("stage", 0) == 0 && name[5] >= '1' && name[5] <= '4') {
-            const std::string preset = std::string("hiv-zoom-") + name[5];
-            out.push_back(viewNamed(name, loadPreset(shippedPreset(preset)), preset));
+            const ZoomStage z = loadZoomStage(name[5] - '0');
+            out.push_back(View{z.name, z.preset, z.camera});
         } else if (name == "hard") {
             // Grazing and deep: inside the virion at the molecule stage, looking almost along
             // the cut plane across the capsid and genome (crevices between packed molecules).

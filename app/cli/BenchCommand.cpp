@@ -80,9 +80,11 @@ Action addBenchCommand(CLI::App& app) {
     const Action passes = addPassesBenchCommand(*bench);
     const Action accuracy = addAccuracyBenchCommand(*bench);
     const Action lod = addLodBenchCommand(*bench);
-    return [o, g, bench, passes, accuracy, lod] {
+    const Action motion = addMotionBenchCommand(*bench);
+    return [o, g, bench, passes, accuracy, lod, motion] {
         if (g->parsed()) return runGBufferBench(*o);
         if (bench->got_subcommand("lod")) return lod();
+        if (bench->got_subcommand("motion")) return motion();
         return bench->got_subcommand("accuracy") ? accuracy() : passes();
     };
 }

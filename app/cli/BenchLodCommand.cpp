@@ -4,6 +4,7 @@
 // with the G-buffer split into host work and its three kernels to show what bounds it.
 #include "CliUtil.hpp"
 #include "Commands.hpp"
+#include "ZoomStages.hpp"
 #include "cl/Context.hpp"
 #include "preset/Preset.hpp"
 #include "render/Renderer.hpp"
@@ -75,14 +76,12 @@ FrameSample medians(const std::vector<FrameSample>& v) {
 int runLodBench(const LodBenchOptions& o) {
     if (o.runs < 5) throw std::invalid_argument("--runs must be at least 5 (medians of fewer runs mislead)");
     const Quality quality = parseQuality(o.quality);
-    std::vector<Settings> presets;
+    std::vector<ZoomStage> stages;
     for (int stage = 1; stage <= 4; ++stage) {
-        const auto path =
-            std::filesystem::path(SEMSHADE_PRESET_DIR) / ("hiv-zoom-" + std::to_string(stage) + ".json");
-        Settings s = loadPreset(path);
+        stages.push_back(loadZoomStage(stage));
+        Settings& s = stages.back().settings;
         applyQuality(s, quality);
         if (o.lodPixels > 0) s.lodPixels = float(o.lodPixels);
-        presets.push_back(s);
     }
     cl::Context ctx(cl::selectDevice(o.device));
     const auto loadStart = std::chrono::steady_clock::now();
@@ -108,20 +107,11 @@ int runLodBench(const LodBenchOptions& o) {
                 "spheres", "bins", "instances L0/L1/L2/L3", "host", "xform", "fill", "shade", "gbuffer",
                 "frame", "wall");
     const FrameSize size = FrameSize::of(o.width, o.height);
-    for (int stage = 1; stage <= 4; ++stage) {
-        const Settings& base = presets[size_t(stage - 1)];
-        const std::string mark = "stage" + std::to_string(stage);
-        const CameraBookmark* bm = nullptr;
-        for (const auto& b : base.bookmarks)
-            if (b.name == mark) bm = &b;
-        if (!bm)
-            throw std::invalid_argument("preset hiv-zoom-" + std::to_string(stage) + " has no bookmark " +
-                                        mark);
-        CameraSpec spec;
-        spec.distance = bm->distance;
-        spec.viewDir = glm::dvec3(bm->viewDir[0], bm->viewDir[1], bm->viewDir[2]);
-        spec.up = glm::dvec3(bm->up[0], bm->up[1], bm->up[2]);
-        const Camera cam = makeCamera(scene, spec, o.width, o.height);
+    for (const ZoomStage& stage : stages) {
+        const Settings& base = stage.settings;
+        const std::string& mark = stage.name;
+        const double distance = *stage.camera.distance;
+        const Camera cam = makeCamera(scene, stage.camera, o.width, o.height);
         Settings on = base, off = base;
         on.lodEnabled = true;
         off.lodEnabled = false;
@@ -141,7 +131,7 @@ int runLodBench(const LodBenchOptions& o) {
             std::snprintf(levels, sizeof levels, "%zu/%zu/%zu/%zu", g.instancesAtLevel[0],
                           g.instancesAtLevel[1], g.instancesAtLevel[2], g.instancesAtLevel[3]);
             std::printf("%-7s %7.0f %-4s %9llu %9zu %-23s %7.2f %7.2f %7.2f %7.2f %8.2f %8.2f %8.2f\n",
-                        mark.c_str(), bm->distance, lod ? "on" : "off",
+                        mark.c_str(), distance, lod ? "on" : "off",
                         static_cast<unsigned long long>(g.visibleAtoms), g.binEntries, levels, m[lod].host,
                         m[lod].transform, m[lod].fill, m[lod].shade, m[lod].gbuffer, m[lod].frame,
                         m[lod].wall);

@@ -24,5 +24,7 @@ Action addPassesBenchCommand(CLI::App& bench);
 Action addAccuracyBenchCommand(CLI::App& bench);
 /// `bench lod`, registered under the bench subcommand.
 Action addLodBenchCommand(CLI::App& bench);
+/// `bench motion`, registered under the bench subcommand.
+Action addMotionBenchCommand(CLI::App& bench);
 
 } // namespace semshade::cli

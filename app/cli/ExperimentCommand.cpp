@@ -11,6 +11,7 @@
 //                           matplotlib), unless --no-plot
 #include "CliUtil.hpp"
 #include "Commands.hpp"
+#include "ZoomStages.hpp"
 #include "cl/Context.hpp"
 #include "io/AtomicFile.hpp"
 #include "io/Image.hpp"
@@ -89,11 +90,6 @@ void parseSize(const std::string& text, int& w, int& h) {
         throw std::invalid_argument("--size " + text + ": each side must be 16..8192 pixels");
 }
 
-fs::path shippedPreset(const std::string& name) {
-    const fs::path p = fs::path(SEMSHADE_PRESET_DIR) / (name + ".json");
-    if (!fs::exists(p)) throw std::runtime_error(p.string() + ": shipped preset missing");
-    return p;
-}
 
 /// The display image as the PNG stores it (k/255), so the measurement is that of the file.
 io::Image quantised(io::Image img) {
@@ -252,26 +248,16 @@ int runClutterZoom(const ExperimentOptions& o) {
     std::vector<Measurement> ms;
     const int total = kZoomLevels * int(std::size(kConfigs));
     for (int z = 1; z <= kZoomLevels; ++z) {
-        const std::string stageName = "hiv-zoom-" + std::to_string(z);
-        const Settings stage = loadPreset(shippedPreset(stageName));
-        const std::string bookmark = "stage" + std::to_string(z);
-        const auto it = std::find_if(stage.bookmarks.begin(), stage.bookmarks.end(),
-                                     [&](const CameraBookmark& b) { return b.name == bookmark; });
-        if (it == stage.bookmarks.end())
-            throw std::runtime_error(shippedPreset(stageName).string() + ": no camera bookmark '" + bookmark +
-                                     "'");
-        CameraSpec spec;
-        spec.distance = it->distance;
-        spec.viewDir = glm::dvec3(it->viewDir[0], it->viewDir[1], it->viewDir[2]);
-        spec.up = glm::dvec3(it->up[0], it->up[1], it->up[2]);
-        const Camera camera = makeCamera(scene, spec, w, h);
+        const ZoomStage zoom = loadZoomStage(z);
+        const Settings& stage = zoom.settings;
+        const Camera camera = makeCamera(scene, zoom.camera, w, h);
         for (const Config& c : kConfigs) {
             const auto t0 = std::chrono::steady_clock::now();
             renderer.setSettings(loadPreset(shippedPreset(c.preset), stage));
             renderer.render(camera, FrameSize::of(w, h));
             Measurement m;
             m.zoom = z;
-            m.distance = it->distance;
+            m.distance = *zoom.camera.distance;
             m.config = &c;
             m.pixels = quantised(renderer.readAov("final"));
             m.image = "zoom" + std::to_string(z) + "-" + c.key + ".png";
@@ -282,7 +268,7 @@ int runClutterZoom(const ExperimentOptions& o) {
             const auto t2 = std::chrono::steady_clock::now();
             std::printf(
                 "[%2zu/%d] zoom %d (%.0f Å) %-24s clutter %.4f  (render %.2f s, clutter %.2f s) -> %s\n",
-                ms.size() + 1, total, z, it->distance, c.label, m.fc.clutter,
+                ms.size() + 1, total, z, *zoom.camera.distance, c.label, m.fc.clutter,
                 std::chrono::duration<double>(t1 - t0).count(),
                 std::chrono::duration<double>(t2 - t1).count(), (out / m.image).c_str());
             std::fflush(stdout);

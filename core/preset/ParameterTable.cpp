@@ -29,6 +29,10 @@ std::vector<ParamDef> buildTable() {
          "sets of their template (never while the atom level is active)", {}, FIELD(lodEnabled)},
         {"lod.pixels", K::Float, 0.01, 64, "px", "Largest projected sphere radius a coarse level may have; larger "
          "values draw coarser spheres sooner (faster, visible switches)", {}, FIELD(lodPixels)},
+        {"preview.enabled", K::Bool, 0, 1, "", "While the camera moves, render previews (lower resolution, fewer "
+         "samples); full quality and refinement once it rests", {}, FIELD(previewEnabled)},
+        {"preview.scale", K::Float, 0.1, 1, "", "Resolution of previews per axis, relative to the full frame", {},
+         FIELD(previewScale)},
         {"occlusion.samples", K::Int, 0, 256, "", "Hemisphere samples per radius and pixel", {}, FIELD(samples)},
         {"occlusion.near_radius", K::Float, 0.01, 1e5, "Å", "Sampling radius for atom-scale occlusion", {},
          FIELD(nearRadius)},
@@ -281,6 +285,23 @@ void applyQuality(Settings& s, Quality q) {
     s.occlusionBlurRadius = s.occlusionBlurRadius > 0 ? l.blur : 0;
     s.bounceBlurRadius = s.bounceBlurRadius > 0 ? l.blur : 0;
     s.shadowBlurRadius = s.shadowBlurRadius > 0 ? l.shadowBlur : 0;
+}
+
+Settings movingCameraSettings(const Settings& s) {
+    Settings p = s;
+    p.samples = s.samples > 0 ? std::max(1, s.samples / 4) : 0;
+    p.bounceSamples = std::max(1, s.bounceSamples / 2);
+    p.shadowSteps = std::max(1, s.shadowSteps / 2);
+    // Radii in pixels of the smaller image: the same view-space reach (never 0 from >0).
+    const auto scaled = [&](int r) { return r > 0 ? std::max(1, int(std::lround(r * s.previewScale))) : 0; };
+    p.occlusionBlurRadius = scaled(s.occlusionBlurRadius);
+    p.bounceBlurRadius = scaled(s.bounceBlurRadius);
+    p.shadowBlurRadius = scaled(s.shadowBlurRadius);
+    return p;
+}
+
+int previewExtent(const Settings& s, int full) {
+    return std::max(1, int(std::lround(double(full) * std::clamp(double(s.previewScale), 0.1, 1.0))));
 }
 
 Quality parseQuality(const std::string& name) {

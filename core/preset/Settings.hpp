@@ -72,6 +72,12 @@ struct Settings {
     bool lodEnabled = true;
     float lodPixels = 1.0f;
 
+    // Frames while the camera moves (the studio, `semshade bench motion`): previewScale of the
+    // resolution per axis and movingCameraSettings() below; a resting camera gets full
+    // quality and progressive refinement.
+    bool previewEnabled = true;
+    float previewScale = 0.5f;
+
     // Occlusion (semantic SSDO).
     int samples = 16;           ///< per radius
     float nearRadius = 6.0f;    ///< Å, atom-scale occlusion
@@ -125,6 +131,12 @@ struct Settings {
 
 /// Sample counts, march steps and blur radii of a quality level.
 void applyQuality(Settings& s, Quality q);
+/// What a moving camera renders (previewEnabled): a quarter of the occlusion samples per
+/// radius, half the bounce directions and shadow steps, blur radii scaled with the pixels
+/// (previewScale), so a preview blurs over the same area of the view as the full frame.
+Settings movingCameraSettings(const Settings& s);
+/// Image extent of a preview of a `full`-pixel side: previewScale of it, at least 1.
+int previewExtent(const Settings& s, int full);
 Quality parseQuality(const std::string& name); ///< throws std::invalid_argument listing the names
 ShadingMode parseShadingMode(const std::string& name);
 const char* toString(ShadingMode m);
