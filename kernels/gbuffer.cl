@@ -294,6 +294,21 @@ static void write_row(const SemshadeGBufferParams* P, __global const SemshadeChu
     ROW_STORE(uintL, LANE_SEL((uintL)(0u), LOAD_L(0, col), hit), o, albedo);
 }
 
+/* Bit l set where lane l of the mask is true. */
+static uint lane_bits(intL m) {
+#if SEMSHADE_LANES == 16
+    const uint16 b = as_uint16(m) & (uint16)(1u << 0, 1u << 1, 1u << 2, 1u << 3, 1u << 4, 1u << 5, 1u << 6, 1u << 7,
+                                             1u << 8, 1u << 9, 1u << 10, 1u << 11, 1u << 12, 1u << 13, 1u << 14,
+                                             1u << 15);
+    const uint8 o8 = b.lo | b.hi;
+    const uint4 o4 = o8.lo | o8.hi;
+    const uint2 o2 = o4.lo | o4.hi;
+    return o2.x | o2.y;
+#else
+    return m ? 1u : 0u;
+#endif
+}
+
 /* Output planes are `plane` floats/uints apart: position and normal hold x, y, z planes. */
 __kernel void gbuffer_shade(const SemshadeGBufferParams P, __global const uint* binStart,
                             __global const uint* entries, __global const SemshadeChunk* chunks,
@@ -324,12 +339,23 @@ __kernel void gbuffer_shade(const SemshadeGBufferParams P, __global const uint* 
         bestSlot[row] = (uintL)(SEMSHADE_BACKGROUND);
         bestEntry[row] = (uintL)(SEMSHADE_BACKGROUND);
     }
-    /* Rows whose every lane already has a hit nearer than any later slice can start. */
-    const uint allRows = SHADE_ROWS == 32 ? 0xffffffffu : (1u << SHADE_ROWS) - 1u;
-    uint done = 0;
+    /* Per row, the lanes whose hit is nearer than any later slice can start (bit l: lane l);
+     * padding lanes and rows outside the image count as settled, since no sphere reaches them.
+     * A sphere skips the rows where every lane it covers is settled: at the silhouette of a
+     * structure, rows with background lanes never settle as a whole, but the spheres behind
+     * the structure cover only settled lanes. */
+    const uint allLanes = SEMSHADE_LANES == 32 ? 0xffffffffu : (1u << SEMSHADE_LANES) - 1u;
+    const int inImage = clamp((int)P.width - x0, 0, SEMSHADE_LANES);
+    const uint padLanes = allLanes & ~(inImage == 32 ? 0xffffffffu : (1u << inImage) - 1u);
+    uint settled[SHADE_ROWS];
+    uint open = 0; /* rows with a lane not yet settled */
+    for (int row = 0; row < SHADE_ROWS; ++row) {
+        settled[row] = y0 + row < (int)P.height ? padLanes : allLanes;
+        if (settled[row] != allLanes) open |= 1u << row;
+    }
 
     const uint base = (uint)tile * P.slices;
-    for (uint s = 0; s < P.slices && done != allRows; ++s) {
+    for (uint s = 0; s < P.slices && open != 0u; ++s) {
         const uint end = binStart[base + s + 1];
         for (uint i = binStart[base + s]; i < end; ++i) {
             const uint c = entries[i];
@@ -338,7 +364,11 @@ __kernel void gbuffer_shade(const SemshadeGBufferParams P, __global const uint* 
                 /* The chunk overlaps the tile; each of its spheres may or may not. */
                 const uint at = c * SEMSHADE_CHUNK + j;
                 const uint2 rc = rects[at];
-                if (x0 + SEMSHADE_LANES - 1 < (int)(rc.x & 0xffffu) || x0 > (int)(rc.x >> 16)) continue;
+                const int c0 = max((int)(rc.x & 0xffffu), x0) - x0;
+                const int c1 = min((int)(rc.x >> 16), x0 + SEMSHADE_LANES - 1) - x0;
+                if (c0 > c1) continue;
+                /* Lanes c0..c1 of the work-item's row. */
+                const uint lanes = (allLanes >> (SEMSHADE_LANES - 1 - (c1 - c0))) << c0;
                 const int r0 = max((int)(rc.y & 0xffffu), y0) - y0;
                 const int r1 = min((int)(rc.y >> 16), y0 + SHADE_ROWS - 1) - y0;
                 const float4 sp = spheres[at];
@@ -346,7 +376,7 @@ __kernel void gbuffer_shade(const SemshadeGBufferParams P, __global const uint* 
                 const float cc = (sp.x * sp.x + sp.y * sp.y + sp.z * sp.z) - r2;
                 const uintL slotL = (uintL)(ch.firstSlot + j), entryL = (uintL)(at);
                 for (int row = r0; row <= r1; ++row) {
-                    if ((done >> row) & 1u) continue;
+                    if ((lanes & ~settled[row]) == 0u) continue;
                     const floatL bt = bestT[row];
                     const float v = vRow[row];
                     floatL t;
@@ -392,8 +422,10 @@ __kernel void gbuffer_shade(const SemshadeGBufferParams P, __global const uint* 
          * the slice arithmetic, relative (~8 ulps) for depths far beyond the slice size. */
         const float next = P.sliceZ0 + (float)(s + 1) * P.sliceDepth;
         const float nextNear = next - 1e-4f * P.sliceDepth - 1e-6f * fabs(next);
-        for (int row = 0; row < SHADE_ROWS; ++row)
-            if (LANE_ALL(bestT[row] < nextNear)) done |= 1u << row;
+        for (int row = 0; row < SHADE_ROWS; ++row) {
+            settled[row] |= lane_bits(bestT[row] < nextNear);
+            if (settled[row] == allLanes) open &= ~(1u << row);
+        }
     }
 
     for (int row = 0; row < SHADE_ROWS; ++row)
