@@ -39,6 +39,7 @@ add_library(semshade_core STATIC
   scene/CellpackRecipe.cpp
   scene/HivScene.cpp
   scene/LodSpheres.cpp
+  scene/MortonOrder.cpp
   scene/Packer.cpp
   scene/ProceduralMolecule.cpp
   scene/RegionLevels.cpp

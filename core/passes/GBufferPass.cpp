@@ -1,5 +1,6 @@
 #include "passes/GBufferPass.hpp"
 
+#include "scene/MortonOrder.hpp"
 #include "shared/gbuffer_types.h"
 
 #include <algorithm>
@@ -77,9 +78,14 @@ void GBufferPass::upload() {
     for (size_t t = 0; t < scene.templates.size(); ++t) {
         const MoleculeTemplate& m = scene.templates[t];
         levelRange_[t][0] = {uint32_t(atoms.size()), uint32_t(m.atoms.size()), 0.0f};
-        atoms.insert(atoms.end(), m.atoms.begin(), m.atoms.end());
-        colors.insert(colors.end(), m.colors.begin(), m.colors.end());
-        for (uint32_t a = 0; a < m.atoms.size(); ++a) sphereAtom.push_back(a);
+        // In Morton order: a 16-atom chunk is then a compact cluster that spans few tiles (the
+        // procedural molecules' lattice order made chunks 16-atom lines over ~10 tiles, and
+        // each tile tested all 16 spheres). sphereAtom keeps the template's own atom ids.
+        for (const uint32_t a : mortonOrder(m.atoms)) {
+            atoms.push_back(m.atoms[a]);
+            colors.push_back(m.colors[a]);
+            sphereAtom.push_back(a);
+        }
         templateReach_[t] = m.boundsRadius;
     }
     // Coarse levels after all atoms, so level-0 offsets do not depend on whether they exist.

@@ -1,5 +1,7 @@
 #include "scene/LodSpheres.hpp"
 
+#include "scene/MortonOrder.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -9,16 +11,6 @@
 
 namespace semshade {
 namespace {
-
-// 10 bits per axis, interleaved: atoms close in space are close in this order.
-uint32_t spreadBits(uint32_t v) {
-    v &= 0x3ffu;
-    v = (v | (v << 16)) & 0x030000ffu;
-    v = (v | (v << 8)) & 0x0300f00fu;
-    v = (v | (v << 4)) & 0x030c30c3u;
-    v = (v | (v << 2)) & 0x09249249u;
-    return v;
-}
 
 float linearOf(uint32_t c, int channel) {
     const float v = float(c >> (8 * channel) & 255u) / 255.0f;
@@ -117,16 +109,10 @@ std::vector<uint32_t> kMeans(const std::vector<glm::vec4>& atoms, size_t k, int 
         hi = glm::max(hi, glm::vec3(a));
     }
     const glm::vec3 span = glm::max(hi - lo, glm::vec3(1e-6f));
-    std::vector<std::pair<uint32_t, uint32_t>> order(n);
-    for (uint32_t i = 0; i < n; ++i) {
-        const glm::vec3 q = (glm::vec3(atoms[i]) - lo) / span * 1023.0f;
-        order[i] = {
-            spreadBits(uint32_t(q.x)) | spreadBits(uint32_t(q.y)) << 1 | spreadBits(uint32_t(q.z)) << 2, i};
-    }
-    std::sort(order.begin(), order.end());
+    const std::vector<uint32_t> order = mortonOrder(atoms);
     std::vector<uint32_t> cluster(n);
     for (size_t r = 0; r < n; ++r)
-        cluster[order[r].second] = uint32_t(r * k / n);
+        cluster[order[r]] = uint32_t(r * k / n);
 
     std::vector<glm::vec3> centres(k);
     std::vector<glm::dvec3> sum(k);
