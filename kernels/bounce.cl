@@ -9,7 +9,7 @@
  *     albedo_s (sRGB → linear) · E_s · F,    E_s = Σ_{key, fill, back} colour · max(0, n_s · l)
  *     F = A_s cosθ_s cosθ_r / (π d² + A_s),  A_s = π R² / M
  *
- * (E_s: unshadowed Lambert, in the composite's units, no 1/π), if it may: its region is not 0
+ * (albedo_s decoded through the host's 256-entry table; E_s: unshadowed Lambert, in the composite's units, no 1/π), if it may: its region is not 0
  * (it casts occlusion) and, with the region test, differs from the receiver's at the level;
  * levels k and k+1 are blended by weighting the contribution (1 − t) ok_k + t ok_k1, which
  * costs nothing since the geometric search is shared. A rejected sender still ends the search:
@@ -25,17 +25,16 @@
 
 SEMSHADE_DEFINE_HASHES(uintL, _l)
 
-static inline floatL srgb_to_linear(floatL c) {
-    return LANE_SEL(pow((c + 0.055f) * (1.0f / 1.055f), 2.4f), c * (1.0f / 12.92f), c <= 0.04045f);
-}
-
-static inline floatL channel(uintL rgba, uint shift) {
-    return srgb_to_linear(SS_CONVERT_FLOATL((rgba >> shift) & 0xffu) * (1.0f / 255.0f));
+/* Linear albedo channel from the host's decode table (pow per channel was most of the pass
+ * where many directions find a sender). */
+static inline floatL channel(__global const float* srgbDecode, uintL rgba, uint shift) {
+    return semshade_gather_float(srgbDecode, AS_INTL((rgba >> shift) & 0xffu));
 }
 
 __kernel void bounce(const SemshadeBounceParams P, __global const SemshadeSample* table, const uint plane,
                      __global const uint2* depthRegion, __global const uint* flags,
-                     __global const float* normal, __global const uint* albedo, __global float* bounceOut) {
+                     __global const float* normal, __global const uint* albedo,
+                     __global const float* srgbDecode, __global float* bounceOut) {
     const int x0 = (int)get_global_id(0) * SEMSHADE_LANES;
     const int y = (int)get_global_id(1);
     const uint o = (uint)y * P.view.pitch + (uint)x0;
@@ -147,9 +146,9 @@ __kernel void bounce(const SemshadeBounceParams P, __global const SemshadeSample
             /* Select, not multiply by 0: lanes without a sender may hold anything. */
             const intL ok = w > 0.0f;
             const floatL k = w * ff;
-            accR += LANE_SEL(zero, k * channel(rgba, 0) * eR, ok);
-            accG += LANE_SEL(zero, k * channel(rgba, 8) * eG, ok);
-            accB += LANE_SEL(zero, k * channel(rgba, 16) * eB, ok);
+            accR += LANE_SEL(zero, k * channel(srgbDecode, rgba, 0) * eR, ok);
+            accG += LANE_SEL(zero, k * channel(srgbDecode, rgba, 8) * eG, ok);
+            accB += LANE_SEL(zero, k * channel(srgbDecode, rgba, 16) * eB, ok);
         }
     }
     STORE_L(P.strength * accR, o, bounceOut);

@@ -6,7 +6,11 @@
 namespace semshade {
 
 BouncePass::BouncePass(cl::Context& ctx, std::string extraOptions)
-    : ctx_(ctx), options_(std::move(extraOptions)) {}
+    : ctx_(ctx), options_(std::move(extraOptions)) {
+    const std::vector<float> decode = srgbDecodeTable();
+    srgbDecode_ = ctx.createBuffer(decode.size() * sizeof(float), CL_MEM_READ_ONLY);
+    ctx.write(srgbDecode_, decode);
+}
 
 SemshadeBounceParams BouncePass::params(const FrameInputs& in, const Settings& s) {
     SemshadeBounceParams P{};
@@ -41,7 +45,7 @@ void BouncePass::run(const FrameInputs& in, const Settings& settings, cl::Buffer
     const cl::Buffer& table = table_.get(ctx_, P.samples, in.frameIndex, settings.halton);
     cl_kernel k = ctx_.kernel("bounce.cl", kKernel, options_);
     cl::setArgs(k, P, table, in.plane(), in.regions.depthRegion, in.regions.flags, in.gbuffer.normal,
-                in.gbuffer.albedo, out);
+                in.gbuffer.albedo, srgbDecode_, out);
     const size_t lanes = size_t(ctx_.lanes());
     ctx_.launch(kName, k, {size_t(size.pitch) / lanes, size_t(size.paddedHeight)},
                 {SEMSHADE_TILE / lanes, SEMSHADE_TILE}, 2);

@@ -29,6 +29,7 @@ class BouncePass {
     cl::Context& ctx_;
     std::string options_;
     SampleTable table_;
+    cl::Buffer srgbDecode_; ///< srgbDecodeTable(): the senders' albedo
 };
 
 } // namespace semshade

@@ -18,13 +18,11 @@ SemshadeLight toLight(const LightSettings& l) {
     return out;
 }
 
-double decodeSrgb(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
-
 } // namespace
 
 CompositePass::CompositePass(cl::Context& ctx) : ctx_(ctx) {
-    std::vector<float> decode(256), encode(255);
-    for (int k = 0; k < 256; ++k) decode[k] = float(decodeSrgb(k / 255.0));
+    const std::vector<float> decode = srgbDecodeTable();
+    std::vector<float> encode(255);
     // Linear value of the sRGB midpoint between codes k and k+1: exact round-to-nearest in
     // the encoded domain.
     for (int k = 0; k < 255; ++k) encode[k] = float(decodeSrgb((k + 0.5) / 255.0));

@@ -6,6 +6,7 @@
 #include "shared/view.h"
 
 #include <cstdint>
+#include <vector>
 
 namespace semshade {
 
@@ -32,5 +33,11 @@ struct FrameInputs {
 
 /// Allocates `b` with `bytes` unless it already has exactly that size.
 void ensureBuffer(cl::Context& ctx, cl::Buffer& b, size_t bytes);
+
+/// IEC 61966-2-1 sRGB decode of code/255, in double.
+double decodeSrgb(double c);
+/// Linear value of each 8-bit sRGB code, rounded once from double: the kernels' albedo decode
+/// (a gather from 256 floats; pow per channel and sample dominated the bounce pass).
+std::vector<float> srgbDecodeTable();
 
 } // namespace semshade
