@@ -390,23 +390,23 @@ void StudioApp::submitIfChanged() {
         camera_->reset(double(viewportWidth) / double(viewportHeight));
         framed_ = true;
     }
-    const int w = std::max(1, int(viewportWidth * renderScale));
-    const int h = std::max(1, int(viewportHeight * renderScale));
-    Submitted now{settingsVersion_,
-                  camera_->viewDir(),
-                  camera_->up(),
-                  camera_->pan(),
-                  camera_->orbitDistance(),
-                  w,
-                  h,
-                  viewAov,
-                  deviceSpec,
-                  progressive.maxFrames,
-                  progressive.tolerance,
-                  thumbnailsWanted};
+    // A moving camera (changed within kRestSeconds) gets previews (preview.* parameters); the
+    // first view and a resting camera full quality and refinement.
+    const CameraKey cam{camera_->viewDir(), camera_->up(), camera_->pan(), camera_->orbitDistance()};
+    if (lastCamera_ && !(*lastCamera_ == cam)) lastCameraMove_ = now();
+    lastCamera_ = cam;
+    const bool preview = settings_.previewEnabled && now() - lastCameraMove_ < kRestSeconds;
+    int w = std::max(1, int(viewportWidth * renderScale));
+    int h = std::max(1, int(viewportHeight * renderScale));
+    if (preview) {
+        w = previewExtent(settings_, w);
+        h = previewExtent(settings_, h);
+    }
+    Submitted now{settingsVersion_, cam.viewDir, cam.up, cam.pan, cam.distance, w, h, viewAov, deviceSpec,
+                  progressive.maxFrames, progressive.tolerance, thumbnailsWanted, preview};
     if (now == submitted_) return;
     RenderRequest r;
-    r.settings = settings_;
+    r.settings = preview ? movingCameraSettings(settings_) : settings_;
     try {
         r.camera = camera_->camera(w, h);
     } catch (const std::exception& e) {
@@ -419,6 +419,7 @@ void StudioApp::submitIfChanged() {
     r.viewAov = viewAov;
     r.device = deviceSpec;
     r.progressive = progressive;
+    if (preview) r.progressive.maxFrames = 1; // a preview is replaced, never refined
     r.thumbnailWidth = thumbnailsWanted ? kThumbnailWidth : 0;
     lastSubmittedId_ = worker_->submit(std::move(r));
     submitted_ = now;

@@ -182,9 +182,19 @@ class StudioApp {
         int refineFrames = 0;
         double refineTolerance = 0.0;
         bool thumbnails = false;
+        bool preview = false;
         bool operator==(const Submitted&) const = default;
     } submitted_;
     uint64_t lastSubmittedId_ = 0;
+    // The camera as last seen, and when it last changed: previews until it rests kRestSeconds.
+    struct CameraKey {
+        glm::dvec3 viewDir{0.0}, up{0.0}, pan{0.0};
+        double distance = 0.0;
+        bool operator==(const CameraKey&) const = default;
+    };
+    static constexpr double kRestSeconds = 0.2;
+    std::optional<CameraKey> lastCamera_;
+    double lastCameraMove_ = -1e9;
     int lastViewportW_ = -1, lastViewportH_ = -1;
     bool framed_ = false;
 
