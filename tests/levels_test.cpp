@@ -294,5 +294,49 @@ TEST(Presets, CameraBookmarksRoundTripAndReportBadEntries) {
     EXPECT_NE(message(R"({"version":1,"camera":{"views":[]}})").find("/camera/views"), std::string::npos);
 }
 
+TEST(Parameters, MovingCameraSettingsFollowTheDocumentedRule) {
+    Settings s;
+    s.samples = 16;
+    s.bounceSamples = 8;
+    s.shadowSteps = 32;
+    s.occlusionBlurRadius = 4;
+    s.bounceBlurRadius = 3;
+    s.shadowBlurRadius = 0;
+    s.previewScale = 0.5f;
+    const Settings p = movingCameraSettings(s);
+    EXPECT_EQ(p.samples, 4);
+    EXPECT_EQ(p.bounceSamples, 4);
+    EXPECT_EQ(p.shadowSteps, 16);
+    EXPECT_EQ(p.occlusionBlurRadius, 2);
+    EXPECT_EQ(p.bounceBlurRadius, 2); // 1.5 rounds half away from zero
+    EXPECT_EQ(p.shadowBlurRadius, 0); // off stays off
+    // Everything else is the full frame's: the same view, levels, flags and lights.
+    Settings q = p;
+    q.samples = s.samples;
+    q.bounceSamples = s.bounceSamples;
+    q.shadowSteps = s.shadowSteps;
+    q.occlusionBlurRadius = s.occlusionBlurRadius;
+    q.bounceBlurRadius = s.bounceBlurRadius;
+    EXPECT_TRUE(q == s);
+    // Never below one sample, step or pixel where the full frame has any; 0 samples stay 0.
+    s.samples = 1;
+    s.bounceSamples = 1;
+    s.shadowSteps = 1;
+    s.previewScale = 0.1f;
+    const Settings tiny = movingCameraSettings(s);
+    EXPECT_EQ(tiny.samples, 1);
+    EXPECT_EQ(tiny.bounceSamples, 1);
+    EXPECT_EQ(tiny.shadowSteps, 1);
+    EXPECT_EQ(tiny.occlusionBlurRadius, 1);
+    s.samples = 0;
+    EXPECT_EQ(movingCameraSettings(s).samples, 0);
+    EXPECT_EQ(previewExtent(s, 1280), 128);
+    EXPECT_EQ(previewExtent(s, 5), 1);
+    s.previewScale = 0.5f;
+    EXPECT_EQ(previewExtent(s, 1280), 640);
+    EXPECT_EQ(previewExtent(s, 721), 361);
+    EXPECT_THROW(findParameter("preview.scale")->set(s, "0"), std::invalid_argument);
+}
+
 } // namespace
 } // namespace semshade

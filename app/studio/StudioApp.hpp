@@ -36,7 +36,7 @@ struct StudioOptions {
     bool paint = false;     ///< start in paint mode
     std::string view = "final";
     double renderScale = 1.0;
-    int refineFrames = 1; ///< progressive refinement: most frames accumulated at rest (1: off, the default)
+    int refineFrames = 64; ///< progressive refinement: most frames accumulated at rest (1: off)
 };
 
 enum class ViewportMode { Navigate, Paint };
