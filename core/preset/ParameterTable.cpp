@@ -271,19 +271,20 @@ std::string closestParameterName(std::string_view name) {
 }
 
 void applyQuality(Settings& s, Quality q) {
-    // Chosen from `semshade bench accuracy` (README "Accuracy"): each level is on, or within the
-    // timing noise of, the measured image-error-vs-time front of the HIV views. Samples per
-    // radius and the occlusion (and bounce) blur set the visibility error, march steps most of
-    // the rest of the image error: below 32 steps the shadow costs more error than it saves
-    // time; 64 samples cost 1.7x 32 for 1% less error, so ultra stops at 32.
-    struct Level { int samples, bounceSamples, shadowSteps, blur, shadowBlur; };
-    static constexpr Level levels[] = {{4, 2, 32, 4, 2}, {8, 4, 32, 4, 2}, {16, 8, 64, 4, 2}, {32, 16, 128, 4, 2}};
+    // Chosen from `semshade bench accuracy` at 640x360 on the idle machine (README "Accuracy"):
+    // each level is a point of the measured image-error-vs-time front of the HIV views. At 8
+    // samples per radius the occlusion blur is the cheapest knob (low: blur 2); past medium,
+    // shadow march steps lower the image error more per millisecond than samples do (high:
+    // 128 steps); 64 samples cost 1.4x 32 for 0.3 % less error, so ultra stops at 32.
+    struct Level { int samples, bounceSamples, shadowSteps, occlusionBlur, bounceBlur, shadowBlur; };
+    static constexpr Level levels[] = {
+        {8, 4, 32, 2, 4, 2}, {8, 4, 32, 4, 4, 2}, {16, 8, 128, 4, 4, 2}, {32, 16, 128, 4, 4, 2}};
     const Level& l = levels[int(q)];
     s.samples = l.samples;
     s.bounceSamples = l.bounceSamples;
     s.shadowSteps = l.shadowSteps;
-    s.occlusionBlurRadius = s.occlusionBlurRadius > 0 ? l.blur : 0;
-    s.bounceBlurRadius = s.bounceBlurRadius > 0 ? l.blur : 0;
+    s.occlusionBlurRadius = s.occlusionBlurRadius > 0 ? l.occlusionBlur : 0;
+    s.bounceBlurRadius = s.bounceBlurRadius > 0 ? l.bounceBlur : 0;
     s.shadowBlurRadius = s.shadowBlurRadius > 0 ? l.shadowBlur : 0;
 }
 
