@@ -5,6 +5,7 @@
 #     process stops using the CPU (under 1.5 CPU-seconds in 3 s: the idle UI redraws at 10
 #     frames/s in software GL; a refining worker alone takes up to 2 per s);
 #   - visibility: clicking virion/capsid's V box hides it (edit logged, the viewport changes);
+#   - previews: dragging the view renders half-size single frames, the resting view full size;
 #   - Views: "Add current view", orbit away with the arrow keys, "go" comes back (logged);
 #   - Thumbnails: the grid shows, clicking the depth thumbnail shows depth in the viewport;
 #   - Scene: a missing file is reported and the scene kept, then builtin:spheres opens;
@@ -88,6 +89,23 @@ sleep 1
 click 566 875                         # go (row 1)
 wait_for '^studio: view view' 10 || fail "go did not move to the view"
 
+# Previews: while a drag orbits the camera the frames are previews (preview.scale 0.5 of the
+# viewport, one frame each, no refinement); once it rests, the full size refines again.
+full=$(sed -n 's/^studio: frame 1 \([0-9]*\)x\([0-9]*\) .*/\1 \2/p' "$log" | head -1)
+read -r fw fh <<<"$full"
+pw=$(awk -v w="$fw" 'BEGIN { printf "%d", int(w * 0.5 + 0.5) }')
+ph=$(awk -v h="$fh" 'BEGIN { printf "%d", int(h * 0.5 + 0.5) }')
+m=$(mark)
+xdotool mousemove 700 400 mousedown 1
+for i in $(seq 1 12); do xdotool mousemove_relative -- 6 1; sleep 0.12; done
+import -window root "$tmp/moving.png"
+xdotool mouseup 1
+wait_new "$m" "^studio: frame [0-9]* ${pw}x${ph} .* refine 1/1 " 60 || fail "no ${pw}x${ph} preview while dragging"
+wait_new "$m" "^studio: frame [0-9]* ${fw}x${fh} .* refine 3/3 .*converged" 300 ||
+    fail "the resting view did not return to ${fw}x${fh} and converge"
+xdotool mousemove 5 990
+sleep 1
+
 # Thumbnails: the grid, then the depth thumbnail into the viewport.
 m=$(mark)
 click 423 826
@@ -165,5 +183,6 @@ dev=$(oiiotool --stats "$tmp/grid.png" | awk '/Stats StdDev:/ {print ($3 + $4 + 
 echo "studio_features_e2e: thumbnail grid stddev $dev (of 255)"
 awk -v d="$dev" 'BEGIN { exit !(d >= 15) }' || { echo "studio_features_e2e: FAIL: the thumbnail grid is uniform" >&2; exit 1; }
 [ -n "${SEMSHADE_STUDIO_SHOTS:-}" ] && cp "$tmp/hidden.png" "$SEMSHADE_STUDIO_SHOTS/studio_hidden.png" &&
-    cp "$tmp/thumbs.png" "$SEMSHADE_STUDIO_SHOTS/studio_thumbnails.png"
+    cp "$tmp/thumbs.png" "$SEMSHADE_STUDIO_SHOTS/studio_thumbnails.png" &&
+    cp "$tmp/moving.png" "$SEMSHADE_STUDIO_SHOTS/studio_moving.png"
 echo "studio_features_e2e: ok"
