@@ -8,8 +8,9 @@
  *  3. gbuffer_bin_fill: the chunk's index into those places.
  *  4. gbuffer_shade: one work-item per tile on CPUs (16 lanes × 16 rows; one pixel on GPUs)
  *     walks the tile's bins front to back, reads each binned chunk's spheres in a row and
- *     intersects each only with the rows its rectangle covers; a row stops once every lane has
- *     a hit nearer than the next slice, the tile once every row has.
+ *     intersects each only with the rows its rectangle covers, skipping rows where every lane
+ *     it covers already has a hit nearer than the next slice; the tile stops once every lane
+ *     of every row has.
  *
  * Bins hold chunks, not spheres: an instance's atoms are close together, so a chunk spans few
  * tiles, and binning it costs one atomic and one 4-byte entry per tile instead of one per
