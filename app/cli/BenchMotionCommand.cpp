@@ -84,12 +84,14 @@ int runMotionBench(const MotionOptions& o) {
     std::printf("%-7s %6s | %9s %6s | %-9s %9s %9s %6s | %7s %9s %9s\n", "stage", "dist", "full ms", "fps",
                 "preview", "wall ms", "device", "fps", "refine", "rest ms", "error");
     Renderer r(ctx, scene);
+    double previewScale = 0.0;
     for (int n = 1; n <= 4; ++n) {
         const ZoomStage stage = loadZoomStage(n);
         Settings full = stage.settings;
         applyQuality(full, quality);
         const Settings preview = movingCameraSettings(full);
         const int pw = previewExtent(full, o.width), ph = previewExtent(full, o.height);
+        previewScale = full.previewScale;
 
         r.setSettings(full);
         const Orbit f = orbit(r, scene, stage.camera, o.width, o.height, o);
@@ -119,7 +121,7 @@ int runMotionBench(const MotionOptions& o) {
     }
     std::printf("preview: movingCameraSettings (samples/4, bounce directions/2, shadow steps/2, blur radii x scale) "
                 "at preview.scale %.2f; rest: refine until blurred error <= %.4f or %d frames\n",
-                double(Settings{}.previewScale), ProgressiveOptions{}.tolerance, o.maxRefine);
+                previewScale, ProgressiveOptions{}.tolerance, o.maxRefine);
     std::printf("peak host memory: %.1f MB\n", double(peakHostBytes()) / 1e6);
     return 0;
 }
