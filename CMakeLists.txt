@@ -11,6 +11,9 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# __FILE__ in diagnostics as a repository path ("core/cl/Context.cpp:42"): binaries carry no
+# source-tree path, so nothing can depend on where the sources were built.
+add_compile_options(-fmacro-prefix-map=${CMAKE_SOURCE_DIR}/=)
 # GCC 12 reports a false -Wrestrict inside libstdc++ for std::string concatenation at -O2
 # (GCC bug 105329); it is not about our code.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
@@ -27,6 +30,28 @@ include(third_party/OpenImageIO.cmake)
 
 enable_testing()
 
+# Data the executables find relative to themselves (EXE_DIR/../share/semshade): staged into the
+# build tree at configure time, so build/bin/semshade and an installed PREFIX/bin/semshade look
+# in the same relative place and nothing depends on where the sources were.
+set(SEMSHADE_STAGED_DATA ${CMAKE_BINARY_DIR}/share/semshade)
+file(GLOB SEMSHADE_PRESET_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/presets/*.json)
+set(SEMSHADE_SCRIPT_FILES ${CMAKE_SOURCE_DIR}/app/cli/plot_clutter_zoom.py ${CMAKE_SOURCE_DIR}/tests/bench/pareto_plot.py)
+file(REMOVE_RECURSE ${SEMSHADE_STAGED_DATA}/presets)
+foreach(f ${SEMSHADE_PRESET_FILES})
+  get_filename_component(n ${f} NAME)
+  configure_file(${f} ${SEMSHADE_STAGED_DATA}/presets/${n} COPYONLY)
+endforeach()
+foreach(f ${SEMSHADE_SCRIPT_FILES})
+  get_filename_component(n ${f} NAME)
+  configure_file(${f} ${SEMSHADE_STAGED_DATA}/scripts/${n} COPYONLY)
+endforeach()
+
+include(GNUInstallDirs)
 add_subdirectory(core)
 add_subdirectory(app)
 add_subdirectory(tests)
+
+# cmake --install build --prefix P: P/bin/{semshade,semshade-studio}, P/share/semshade/{presets,
+# scripts}, P/share/man/man1/semshade.1 (generated from the CLI's own help; see app/cli).
+install(FILES ${SEMSHADE_PRESET_FILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/semshade/presets)
+install(PROGRAMS ${SEMSHADE_SCRIPT_FILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/semshade/scripts)

@@ -17,6 +17,8 @@ add_library(semshade_core STATIC
   cl/KernelSources.cpp
   cl/ProgramCache.cpp
   io/AtomicFile.cpp
+  io/DidYouMean.cpp
+  io/InstallPaths.cpp
   io/Image.cpp
   metrics/FeatureCongestion.cpp
   graph/PassGraph.cpp
@@ -32,6 +34,7 @@ add_library(semshade_core STATIC
   reference/Bvh.cpp
   reference/ReferenceTracer.cpp
   preset/Preset.cpp
+  preset/PresetLibrary.cpp
   render/Camera.cpp
   render/Roofline.cpp
   render/Renderer.cpp

@@ -83,7 +83,27 @@ expect_error() {
     if [ "$listing" != "out.depth.exr out.png stats.json " ]; then fail "$label: left files behind: $listing"; fi
 }
 
+# expect_exit STATUS NEEDLES ARGS...: expect_error, and the exit status is STATUS (2 for usage
+# errors: unknown or malformed flags and commands, bad flag values; 1 for run-time failures).
+expect_exit() {
+    local want=$1 got
+    shift
+    expect_error "$@"
+    got=$(cat "$WORK/empty.rc")
+    if [ "$got" -ne "$want" ]; then fail "semshade ${*:2}: exit status $got, expected $want"; fi
+}
+
 R=(render --out out.png)
+
+# Exit status and did-you-mean.
+expect_exit 2 "unknown option '--scen';did you mean --scene?" render --scen x --out out.png
+expect_exit 2 "unknown command 'rendr';did you mean render?" rendr
+expect_exit 2 "unknown command 'pases';did you mean passes?" bench pases
+expect_exit 2 "--preset semantik;did you mean 'semantic'?;preset list" "${R[@]}" --preset semantik
+expect_exit 2 "--occlusion-samples 999;[0, 256]" "${R[@]}" --occlusion-samples 999
+expect_exit 2 "--light-key-color;'#12345' is not #rrggbb" "${R[@]}" --light-key-color '#12345'
+expect_exit 2 "--shading;'fancy';{semantic|ssdo|ssao|flat}" "${R[@]}" --shading fancy
+expect_exit 1 "$WORK/missing.json;no such file" info --scene "$WORK/missing.json"
 
 # Usage errors (CLI11).
 expect_error "--bogus" "${R[@]}" --bogus
@@ -188,7 +208,7 @@ expect_error "bad-preset.json: /occlusion/samples;[0, 256]" preset check "$WORK/
 expect_error "bad-preset.json: /occlusion/samples" "${R[@]}" --preset "$WORK/bad-preset.json"
 expect_error "--preset nope;no such file" "${R[@]}" --preset nope
 expect_error "--occlusion-samples 999;[0, 256]" "${R[@]}" --occlusion-samples 999
-expect_error "--shading-mode;fancy" "${R[@]}" --shading-mode fancy
+expect_error "--shading;fancy" "${R[@]}" --shading-mode fancy
 
 # Success: the png, one exr per AOV, and a stats file that is valid JSON.
 ok="$WORK/ok"
@@ -239,8 +259,44 @@ EOF
     fail "info --model 2 differs from ?model=2"
 fi
 
+# Presets by name: list, check and diff take names as render --preset does.
+cases=$((cases + 1))
+run_in "$WORK" preset list
+if [ "$rc" -ne 0 ] || ! grep -qE '^hiv-illustration +shipped +The default look' "$WORK/last.out"; then
+    fail "preset list: exit $rc: $(head -c 300 "$WORK/last.out" "$WORK/last.err")"
+fi
+cases=$((cases + 1))
+run_in "$WORK" preset check semantic hiv-zoom-2
+if [ "$rc" -ne 0 ] || [ "$(grep -c ': ok (' "$WORK/last.out")" -ne 2 ]; then fail "preset check by name: exit $rc"; fi
+cases=$((cases + 1))
+run_in "$WORK" preset diff hiv-illustration hiv-ssao
+if [ "$rc" -ne 0 ] || ! grep -qE '^shading.mode +semantic +→ +ssao' "$WORK/last.out"; then
+    fail "preset diff by name: exit $rc: $(cat "$WORK/last.out" "$WORK/last.err")"
+fi
+
+# Colours: #rrggbb is the sRGB code of the linear value given as r,g,b.
+cases=$((cases + 1))
+run_in "$WORK" render --scene builtin:sphere --width 48 --height 32 --out hex.png --image-background '#c08040'
+run_in "$WORK" render --scene builtin:sphere --width 48 --height 32 --out lin.png \
+    --image-background 0.527115126,0.2158605,0.0512694584
+if [ "$rc" -ne 0 ] || ! cmp -s "$WORK/hex.png" "$WORK/lin.png"; then fail "--image-background '#c08040' differs from its linear value"; fi
+
+# info and export-scene default to builtin:hiv, as render does.
+cases=$((cases + 1))
+run_in "$WORK" info --json
+if [ "$rc" -ne 0 ] || ! grep -q '"scene": *"builtin:hiv"' "$WORK/last.out"; then fail "info without --scene: exit $rc"; fi
+
+# --help names real types: no option of any command is typed TEXT.
+for cmd in render info export-scene "bench gbuffer" "bench passes" "bench accuracy" "bench lod" "bench motion" \
+    "preset check" "preset diff" clutter "experiment clutter-zoom"; do
+    cases=$((cases + 1))
+    # shellcheck disable=SC2086
+    run_in "$WORK" $cmd --help
+    if grep -q 'TEXT' "$WORK/last.out"; then fail "semshade $cmd --help: $(grep TEXT "$WORK/last.out" | head -3)"; fi
+done
+
 # --help of every (sub)command exits 0 and prints usage.
-for cmd in "" devices render bench "bench gbuffer" "bench passes" "bench accuracy" "bench lod" preset "preset check" "preset diff" info export-scene clutter experiment "experiment clutter-zoom"; do
+for cmd in "" devices render bench "bench gbuffer" "bench passes" "bench accuracy" "bench lod" "bench motion" preset "preset list" "preset check" "preset diff" info export-scene clutter experiment "experiment clutter-zoom"; do
     cases=$((cases + 1))
     # shellcheck disable=SC2086
     run_in "$WORK" $cmd --help

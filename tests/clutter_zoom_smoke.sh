@@ -16,7 +16,7 @@ out="$tmp/exp"
 
 fail() { echo "clutter_zoom_smoke: FAIL: $*" >&2; [ -f "$tmp/log.txt" ] && sed 's/^/  | /' "$tmp/log.txt" >&2; exit 1; }
 
-"$semshade" experiment clutter-zoom --out "$out" --size 96x54 >"$tmp/log.txt" 2>&1 || fail "exit status $?"
+"$semshade" experiment clutter-zoom --out "$out" --width 96 --height 54 >"$tmp/log.txt" 2>&1 || fail "exit status $?"
 grep -q '^\[16/16\] zoom 4' "$tmp/log.txt" || fail "no progress line for the 16th render"
 for f in clutter-zoom.csv clutter-zoom.md clutter-zoom-sheet.png clutter-zoom-plot.png; do
     [ -s "$out/$f" ] || fail "$f missing or empty"

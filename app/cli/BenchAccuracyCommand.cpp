@@ -75,10 +75,10 @@ std::vector<View> parseViews(const std::string& list) {
             v.camera.viewDir = glm::normalize(glm::dvec3(1.0, -0.12, -0.18));
             out.push_back(v);
         } else {
-            throw std::invalid_argument("--views: '" + name + "' is not one of stage1..stage4, hard");
+            throw UsageError("--views: '" + name + "' is not one of stage1..stage4, hard");
         }
     }
-    if (out.empty()) throw std::invalid_argument("--views: no view given");
+    if (out.empty()) throw UsageError("--views: no view given");
     return out;
 }
 
@@ -367,11 +367,11 @@ int runAccuracyBench(AccuracyOptions o) {
         o.referenceRays = std::min(o.referenceRays, 64);
         o.convergedFrames = std::min(o.convergedFrames, 4);
     }
-    if (o.runs < 5) throw std::invalid_argument("--runs must be at least 5 (medians of fewer runs mislead)");
+    if (o.runs < 5) throw UsageError("--runs must be at least 5 (medians of fewer runs mislead)");
     if (o.width < 16 || o.height < 16 || o.width > 4096 || o.height > 4096)
-        throw std::invalid_argument("--width/--height must lie in 16..4096");
-    if (o.referenceRays < 16) throw std::invalid_argument("--reference-rays must be at least 16");
-    if (o.convergedFrames < 1) throw std::invalid_argument("--converged-frames must be at least 1");
+        throw UsageError("--width/--height must lie in 16..4096");
+    if (o.referenceRays < 16) throw UsageError("--reference-rays must be at least 16");
+    if (o.convergedFrames < 1) throw UsageError("--converged-frames must be at least 1");
     const ReferenceMode refMode = parseReferenceMode(o.referenceMode);
     const std::vector<View> views = parseViews(o.views);
     const std::filesystem::path csvPath = o.out + ".csv", jsonPath = o.out + ".json";
@@ -412,7 +412,7 @@ int runAccuracyBench(AccuracyOptions o) {
 
     for (size_t vi = 0; vi < views.size(); ++vi) {
         const View& view = views[vi];
-        Settings base = loadPreset(shippedPreset(view.preset));
+        Settings base = loadPreset(shippedPresetPath(view.preset));
         base.bounceStrength = 0.0f;
         // The reference traces atoms: the G-buffer draws atoms too, so the errors measured
         // are the screen-space approximation's, not level of detail's (bench lod, lod_test).
@@ -610,7 +610,7 @@ Action addAccuracyBenchCommand(CLI::App& bench) {
     auto o = std::make_shared<AccuracyOptions>();
     CLI::App* a =
         bench.add_subcommand("accuracy", "Error vs time: knob sweep against an object-space ground truth");
-    a->add_option("--scene", o->scene, "Scene")->capture_default_str();
+    a->add_option("--scene", o->scene, kSceneSpecHelp)->capture_default_str();
     a->add_option("--views", o->views, "Comma-separated views: stage1..stage4 (hiv-zoom-N bookmarks), hard")
         ->capture_default_str();
     a->add_option("--width", o->width, "Image width (reference and scale-1 renders)")->capture_default_str();
@@ -618,7 +618,8 @@ Action addAccuracyBenchCommand(CLI::App& bench) {
     a->add_option("--runs", o->runs, "Timed frames per configuration (>= 5)")->capture_default_str();
     a->add_option("--reference-rays", o->referenceRays, "Reference rays per pixel and radius")
         ->capture_default_str();
-    a->add_option("--reference-mode", o->referenceMode, "matched|hit|unbounded (see README)")
+    a->add_option("--reference-mode", o->referenceMode, "What counts as occlusion in the reference (see README)")
+        ->type_name("{matched|hit|unbounded}")
         ->capture_default_str();
     a->add_option("--converged-frames", o->convergedFrames,
                   "Sample sets (x 64 per radius) of the converged frame")

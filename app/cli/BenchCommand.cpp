@@ -20,7 +20,7 @@ struct BenchOptions {
 };
 
 int runGBufferBench(const BenchOptions& o) {
-    if (o.runs < 5) throw std::invalid_argument("--runs must be at least 5 (medians of fewer runs mislead)");
+    if (o.runs < 5) throw UsageError("--runs must be at least 5 (medians of fewer runs mislead)");
     cl::Context ctx(cl::selectDevice(o.device));
     std::printf("device: %s | %s\n", ctx.device().platformName.c_str(), ctx.device().name.c_str());
     const Roofline roof = measureRoofline(ctx);

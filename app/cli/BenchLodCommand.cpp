@@ -74,7 +74,7 @@ FrameSample medians(const std::vector<FrameSample>& v) {
 }
 
 int runLodBench(const LodBenchOptions& o) {
-    if (o.runs < 5) throw std::invalid_argument("--runs must be at least 5 (medians of fewer runs mislead)");
+    if (o.runs < 5) throw UsageError("--runs must be at least 5 (medians of fewer runs mislead)");
     const Quality quality = parseQuality(o.quality);
     std::vector<ZoomStage> stages;
     for (int stage = 1; stage <= 4; ++stage) {
@@ -153,7 +153,7 @@ Action addLodBenchCommand(CLI::App& bench) {
     CLI::App* c = bench.add_subcommand(
         "lod",
         "LOD off vs on at the four zoom stages (hiv-zoom-1..4, bookmarks stage1..4): G-buffer and frame ms");
-    c->add_option("--scene", o->scene, "Scene to render")->capture_default_str();
+    c->add_option("--scene", o->scene, kSceneSpecHelp)->capture_default_str();
     c->add_option("--width", o->width, "Image width in pixels")->capture_default_str();
     c->add_option("--height", o->height, "Image height in pixels")->capture_default_str();
     c->add_option("--runs", o->runs, "Timed frames per stage and setting (>= 5)")->capture_default_str();

@@ -67,10 +67,10 @@ Orbit orbit(Renderer& r, const Scene& scene, const CameraSpec& start, int width,
 }
 
 int runMotionBench(const MotionOptions& o) {
-    if (o.frames < 5) throw std::invalid_argument("--frames must be at least 5 (medians of fewer runs mislead)");
+    if (o.frames < 5) throw UsageError("--frames must be at least 5 (medians of fewer runs mislead)");
     if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192)
-        throw std::invalid_argument("--width/--height: each side must be 16..8192 pixels");
-    if (o.maxRefine < 1) throw std::invalid_argument("--max-refine must be at least 1");
+        throw UsageError("--width/--height: each side must be 16..8192 pixels");
+    if (o.maxRefine < 1) throw UsageError("--max-refine must be at least 1");
     const Quality quality = parseQuality(o.quality);
     cl::Context ctx(cl::selectDevice(o.device));
     const Scene scene = loadScene(o.scene);
@@ -132,7 +132,7 @@ Action addMotionBenchCommand(CLI::App& bench) {
     auto o = std::make_shared<MotionOptions>();
     CLI::App* c = bench.add_subcommand(
         "motion", "Moving camera (full frames vs previews) and resting camera (refinement) at the four zoom stages");
-    c->add_option("--scene", o->scene, "Scene to render")->capture_default_str();
+    c->add_option("--scene", o->scene, kSceneSpecHelp)->capture_default_str();
     c->add_option("--width", o->width, "Image width in pixels")->capture_default_str();
     c->add_option("--height", o->height, "Image height in pixels")->capture_default_str();
     c->add_option("--frames", o->frames, "Moving frames per mode and stage (>= 5)")->capture_default_str();

@@ -61,7 +61,7 @@ double surfacePixels(Renderer& r) {
 }
 
 int runPassesBench(const PassesOptions& o) {
-    if (o.runs < 5) throw std::invalid_argument("--runs must be at least 5");
+    if (o.runs < 5) throw UsageError("--runs must be at least 5");
     cl::Context ctx(cl::selectDevice(o.device));
     const Scene scene = loadScene(o.scene);
     std::printf("device: %s | %s\nscene: %s (%llu atoms)\n", ctx.device().platformName.c_str(),
@@ -75,7 +75,7 @@ int runPassesBench(const PassesOptions& o) {
     for (std::string item; std::getline(ss, item, ',');) {
         int w = 0, h = 0;
         if (std::sscanf(item.c_str(), "%dx%d", &w, &h) != 2 || w < 1 || h < 1 || w > 16384 || h > 16384)
-            throw std::invalid_argument("--sizes: '" + item + "' is not WIDTHxHEIGHT");
+            throw UsageError("--sizes: '" + item + "' is not WIDTHxHEIGHT");
         CameraSpec spec;
         if (o.distance > 0) spec.distance = o.distance;
         const Camera cam = makeCamera(scene, spec, w, h);
@@ -163,7 +163,7 @@ Action addPassesBenchCommand(CLI::App& bench) {
     auto o = std::make_shared<PassesOptions>();
     CLI::App* p =
         bench.add_subcommand("passes", "Per-pass median ms of full frames, roofline, semantic overhead");
-    p->add_option("--scene", o->scene, "Scene to render")->capture_default_str();
+    p->add_option("--scene", o->scene, kSceneSpecHelp)->capture_default_str();
     p->add_option("--sizes", o->sizes, "Comma-separated WIDTHxHEIGHT list")->capture_default_str();
     p->add_option("--runs", o->runs, "Timed frames per size (>= 5)")->capture_default_str();
     p->add_option("--distance", o->distance, "Camera distance in Å (default: frame the scene)");

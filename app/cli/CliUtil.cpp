@@ -1,7 +1,9 @@
 #include "CliUtil.hpp"
 
+#include "io/DidYouMean.hpp"
 #include "preset/ParameterTable.hpp"
 #include "preset/Preset.hpp"
+#include "preset/PresetLibrary.hpp"
 #include "scene/SceneSource.hpp"
 #include "scene/StructureImport.hpp"
 
@@ -11,19 +13,62 @@
 
 namespace semshade::cli {
 
+std::string usageMessage(const CLI::App& cmd, const CLI::ParseError& error) {
+    // CLI11 leaves what it could not place in the remaining() of the subcommand it was in.
+    std::vector<std::string> extras = cmd.remaining();
+    for (const CLI::App* p = cmd.get_parent(); extras.empty() && p; p = p->get_parent()) extras = p->remaining();
+    if (extras.empty()) return error.what();
+    const std::string& first = extras.front();
+    std::vector<std::string> names;
+    std::string listed;
+    if (first.rfind('-', 0) == 0) {
+        const std::string flag = first.substr(0, first.find('='));
+        for (const CLI::Option* o : cmd.get_options()) {
+            for (const auto& n : o->get_lnames()) names.push_back("--" + n);
+            for (const auto& n : o->get_snames()) names.push_back("-" + n);
+        }
+        const std::string near = io::closestName(flag, names);
+        return "unknown option '" + flag + "'" + (near.empty() ? "" : " (did you mean " + near + "?)");
+    }
+    for (const CLI::App* sub : cmd.get_subcommands({})) {
+        names.push_back(sub->get_name());
+        listed += (listed.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (names.empty()) return "unexpected argument '" + first + "'";
+    const std::string near = io::closestName(first, names);
+    return "unknown command '" + first + "'" + (near.empty() ? "" : " (did you mean " + near + "?)") +
+           " (commands: " + listed + ")";
+}
+
+void nameTextTypes(CLI::App& app) {
+    static const std::map<std::string, std::string> kinds = {
+        {"--scene", "SPEC"},          {"--out", "FILE"},         {"--stats", "FILE"},
+        {"--map", "FILE"},            {"--reference-cache", "FILE"}, {"--device", "INDEX|NAME"},
+        {"--view-dir", "x,y,z"},      {"--up", "x,y,z"},         {"--aov", "NAME,..."},
+        {"--bookmark", "NAME"},       {"--atoms", "N,..."},      {"--sizes", "WxH,..."},
+        {"--views", "NAME,..."},      {"--quality", "{low|medium|high|ultra}"},
+        {"images", "IMAGE ..."},      {"presets", "NAME|FILE ..."}};
+    for (CLI::Option* o : app.get_options()) {
+        if (o->get_type_name() != "TEXT") continue;
+        const auto it = kinds.find(o->get_name());
+        if (it != kinds.end()) o->type_name(it->second);
+    }
+    for (CLI::App* sub : app.get_subcommands({})) nameTextTypes(*sub);
+}
+
 glm::dvec3 parseVec3(const std::string& flag, const std::string& text) {
     glm::dvec3 v(0.0);
     size_t start = 0;
     for (int i = 0; i < 3; ++i) {
         const size_t comma = text.find(',', start);
         if ((i < 2) != (comma != std::string::npos))
-            throw std::invalid_argument(flag + " '" + text +
+            throw UsageError(flag + " '" + text +
                                         "': expected three comma-separated numbers x,y,z");
         const std::string part = text.substr(start, i < 2 ? comma - start : std::string::npos);
         double value = 0.0;
         const auto [ptr, ec] = std::from_chars(part.data(), part.data() + part.size(), value);
         if (part.empty() || ec != std::errc() || ptr != part.data() + part.size() || !std::isfinite(value))
-            throw std::invalid_argument(flag + " '" + text + "': '" + part + "' is not a finite number");
+            throw UsageError(flag + " '" + text + "': '" + part + "' is not a finite number");
         v[i] = value;
         start = comma + 1;
     }
@@ -50,18 +95,18 @@ std::string withStructureFlags(const std::string& scene, const StructureFlags& f
     const char* flag = model ? "--model" : "--assembly";
     const SceneSpec spec = parseSceneSpec(scene);
     if (!isStructureFilePath(spec.name))
-        throw std::invalid_argument(std::string(flag) +
+        throw UsageError(std::string(flag) +
                                     ": only structure files (.pdb, .ent, .cif, .mmcif, optionally "
                                     ".gz) have models and assemblies, not scene " +
                                     spec.name);
     std::string out = scene;
     const auto add = [&](const char* name, const std::string& key, int value, int lo) {
         if (value < lo || value > 1'000'000)
-            throw std::invalid_argument(std::string(name) + " " + std::to_string(value) + ": outside [" +
+            throw UsageError(std::string(name) + " " + std::to_string(value) + ": outside [" +
                                         std::to_string(lo) + ", 1000000]");
         const auto it = spec.params.find(key);
         if (it != spec.params.end() && it->second != std::to_string(value))
-            throw std::invalid_argument(std::string(name) + " " + std::to_string(value) + " disagrees with " +
+            throw UsageError(std::string(name) + " " + std::to_string(value) + " disagrees with " +
                                         key + "=" + it->second + " in --scene " + scene);
         if (it == spec.params.end())
             out += (out.find('?') == std::string::npos ? "?" : "&") + key + "=" + std::to_string(value);
@@ -72,25 +117,30 @@ std::string withStructureFlags(const std::string& scene, const StructureFlags& f
 }
 
 std::filesystem::path resolvePresetPath(const std::string& arg) {
-    const std::filesystem::path p = arg;
-    if (std::filesystem::exists(p)) return p;
-    const std::filesystem::path shipped = std::filesystem::path(SEMSHADE_PRESET_DIR) / (arg + ".json");
-    if (p.extension().empty() && std::filesystem::exists(shipped)) return shipped;
-    throw std::invalid_argument("--preset " + arg +
-                                ": no such file (shipped presets are in " SEMSHADE_PRESET_DIR ")");
+    try {
+        return resolvePreset(arg);
+    } catch (const std::invalid_argument& e) {
+        throw UsageError("--preset " + arg + ": " + e.what());
+    }
 }
 
 void addSettingsOptions(CLI::App& cmd, SettingsFlags& flags) {
-    cmd.add_option("--preset", flags.preset, "Preset JSON file, or the name of a shipped preset in presets/");
-    cmd.add_option("--quality", flags.quality,
-                   "Quality level: low|medium|high|ultra (sample counts, steps, blur)");
-    cmd.add_option("--shading", flags.shading, "Shading mode: semantic|ssdo|ssao|flat");
+    cmd.add_option("--preset", flags.preset,
+                   "Preset JSON file, or the name of a user or shipped preset (see 'semshade preset list')")
+        ->type_name("NAME|FILE");
+    cmd.add_option("--quality", flags.quality, "Sample counts, march steps and blur radii")
+        ->type_name("{low|medium|high|ultra}");
     // One flag per parameter of the table; applied last, validated by the table.
     for (const auto& def : parameterTable()) {
         const std::string name(def.name);
-        const std::string help = std::string(def.description) + " " + def.rangeText();
+        std::string names;
+        for (const auto& n : def.flagNames()) names += (names.empty() ? "" : ",") + n;
+        std::string help(def.description);
+        if (!def.unit.empty()) help += " (" + std::string(def.unit) + ")";
+        if (def.kind == ParamKind::Color) help += "; #rrggbb is sRGB";
         cmd.add_option_function<std::string>(
-               def.flag(), [&flags, name](const std::string& v) { flags.params[name] = v; }, help)
+               names, [&flags, name](const std::string& v) { flags.params[name] = v; }, help)
+            ->type_name(def.typeName())
             ->group("Shading parameters");
     }
 }
@@ -99,13 +149,12 @@ Settings settingsFrom(const SettingsFlags& flags) {
     Settings s;
     if (!flags.preset.empty()) s = loadPreset(resolvePresetPath(flags.preset));
     if (!flags.quality.empty()) applyQuality(s, parseQuality(flags.quality));
-    if (!flags.shading.empty()) s.mode = parseShadingMode(flags.shading);
     for (const auto& [name, text] : flags.params) {
         const ParamDef* def = findParameter(name);
         try {
             def->set(s, text);
         } catch (const std::invalid_argument& e) {
-            throw std::invalid_argument(def->flag() + " " + text + ": " +
+            throw UsageError(def->flag() + " " + text + ": " +
                                         std::string(e.what()).substr(name.size() + 2));
         }
     }

@@ -7,9 +7,23 @@
 #include <filesystem>
 #include <glm/glm.hpp>
 #include <map>
+#include <stdexcept>
 #include <string>
 
 namespace semshade::cli {
+
+/// A flag or argument the user got wrong (exit status 2); runtime failures stay other exceptions.
+struct UsageError : std::invalid_argument {
+    using std::invalid_argument::invalid_argument;
+};
+
+/// The one-line message for a CLI11 parse error in `cmd` (the deepest subcommand chosen): an
+/// unknown option or command names itself and the closest valid one ("did you mean --fov?").
+std::string usageMessage(const CLI::App& cmd, const CLI::ParseError& error);
+
+/// Gives every option still typed TEXT in `app` and its subcommands the name of what it takes
+/// (SPEC, FILE, x,y,z, NAME,..., ...), so --help says what to write; one table for all commands.
+void nameTextTypes(CLI::App& app);
 
 /// Parses "x,y,z" into a vector; throws std::invalid_argument naming the flag.
 glm::dvec3 parseVec3(const std::string& flag, const std::string& text);
@@ -30,14 +44,14 @@ void addStructureOptions(CLI::App& cmd, StructureFlags& flags);
 /// already sets the parameter to another value.
 std::string withStructureFlags(const std::string& scene, const StructureFlags& flags);
 
-/// The shading flags of render and bench passes: --preset, --quality, --shading and one flag
-/// per parameter of the table, applied in that order onto the defaults.
+/// The shading flags of render and bench passes: --preset, --quality and one flag per
+/// parameter of the table (--shading is shading.mode's), applied in that order onto the defaults.
 struct SettingsFlags {
-    std::string preset, quality, shading;
+    std::string preset, quality;
     std::map<std::string, std::string> params; ///< table name → text, from the generated flags
 };
 void addSettingsOptions(CLI::App& cmd, SettingsFlags& flags);
-/// Defaults → preset → quality level → shading mode → individual parameter flags; throws
+/// Defaults → preset → quality level → individual parameter flags; throws
 /// std::invalid_argument naming the flag.
 Settings settingsFrom(const SettingsFlags& flags);
 /// A preset argument is a path, or the name of a shipped preset ("ssao-baseline").

@@ -18,6 +18,8 @@ Action addInfoCommand(CLI::App& app);
 Action addClutterCommand(CLI::App& app);
 Action addExportSceneCommand(CLI::App& app);
 Action addExperimentCommand(CLI::App& app);
+/// `manpage` (hidden): semshade(1) in roff, from the option tree of `app` as registered so far.
+Action addManPageCommand(CLI::App& app);
 /// `bench passes`, registered under the bench subcommand.
 Action addPassesBenchCommand(CLI::App& bench);
 /// `bench accuracy`, registered under the bench subcommand.

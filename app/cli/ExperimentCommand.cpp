@@ -15,6 +15,7 @@
 #include "cl/Context.hpp"
 #include "io/AtomicFile.hpp"
 #include "io/Image.hpp"
+#include "io/InstallPaths.hpp"
 #include "metrics/FeatureCongestion.hpp"
 #include "preset/Preset.hpp"
 #include "render/Renderer.hpp"
@@ -68,7 +69,8 @@ struct Measurement {
 
 struct ExperimentOptions {
     std::string out = "clutter-zoom";
-    std::string size = "1280x720";
+    int width = 1280, height = 720;
+    std::string size; ///< --size WxH, the older spelling of --width/--height
     std::string scene = "builtin:hiv";
     std::string device;
     bool noPlot = false;
@@ -84,10 +86,10 @@ void parseSize(const std::string& text, int& w, int& h) {
         h = std::stoi(text.substr(x + 1), &used);
         if (used != text.size() - x - 1) throw std::invalid_argument("");
     } catch (const std::logic_error&) {
-        throw std::invalid_argument("--size " + text + ": expected WIDTHxHEIGHT, e.g. 1280x720");
+        throw UsageError("--size " + text + ": expected WIDTHxHEIGHT, e.g. 1280x720");
     }
     if (w < 16 || h < 16 || w > 8192 || h > 8192)
-        throw std::invalid_argument("--size " + text + ": each side must be 16..8192 pixels");
+        throw UsageError("--size " + text + ": each side must be 16..8192 pixels");
 }
 
 
@@ -161,10 +163,31 @@ int textWidth(const std::string& t, int size) {
     return r.width();
 }
 
-/// "6000 Å" as "600 nm": OIIO's text renderer draws one glyph per byte, so no 'Å' on the sheet.
-std::string nanometres(double angstrom) {
-    return fixed(angstrom / 10.0, 0) + " nm";
+// OIIO 2.4's render_text decodes UTF-8 wrongly (U+00C5 comes out as U+0005), so a label's
+// "Å" is drawn as an 'A' with a small 'o' set just above its cap height: distances stay in
+// Å on the sheet, as everywhere else.
+const std::string kAngstrom = "\xc3\x85";
+
+std::string withPlainA(std::string t) {
+    for (size_t at; (at = t.find(kAngstrom)) != std::string::npos;) t.replace(at, kAngstrom.size(), "A");
+    return t;
 }
+
+/// A label centred on x, with each "Å" composed as described above.
+void centredLabel(OIIO::ImageBuf& buf, int x, int y, const std::string& t, int size, float grey) {
+    const std::string plain = withPlainA(t);
+    const int left = x - textWidth(plain, size) / 2;
+    text(buf, left, y, plain, size, grey);
+    const int ring = std::max(6, size / 2), capHeight = int(std::lround(0.73 * size));
+    for (size_t from = 0, at; (at = t.find(kAngstrom, from)) != std::string::npos; from = at + 1) {
+        const std::string before = withPlainA(t.substr(0, at));
+        const int centre = left + (before.empty() ? 0 : textWidth(before + "A", size) - textWidth("A", size)) +
+                           textWidth("A", size) / 2;
+        text(buf, centre, y - capHeight - 1, "o", ring, grey, OIIO::ImageBufAlgo::TextAlignX::Center);
+    }
+}
+
+std::string angstroms(double distance) { return fixed(distance, 0) + " " + kAngstrom; }
 
 /// Rows = configuration, columns = zoom level; under each thumbnail its clutter value.
 io::Image contactSheet(const std::vector<Measurement>& ms, int w, int h) {
@@ -173,7 +196,7 @@ io::Image contactSheet(const std::vector<Measurement>& ms, int w, int h) {
     int colW = std::max(thumbW, textWidth("clutter 88.888", font) + 2 * pad), left = 0;
     for (int z = 1; z <= kZoomLevels; ++z)
         colW =
-            std::max(colW, textWidth("zoom 4 (" + nanometres(find(ms, z, kConfigs[0]).distance) + ")", font) +
+            std::max(colW, textWidth(withPlainA("zoom 4 (" + angstroms(find(ms, z, kConfigs[0]).distance) + ")"), font) +
                                2 * pad);
     for (const auto& c : kConfigs)
         left = std::max(left, textWidth(c.label, font) + 2 * pad);
@@ -184,9 +207,8 @@ io::Image contactSheet(const std::vector<Measurement>& ms, int w, int h) {
     OIIO::ImageBufAlgo::fill(sheet, background);
     const auto centre = OIIO::ImageBufAlgo::TextAlignX::Center;
     for (int z = 1; z <= kZoomLevels; ++z)
-        text(sheet, left + (z - 1) * colW + colW / 2, top - pad,
-             "zoom " + std::to_string(z) + " (" + nanometres(find(ms, z, kConfigs[0]).distance) + ")", font,
-             0.1f, centre);
+        centredLabel(sheet, left + (z - 1) * colW + colW / 2, top - pad,
+                     "zoom " + std::to_string(z) + " (" + angstroms(find(ms, z, kConfigs[0]).distance) + ")", font, 0.1f);
     for (size_t row = 0; row < std::size(kConfigs); ++row) {
         const Config& c = kConfigs[row];
         const int y0 = top + int(row) * rowH;
@@ -226,15 +248,18 @@ std::string quoted(const std::string& s) {
 int runClutterZoom(const ExperimentOptions& o) {
     mallopt(M_MMAP_THRESHOLD, 1 << 30); // see ClutterCommand: many image-sized planes
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
-    int w = 0, h = 0;
-    parseSize(o.size, w, h);
+    int w = o.width, h = o.height;
+    if (!o.size.empty()) parseSize(o.size, w, h);
+    if (w < 16 || h < 16 || w > 8192 || h > 8192)
+        throw UsageError("--width/--height " + std::to_string(w) + "x" + std::to_string(h) +
+                         ": each side must be 16..8192 pixels");
     const fs::path out = o.out;
     std::error_code ec;
     fs::create_directories(out, ec);
     if (ec || !fs::is_directory(out))
         throw std::runtime_error("--out " + o.out + ": cannot create the directory");
     io::checkWritableTarget(out / "clutter-zoom.csv");
-    const fs::path plotScript = fs::path(SEMSHADE_SOURCE_DIR) / "app" / "cli" / "plot_clutter_zoom.py";
+    const fs::path plotScript = dataDir() / "scripts" / "plot_clutter_zoom.py";
     if (!o.noPlot && !fs::exists(plotScript))
         throw std::runtime_error(plotScript.string() + ": plot script missing");
 
@@ -253,7 +278,7 @@ int runClutterZoom(const ExperimentOptions& o) {
         const Camera camera = makeCamera(scene, zoom.camera, w, h);
         for (const Config& c : kConfigs) {
             const auto t0 = std::chrono::steady_clock::now();
-            renderer.setSettings(loadPreset(shippedPreset(c.preset), stage));
+            renderer.setSettings(loadPreset(shippedPresetPath(c.preset), stage));
             renderer.render(camera, FrameSize::of(w, h));
             Measurement m;
             m.zoom = z;
@@ -306,7 +331,12 @@ Action addExperimentCommand(CLI::App& app) {
         "clutter-zoom",
         "Fig. 5: Feature Congestion of SSAO, semantic SSDO (+ shadows) and flat at four zoom levels");
     zoom->add_option("--out", o->out, "Output directory (created)")->capture_default_str();
-    zoom->add_option("--size", o->size, "Render size WIDTHxHEIGHT")->capture_default_str();
+    zoom->add_option("--width", o->width, "Render width in pixels (16..8192)")->capture_default_str();
+    zoom->add_option("--height", o->height, "Render height in pixels (16..8192)")->capture_default_str();
+    zoom->add_option("--size", o->size, "Render size as WIDTHxHEIGHT (instead of --width/--height)")
+        ->type_name("WxH")
+        ->excludes("--width")
+        ->excludes("--height");
     zoom->add_option("--scene", o->scene, "Scene (the zoom presets are made for builtin:hiv)")
         ->capture_default_str();
     zoom->add_flag("--no-plot", o->noPlot, "Skip the matplotlib line plot");

@@ -144,7 +144,7 @@ int runInfo(const std::string& spec, bool asJson) {
 }
 
 int runExport(const std::string& spec, const std::string& out) {
-    if (!isSceneFilePath(out)) throw std::invalid_argument("--out " + out + ": a scene file must end in .json");
+    if (!isSceneFilePath(out)) throw UsageError("--out " + out + ": a scene file must end in .json");
     io::checkWritableTarget(out);
     const LoadedScene loaded = load(spec);
     writeSceneFile(out, loaded.scene);
@@ -154,17 +154,13 @@ int runExport(const std::string& spec, const std::string& out) {
     return 0;
 }
 
-const char* kSceneHelp = "Scene: builtin:sphere, builtin:spheres[?atoms=N&seed=S], "
-                         "builtin:hiv[?scale=F&seed=S&cut=0|1&plasma_atom_volume=V], a scene file or cellPACK recipe "
-                         "(.json), or a structure file (.pdb, .cif, ...[?model=N&assembly=N])";
-
 } // namespace
 
 Action addInfoCommand(CLI::App& app) {
-    auto scene = std::make_shared<std::string>();
+    auto scene = std::make_shared<std::string>("builtin:hiv");
     auto json = std::make_shared<bool>(false);
     CLI::App* cmd = app.add_subcommand("info", "Validate a scene and print its hierarchy with counts per node");
-    cmd->add_option("--scene", *scene, kSceneHelp)->required();
+    cmd->add_option("--scene", *scene, kSceneSpecHelp)->capture_default_str();
     cmd->add_flag("--json", *json, "Print JSON (stable keys, documented in app/cli/InfoCommand.cpp)");
     auto structure = std::make_shared<StructureFlags>();
     addStructureOptions(*cmd, *structure);
@@ -172,10 +168,10 @@ Action addInfoCommand(CLI::App& app) {
 }
 
 Action addExportSceneCommand(CLI::App& app) {
-    auto scene = std::make_shared<std::string>();
+    auto scene = std::make_shared<std::string>("builtin:hiv");
     auto out = std::make_shared<std::string>();
     CLI::App* cmd = app.add_subcommand("export-scene", "Write any scene (builtin:hiv included) as an editable scene file");
-    cmd->add_option("--scene", *scene, kSceneHelp)->required();
+    cmd->add_option("--scene", *scene, kSceneSpecHelp)->capture_default_str();
     cmd->add_option("--out", *out, "Scene file to write (.json); written atomically")->required();
     auto structure = std::make_shared<StructureFlags>();
     addStructureOptions(*cmd, *structure);

@@ -1,9 +1,13 @@
-// semshade preset check FILE... | preset diff A B: validate presets against the parameter
-// table, and show which parameters and region flags two presets set differently.
+// semshade preset list | check PRESET... | diff A B: list the user and shipped presets, validate
+// presets against the parameter table, and show which parameters and region flags two presets
+// set differently. PRESET is a file or a preset name, as for render --preset.
 #include "Commands.hpp"
 #include "preset/ParameterTable.hpp"
+#include "io/OneLine.hpp"
 #include "preset/Preset.hpp"
+#include "preset/PresetLibrary.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <set>
@@ -11,10 +15,38 @@
 namespace semshade::cli {
 namespace {
 
+std::filesystem::path resolvePresetArg(const std::string& arg) {
+    try {
+        return resolvePreset(arg);
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(arg + ": " + e.what());
+    }
+}
+
 std::string flagText(const std::optional<bool>& v) { return v ? (*v ? "true" : "false") : "inherit"; }
 
+int runList() {
+    const auto entries = listPresets();
+    size_t width = 4;
+    for (const auto& e : entries) width = std::max(width, e.name.size());
+    for (const auto& e : entries) {
+        std::string description;
+        try {
+            const Settings s = loadPreset(e.path);
+            description = s.presetDescription.empty() ? s.presetName : s.presetDescription;
+        } catch (const std::exception& error) {
+            description = std::string("(invalid: ") + error.what() + ")";
+        }
+        std::printf("%-*s  %-7s  %s%s\n", int(width), io::oneLine(e.name).c_str(),
+                    e.origin == PresetOrigin::User ? "user" : "shipped", io::oneLine(description).c_str(),
+                    e.shadowed ? " (hidden by the user preset of the same name)" : "");
+    }
+    std::printf("user presets: %s\nshipped presets: %s\n", userPresetDir().c_str(), shippedPresetDir().c_str());
+    return 0;
+}
+
 int runDiff(const std::string& a, const std::string& b) {
-    const Settings sa = loadPreset(a), sb = loadPreset(b);
+    const Settings sa = loadPreset(resolvePresetArg(a)), sb = loadPreset(resolvePresetArg(b));
     int differences = 0;
     for (const auto& def : parameterTable()) {
         const std::string va = def.get(sa), vb = def.get(sb);
@@ -48,18 +80,20 @@ int runDiff(const std::string& a, const std::string& b) {
 } // namespace
 
 Action addPresetCommand(CLI::App& app) {
-    CLI::App* cmd = app.add_subcommand("preset", "Check presets against the parameter table, or diff two");
+    CLI::App* cmd = app.add_subcommand("preset", "List presets, check them against the parameter table, or diff two");
     cmd->require_subcommand(1);
     auto files = std::make_shared<std::vector<std::string>>();
     auto pair = std::make_shared<std::vector<std::string>>();
-    CLI::App* check = cmd->add_subcommand("check", "Validate preset files; the first error names the JSON path");
-    check->add_option("files", *files, "Preset JSON files")->required();
+    CLI::App* list = cmd->add_subcommand("list", "User and shipped presets, one line each with its description");
+    CLI::App* check = cmd->add_subcommand("check", "Validate presets; the first error names the JSON path");
+    check->add_option("presets", *files, "Preset files or names (see 'preset list')")->required();
     CLI::App* diff = cmd->add_subcommand("diff", "Parameters and region flags that differ between two presets");
-    diff->add_option("files", *pair, "Two preset JSON files")->required()->expected(2);
-    return [check, files, pair] {
+    diff->add_option("presets", *pair, "Two preset files or names")->required()->expected(2);
+    return [list, check, files, pair] {
+        if (list->parsed()) return runList();
         if (check->parsed()) {
             for (const auto& f : *files) {
-                const Settings s = loadPreset(f); // throws with file and JSON path
+                const Settings s = loadPreset(resolvePresetArg(f)); // throws with file and JSON path
                 const std::string name = s.presetName.empty() ? "" : ", \"" + s.presetName + "\"";
                 std::printf("%s: ok (%s%s)\n", f.c_str(), toString(s.mode), name.c_str());
             }

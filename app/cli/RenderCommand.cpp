@@ -65,12 +65,12 @@ int runRender(const RenderOptions& o) {
             throw std::invalid_argument(std::string(flag) + " " + std::to_string(value) + ": must be 1.." +
                                         std::to_string(kMaxSide) + " pixels");
     if ((long long)o.width * o.height > kMaxPixels)
-        throw std::invalid_argument("--width x --height " + std::to_string(o.width) + "x" +
+        throw UsageError("--width x --height " + std::to_string(o.width) + "x" +
                                     std::to_string(o.height) + ": at most " + std::to_string(kMaxPixels) +
                                     " pixels (8192x8192) per image");
     const std::filesystem::path out = o.out;
     if (!io::isSupportedImagePath(out))
-        throw std::invalid_argument("--out " + o.out + ": the extension must be .png or .exr");
+        throw UsageError("--out " + o.out + ": the extension must be .png or .exr");
     io::checkWritableTarget(out);
     if (!o.stats.empty()) io::checkWritableTarget(o.stats);
     const auto aovs = splitList(o.aovs);
@@ -80,7 +80,7 @@ int runRender(const RenderOptions& o) {
             std::string list;
             for (const auto& k : known)
                 list += (list.empty() ? "" : ",") + k;
-            throw std::invalid_argument("--aov: unknown buffer '" + a + "' (known: " + list + ")");
+            throw UsageError("--aov: unknown buffer '" + a + "' (known: " + list + ")");
         }
     }
     CameraSpec camSpec;
@@ -99,7 +99,7 @@ int runRender(const RenderOptions& o) {
             std::string names;
             for (const auto& b : settings.bookmarks)
                 names += (names.empty() ? "" : ", ") + b.name;
-            throw std::invalid_argument("--bookmark " + o.bookmark + ": the preset has no such view (has: " +
+            throw UsageError("--bookmark " + o.bookmark + ": the preset has no such view (has: " +
                                         (names.empty() ? "none" : names) + ")");
         }
         if (!o.distanceOpt->count()) camSpec.distance = it->distance;
@@ -192,11 +192,7 @@ int runRender(const RenderOptions& o) {
 Action addRenderCommand(CLI::App& app) {
     auto o = std::make_shared<RenderOptions>();
     CLI::App* cmd = app.add_subcommand("render", "Render a still image (and any buffer as EXR)");
-    cmd->add_option("--scene", o->scene,
-                    "Scene: builtin:hiv[?scale=S&seed=N&cut=0|1], builtin:sphere[?radius=R], "
-                    "builtin:spheres[?atoms=N&seed=S], a scene .json, a cellPACK recipe .json, or a "
-                    "PDB/mmCIF file[?model=N&assembly=N]")
-        ->capture_default_str();
+    cmd->add_option("--scene", o->scene, kSceneSpecHelp)->capture_default_str();
     cmd->add_option("--out", o->out, "Output image, .png (display) or .exr (float)")->required();
     cmd->add_option("--width", o->width, "Image width in pixels")->capture_default_str();
     cmd->add_option("--height", o->height, "Image height in pixels")->capture_default_str();

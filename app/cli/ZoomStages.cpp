@@ -1,21 +1,18 @@
 #include "ZoomStages.hpp"
 
 #include "preset/Preset.hpp"
+#include "preset/PresetLibrary.hpp"
 
 #include <stdexcept>
 
 namespace semshade::cli {
-
-std::filesystem::path shippedPreset(const std::string& name) {
-    return std::filesystem::path(SEMSHADE_PRESET_DIR) / (name + ".json");
-}
 
 ZoomStage loadZoomStage(int number) {
     if (number < 1 || number > 4) throw std::invalid_argument("zoom stage " + std::to_string(number) + ": 1..4");
     ZoomStage z;
     z.name = "stage" + std::to_string(number);
     z.preset = "hiv-zoom-" + std::to_string(number);
-    z.settings = loadPreset(shippedPreset(z.preset));
+    z.settings = loadPreset(shippedPresetPath(z.preset));
     for (const auto& b : z.settings.bookmarks)
         if (b.name == z.name) {
             z.camera.distance = b.distance;

@@ -2,6 +2,7 @@
 // its camera bookmark stage1..4. The benches that compare stages read them from here.
 #pragma once
 
+#include "preset/PresetLibrary.hpp"
 #include "preset/Settings.hpp"
 #include "render/Camera.hpp"
 
@@ -18,7 +19,6 @@ struct ZoomStage {
     CameraSpec camera;  ///< the bookmark
 };
 
-std::filesystem::path shippedPreset(const std::string& name);
 /// Stage `number` (1..4); throws std::invalid_argument when the preset lacks its bookmark.
 ZoomStage loadZoomStage(int number);
 

@@ -1,6 +1,9 @@
 // semshade: the command-line front end. This is the one boundary where exceptions become
-// one-line messages and a non-zero exit status.
+// one-line messages and a non-zero exit status: 2 for usage errors (unknown or malformed
+// flags and commands, bad flag values), 1 for everything that fails at run time.
+#include "CliUtil.hpp"
 #include "Commands.hpp"
+#include "io/DidYouMean.hpp"
 
 #include <cstdio>
 #include <exception>
@@ -21,32 +24,30 @@ int main(int argc, char** argv) {
     add(semshade::cli::addPresetCommand(app));
     add(semshade::cli::addClutterCommand(app));
     add(semshade::cli::addExperimentCommand(app));
+    add(semshade::cli::addManPageCommand(app));
+    semshade::cli::nameTextTypes(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         // --help and --version are "errors" with exit code 0: let CLI11 print them.
         if (e.get_exit_code() == 0) return app.exit(e);
         // Usage errors: one line naming the command, like every other error.
+        const CLI::App* deepest = &app;
         std::string command = "semshade";
-        for (const CLI::App* a = &app; a;) {
-            const auto chosen = a->get_subcommands();
-            a = chosen.empty() ? nullptr : chosen.front();
-            if (a) command += " " + a->get_name();
+        while (!deepest->get_subcommands().empty()) {
+            deepest = deepest->get_subcommands().front();
+            command += " " + deepest->get_name();
         }
-        std::string message = e.what();
-        if (app.get_subcommands().empty() && !app.remaining().empty()) {
-            std::string names;
-            for (const CLI::App* sub : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + sub->get_name();
-            const std::string first = app.remaining().front();
-            message = std::string(first.rfind('-', 0) == 0 ? "unknown option '" : "unknown command '") + first +
-                      "' (commands: " + names + ")";
-        }
-        std::fprintf(stderr, "semshade: error: %s (see '%s --help')\n", message.c_str(), command.c_str());
-        return 1;
+        std::fprintf(stderr, "semshade: error: %s (see '%s --help')\n", semshade::cli::usageMessage(*deepest, e).c_str(),
+                     command.c_str());
+        return 2;
     }
     try {
         for (auto& [cmd, action] : actions)
             if (cmd->parsed()) return action();
+    } catch (const semshade::cli::UsageError& e) {
+        std::fprintf(stderr, "semshade: error: %s\n", e.what());
+        return 2;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "semshade: error: %s\n", e.what());
         return 1;

@@ -3,6 +3,7 @@
 // the undo history's next steps, and the error line.
 #include "Panels.hpp"
 #include "StudioApp.hpp"
+#include "preset/PresetLibrary.hpp"
 
 #include <imgui.h>
 
@@ -13,15 +14,6 @@
 
 namespace semshade::studio {
 namespace {
-
-std::vector<std::filesystem::path> listPresets() {
-    std::vector<std::filesystem::path> files;
-    std::error_code ec;
-    for (const auto& e : std::filesystem::directory_iterator(SEMSHADE_PRESET_DIR, ec))
-        if (e.is_regular_file() && e.path().extension() == ".json") files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    return files;
-}
 
 } // namespace
 
@@ -36,10 +28,7 @@ void drawPresetsPanel(StudioApp& app) {
     if (!app.presetPath().empty() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", app.presetPath().c_str());
     if (ImGui::Button("Save (Ctrl+S)")) app.save();
     ImGui::SameLine();
-    if (ImGui::Button("Save as...")) {
-        app.saveAsOpen = true;
-        if (app.saveAsPath.empty()) app.saveAsPath = app.presetPath().empty() ? "untitled.json" : app.presetPath().string();
-    }
+    if (ImGui::Button("Save as...")) app.openSaveAs();
     ImGui::SameLine();
     ImGui::BeginDisabled(!dirty);
     if (ImGui::Button("Revert")) app.confirmDiscard("Revert", [&app] { app.revert(); });
@@ -60,18 +49,26 @@ void drawPresetsPanel(StudioApp& app) {
                         app.history().canUndo() ? app.history().undoLabel().c_str() : "");
 
     ImGui::Separator();
-    ImGui::TextDisabled("presets/ (double-click to load)");
+    ImGui::TextDisabled("user and shipped presets (double-click to load)");
     const float errorH = app.error.empty() ? 0.0f : ImGui::GetTextLineHeightWithSpacing() * 3.0f;
     if (ImGui::BeginChild("##presetlist", ImVec2(0, std::max(ImGui::GetContentRegionAvail().y - errorH, 40.0f)), true)) {
-        for (const auto& p : listPresets()) {
-            const bool selected = std::filesystem::exists(app.presetPath()) && std::filesystem::exists(p) &&
-                                  std::filesystem::equivalent(p, app.presetPath());
-            if (ImGui::Selectable(p.stem().string().c_str(), selected, ImGuiSelectableFlags_AllowDoubleClick) &&
+        std::error_code ec;
+        for (const PresetEntry& e : listPresets()) {
+            const std::filesystem::path& p = e.path;
+            const bool selected = std::filesystem::equivalent(p, app.presetPath(), ec);
+            const std::string label = e.name + (e.origin == PresetOrigin::User ? "  [user]" : "") + "##" + p.string();
+            if (e.shadowed) ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+            if (ImGui::Selectable(label.c_str(), selected, ImGuiSelectableFlags_AllowDoubleClick) &&
                 ImGui::IsMouseDoubleClicked(0)) {
                 const std::filesystem::path path = p;
                 app.confirmDiscard("Load " + p.filename().string(), [&app, path] { app.loadPresetFile(path); });
             }
-            if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", p.c_str());
+            if (e.shadowed) ImGui::PopStyleColor();
+            if (ImGui::IsItemHovered())
+                ImGui::SetTooltip("%s%s", p.c_str(),
+                                  e.shadowed ? "\n(shipped; a user preset of the same name comes first)"
+                                  : e.origin == PresetOrigin::Shipped ? "\n(shipped, read-only: saving makes a user copy)"
+                                                                      : "");
         }
     }
     ImGui::EndChild();

@@ -4,6 +4,7 @@
 #include "io/Image.hpp"
 #include "preset/ParameterTable.hpp"
 #include "preset/Preset.hpp"
+#include "preset/PresetLibrary.hpp"
 #include "scene/SceneSource.hpp"
 
 #include <GLFW/glfw3.h>
@@ -41,15 +42,6 @@ std::string readText(const std::filesystem::path& p) {
     return ss.str();
 }
 
-// A preset argument is a path, or the name of a shipped preset ("ssao-baseline").
-std::filesystem::path resolvePreset(const std::string& arg) {
-    const std::filesystem::path p = arg;
-    if (std::filesystem::exists(p)) return p;
-    const std::filesystem::path shipped = std::filesystem::path(SEMSHADE_PRESET_DIR) / (arg + ".json");
-    if (p.extension().empty() && std::filesystem::exists(shipped)) return shipped;
-    return p; // loading reports the missing file
-}
-
 void glfwErrorCallback(int code, const char* text) {
     std::fprintf(stderr, "semshade-studio: GLFW error %d: %s\n", code, text);
 }
@@ -79,7 +71,13 @@ StudioApp::StudioApp(StudioOptions options) : options_(std::move(options)) {
         std::make_unique<CameraController>(*scene_, double(options_.width) / std::max(options_.height, 1));
     levels_ = std::make_unique<RegionLevels>(*scene_, settings_);
     savedJson_ = presetToJson(settings_);
-    if (!options_.preset.empty()) loadPresetFile(resolvePreset(options_.preset));
+    if (!options_.preset.empty()) {
+        try {
+            loadPresetFile(resolvePreset(options_.preset));
+        } catch (const std::invalid_argument& e) {
+            error = "--preset " + options_.preset + ": " + e.what();
+        }
+    }
 
     // A recovery file left by a session that did not end cleanly.
     const auto recovery = configDir_ / "recovery.json";
@@ -185,6 +183,10 @@ bool StudioApp::loadPresetFile(const std::filesystem::path& path) {
 
 bool StudioApp::savePresetTo(const std::filesystem::path& path) {
     try {
+        if (isShippedPreset(path))
+            throw std::invalid_argument(path.string() + ": shipped presets are read-only; save a copy under " +
+                                        userPresetDir().string());
+        if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
         savePreset(path, settings_);
         presetPath_ = path;
         savedJson_ = presetToJson(settings_);
@@ -201,12 +203,19 @@ bool StudioApp::savePresetTo(const std::filesystem::path& path) {
 }
 
 void StudioApp::save() {
-    if (presetPath_.empty()) {
-        saveAsOpen = true;
-        if (saveAsPath.empty()) saveAsPath = "untitled.json";
+    if (presetPath_.empty() || isShippedPreset(presetPath_)) {
+        openSaveAs();
         return;
     }
     savePresetTo(presetPath_);
+}
+
+void StudioApp::openSaveAs() {
+    saveAsOpen = true;
+    // Next to the file being edited; a shipped or new preset gets a copy in the user's folder.
+    if (presetPath_.empty()) saveAsPath = userPresetPath("untitled").string();
+    else if (isShippedPreset(presetPath_)) saveAsPath = userPresetPath(presetPath_.stem().string()).string();
+    else saveAsPath = presetPath_.string();
 }
 
 void StudioApp::revert() {
@@ -523,9 +532,7 @@ void StudioApp::handleShortcuts() {
             if (k.key == GLFW_KEY_Y) redo();
             if (k.key == GLFW_KEY_S && !shift) save();
             if (k.key == GLFW_KEY_S && shift) {
-                saveAsOpen = true;
-                if (saveAsPath.empty())
-                    saveAsPath = presetPath_.empty() ? "untitled.json" : presetPath_.string();
+                openSaveAs();
             }
             if (k.key == GLFW_KEY_Q) glfwSetWindowShouldClose(window_, GLFW_TRUE);
             continue;
@@ -627,7 +634,7 @@ void StudioApp::drawModals() {
         saveAsOpen = false;
     }
     if (ImGui::BeginPopupModal("Save preset as", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-        ImGui::TextUnformatted("File (a bare name goes into the shipped presets folder):");
+        ImGui::Text("File (a bare name goes into %s):", userPresetDir().c_str());
         ImGui::SetNextItemWidth(480);
         if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
         char buf[1024];
@@ -637,7 +644,7 @@ void StudioApp::drawModals() {
         saveAsPath = buf;
         if (ImGui::Button("Save") || enter || enterPressed_) {
             std::filesystem::path p = saveAsPath;
-            if (!p.has_parent_path()) p = std::filesystem::path(SEMSHADE_PRESET_DIR) / p;
+            if (!p.has_parent_path()) p = userPresetDir() / p;
             if (p.extension().empty()) p += ".json";
             if (savePresetTo(p)) ImGui::CloseCurrentPopup();
         }

@@ -66,7 +66,8 @@ class StudioApp {
     /// Loads a preset (replacing the document); errors go to the error line, state kept.
     bool loadPresetFile(const std::filesystem::path& path);
     bool savePresetTo(const std::filesystem::path& path);
-    void save(); ///< to presetPath(), or opens "save as" when there is none
+    void save(); ///< to presetPath(), or opens "save as" when there is none or it is shipped (read-only)
+    void openSaveAs(); ///< "save as", suggesting the edited file or a user copy of a shipped preset
     void revert();
     /// Runs `action` now, or after the user confirms discarding unsaved changes.
     void confirmDiscard(const std::string& what, std::function<void()> action);

@@ -1,6 +1,7 @@
 // semshade-studio: the illustrator's window onto the same core API the CLI uses. This is the
 // boundary where exceptions become one-line messages and an exit status.
 #include "StudioApp.hpp"
+#include "scene/SceneSource.hpp"
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -12,11 +13,10 @@ int main(int argc, char** argv) {
         "semshade-studio: paint which regions cast occlusion and shadows, tune levels, inspect buffers, "
         "edit presets"};
     app.set_version_flag("--version", "semshade-studio 0.1.0");
-    app.add_option("--scene", o.scene,
-                   "Scene: builtin:sphere, builtin:spheres[?atoms=N&seed=S], builtin:hiv, or a file")
+    app.add_option("--scene", o.scene, semshade::kSceneSpecHelp)
         ->capture_default_str();
     app.add_option("--preset", o.preset,
-                   "Preset JSON file to edit, or the name of a shipped preset in presets/");
+                   "Preset JSON file to edit, or the name of a user or shipped preset (see `semshade preset list`)");
     app.add_option("--device", o.device, "OpenCL device: index or name part (see `semshade devices`)");
     app.add_option("--width", o.width, "Window width in pixels")
         ->capture_default_str()

@@ -1,7 +1,11 @@
 #include "preset/ParameterTable.hpp"
 
+#include "io/DidYouMean.hpp"
+#include "passes/FrameInputs.hpp"
+
 #include <algorithm>
 #include <charconv>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -19,7 +23,8 @@ std::vector<ParamDef> buildTable() {
     const std::vector<std::string_view> tones = {"aces", "reinhard", "linear"};
     return {
         {"shading.mode", K::Enum, 0, 0, "", "semantic: hierarchy-aware SSDO; ssdo: same without the region test; "
-         "ssao: scalar AO multiplied onto the lighting; flat: no occlusion or shadows", modes, FIELD(mode)},
+         "ssao: scalar AO multiplied onto the lighting; flat: no occlusion or shadows", modes, FIELD(mode),
+         "--shading"},
         {"levels.thresholds", K::FloatList, 0, 1e9, "Å", "Camera-to-scene-centre distances, descending, one per "
          "level; between two, both region sets are blended; empty: derived from the scene radius", {},
          FIELD(thresholds)},
@@ -118,6 +123,19 @@ double parseDouble(const ParamDef& p, const std::string& text) {
     return v;
 }
 
+// "#rrggbb" as scene files write colours: sRGB codes, decoded to the linear values the table stores.
+std::array<float, 3> parseHexColor(const ParamDef& p, const std::string& text) {
+    const bool shapeOk = text.size() == 7 && std::all_of(text.begin() + 1, text.end(), [](char c) {
+                             return std::isxdigit(static_cast<unsigned char>(c)) != 0;
+                         });
+    if (!shapeOk)
+        throw std::invalid_argument(std::string(p.name) + ": '" + text + "' is not #rrggbb or r,g,b (linear)");
+    std::array<float, 3> v{};
+    for (int i = 0; i < 3; ++i)
+        v[size_t(i)] = float(decodeSrgb(std::stoi(text.substr(size_t(1 + 2 * i), 2), nullptr, 16) / 255.0));
+    return v;
+}
+
 std::vector<std::string> splitCommas(const std::string& text) {
     std::vector<std::string> parts;
     if (text.empty()) return parts;
@@ -127,28 +145,37 @@ std::vector<std::string> splitCommas(const std::string& text) {
     return parts;
 }
 
-size_t editDistance(std::string_view a, std::string_view b) {
-    std::vector<size_t> row(b.size() + 1);
-    for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (size_t i = 1; i <= a.size(); ++i) {
-        size_t prev = row[0];
-        row[0] = i;
-        for (size_t j = 1; j <= b.size(); ++j) {
-            const size_t cur = row[j];
-            row[j] = std::min({row[j] + 1, row[j - 1] + 1, prev + (a[i - 1] == b[j - 1] ? 0 : 1)});
-            prev = cur;
-        }
-    }
-    return row[b.size()];
-}
-
 } // namespace
 
-std::string ParamDef::flag() const {
+namespace {
+std::string derivedFlag(std::string_view name) {
     std::string f = "--" + std::string(name);
     std::replace(f.begin(), f.end(), '.', '-');
     std::replace(f.begin(), f.end(), '_', '-');
     return f;
+}
+} // namespace
+
+std::string ParamDef::flag() const { return shortFlag.empty() ? derivedFlag(name) : std::string(shortFlag); }
+
+std::vector<std::string> ParamDef::flagNames() const {
+    if (shortFlag.empty()) return {derivedFlag(name)};
+    return {std::string(shortFlag), derivedFlag(name)};
+}
+
+std::string ParamDef::typeName() const {
+    const std::string range = "[" + formatNumber(min) + ", " + formatNumber(max) + "]";
+    switch (kind) {
+    case ParamKind::Float: return "FLOAT " + range;
+    case ParamKind::Int: return "INT " + range;
+    case ParamKind::Bool: return "BOOL";
+    case ParamKind::Enum: return rangeText();
+    case ParamKind::Color: return "r,g,b|#rrggbb";
+    case ParamKind::Direction: return "x,y,z";
+    case ParamKind::FloatList: return "FLOAT,... " + range;
+    case ParamKind::IntList: return "INT,... " + range;
+    }
+    return "TEXT";
 }
 
 std::string ParamDef::rangeText() const {
@@ -187,6 +214,11 @@ void ParamDef::set(Settings& s, const std::string& text) const {
         return;
     }
     case ParamKind::Color:
+        if (!text.empty() && text[0] == '#') {
+            *static_cast<std::array<float, 3>*>(f) = parseHexColor(*this, text);
+            return;
+        }
+        [[fallthrough]];
     case ParamKind::Direction: {
         const auto parts = splitCommas(text);
         if (parts.size() != 3)
@@ -258,16 +290,9 @@ const ParamDef* findParameter(std::string_view name) {
 }
 
 std::string closestParameterName(std::string_view name) {
-    std::string best;
-    size_t bestDistance = 4; // farther than this is not a typo
-    for (const auto& p : parameterTable()) {
-        const size_t d = editDistance(name, p.name);
-        if (d < bestDistance) {
-            bestDistance = d;
-            best = std::string(p.name);
-        }
-    }
-    return best;
+    std::vector<std::string> names;
+    for (const auto& p : parameterTable()) names.emplace_back(p.name);
+    return io::closestName(name, names, 3);
 }
 
 void applyQuality(Settings& s, Quality q) {
@@ -311,12 +336,6 @@ Quality parseQuality(const std::string& name) {
     if (name == "high") return Quality::High;
     if (name == "ultra") return Quality::Ultra;
     throw std::invalid_argument("--quality '" + name + "' is not one of {low|medium|high|ultra}");
-}
-
-ShadingMode parseShadingMode(const std::string& name) {
-    Settings s;
-    findParameter("shading.mode")->set(s, name);
-    return s.mode;
 }
 
 const char* toString(ShadingMode m) {

@@ -22,8 +22,15 @@ struct ParamDef {
     std::string_view description;
     std::vector<std::string_view> enumNames; ///< Enum only, in enum order
     void* (*field)(Settings&) = nullptr;
+    /// A shorter command-line name ("--shading" for shading.mode); the derived one stays an alias.
+    std::string_view shortFlag = {};
 
-    std::string flag() const; ///< "--occlusion-samples"
+    std::string flag() const; ///< "--occlusion-samples", or shortFlag when set
+    /// Every command-line name: flag(), plus the derived one when shortFlag replaces it.
+    std::vector<std::string> flagNames() const;
+    /// The value's type as --help shows it: "FLOAT [0, 1]", "INT [1, 64]", "BOOL", "{a|b}",
+    /// "r,g,b|#rrggbb", "x,y,z", "FLOAT,...".
+    std::string typeName() const;
     /// Parses and validates `text`, then stores it; throws std::invalid_argument naming the
     /// parameter and the allowed range or names.
     void set(Settings& s, const std::string& text) const;

@@ -138,7 +138,6 @@ Settings movingCameraSettings(const Settings& s);
 /// Image extent of a preview of a `full`-pixel side: previewScale of it, at least 1.
 int previewExtent(const Settings& s, int full);
 Quality parseQuality(const std::string& name); ///< throws std::invalid_argument listing the names
-ShadingMode parseShadingMode(const std::string& name);
 const char* toString(ShadingMode m);
 
 } // namespace semshade

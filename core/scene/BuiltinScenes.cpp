@@ -128,6 +128,11 @@ Scene makeSpheresScene(int atoms, uint32_t seed) {
     return s;
 }
 
+const char* const kSceneSpecHelp =
+    "Scene: builtin:hiv[?scale=F&seed=N&cut=0|1&plasma_atom_volume=V], builtin:sphere[?radius=R], "
+    "builtin:spheres[?atoms=N&seed=N], a scene .json, a cellPACK recipe .json, or a structure file "
+    "(.pdb, .ent, .cif, .mmcif, optionally .gz)[?model=N&assembly=N]";
+
 Scene loadScene(const std::string& text) {
     const SceneSpec spec = parseSceneSpec(text);
     if (spec.name == "builtin:sphere") {

@@ -1,5 +1,5 @@
 // Resolving a scene spec given on the command line: "builtin:NAME?key=value&..." for the
-// embedded scenes (files arrive with the scenes issue).
+// embedded scenes, or a scene file, cellPACK recipe or structure file (with ?model=&assembly=).
 #pragma once
 
 #include "scene/Scene.hpp"
@@ -16,6 +16,9 @@ struct SceneSpec {
 
 /// Splits "builtin:spheres?count=3000&seed=7"; throws std::invalid_argument on malformed text.
 SceneSpec parseSceneSpec(const std::string& text);
+
+/// --help text of every scene spec and its parameters (what loadScene accepts); kept beside it.
+extern const char* const kSceneSpecHelp;
 
 /// Loads a scene; errors name the spec and the offending parameter.
 Scene loadScene(const std::string& text);
