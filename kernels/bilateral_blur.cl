@@ -3,7 +3,8 @@
  * Weights: kernels/shared/blur_types.h.
  *
  * One work-item blurs SEMSHADE_LANES pixels of a row. The horizontal pass reads each tap as one
- * unaligned vector load at x0 + d (DESIGN.md §6: 5–12× faster on PoCL than per-pixel loops);
+ * unaligned vector load at x0 + d (docs/ARCHITECTURE.md, "Speed on PoCL": 5–12× faster than
+ * per-pixel loops);
  * work-items whose taps would leave the row [0, width) take a per-lane gather with clamped
  * indices and a validity mask instead, so no read leaves the image. The vertical pass reads
  * whole aligned rows and skips rows outside [0, height), so it needs no slow path. Every pixel

@@ -18,7 +18,8 @@ static uint encode_srgb8(__global const float* encode, __global const uchar* buc
 }
 
 /* Written as scalar channel arithmetic, without float3 values or branches on data beyond
- * selects: PoCL's work-group vectorizer then runs it 8-16 pixels wide (DESIGN.md §6). */
+ * selects: PoCL's work-group vectorizer then runs it 8-16 pixels wide (docs/ARCHITECTURE.md,
+ * "Speed on PoCL"). */
 static float lambert(const SemshadeLight* l, float nx, float ny, float nz) {
     return fmax(nx * l->direction[0] + ny * l->direction[1] + nz * l->direction[2], 0.0f);
 }

@@ -1,6 +1,7 @@
 /* Label regions (the paper's ⊗4, ⊗5): each pixel's region at semantic levels k and k+1,
  * from per-instance tables the host builds for the current camera distance, packed beside
- * the depth so the occlusion and shadow kernels get depth and both regions in one gather. */
+ * the depth so the occlusion and bounce kernels get depth and both regions in one gather (the
+ * shadow march reads the depth plane and the full regionK/regionK1 ids instead). */
 #include "shared/frame_layout.h"
 #include "shared/gbuffer_types.h"
 #include "shared/regions.h"

@@ -1,7 +1,7 @@
 // The one parameter table (Mol*'s PD.Numeric(...)): name, kind, range, unit, description and
 // the Settings field it reads and writes. Defaults are the values of a default-constructed
-// Settings. Presets (JSON paths = names), CLI flags (--name with '.' → '-') and studio
-// widgets are all generated from this list.
+// Settings. Presets (JSON paths = names), CLI flags (--name with '.' and '_' → '-') and
+// studio widgets are all generated from this list.
 #pragma once
 
 #include "preset/Settings.hpp"

@@ -1,7 +1,7 @@
-// Semantic levels (DESIGN.md §4, the paper's §3 after Labels on Levels): which hierarchy
-// level partitions the screen into regions, chosen by the camera's distance to the scene
-// centre (not per-object distance, Fig. 2b), with a blend t between two levels so zooming
-// never pops. Level numbers: 0..D compartment depths, D+1 molecules, D+2 atoms.
+// Semantic levels (docs/ARCHITECTURE.md, "Semantic levels"; the paper's §3 after Labels on
+// Levels): which hierarchy level partitions the screen into regions, chosen by the camera's
+// distance to the scene centre (not per-object distance, Fig. 2b), with a blend t between two
+// levels so zooming never pops. Level numbers: 0..D compartment depths, D+1 molecules, D+2 atoms.
 #pragma once
 
 #include "preset/Settings.hpp"

@@ -1,5 +1,5 @@
 // Resolving a scene spec given on the command line: "builtin:NAME?key=value&..." for the
-// embedded scenes (files arrive with the scenes issue).
+// embedded scenes, or the path of a scene file, cellPACK recipe, or PDB/mmCIF file.
 #pragma once
 
 #include "scene/Scene.hpp"

@@ -6,7 +6,8 @@
  *        "closer than" a sample;
  *    .y  16-bit region of level k in the low half, of level k+1 in the high half. Region 0
  *        means "never occludes": background, or a compartment whose casts-occlusion is off.
- *        One 8-byte gather per sample gives depth and both regions (DESIGN.md §6).
+ *        One 8-byte gather per sample gives depth and both regions (docs/ARCHITECTURE.md,
+ *        "Speed on PoCL").
  *  flags (uint per pixel): SEMSHADE_FLAG_* of the pixel's compartment; 0 on background.
  *  regionK, regionK1 (uint per pixel): full region ids for AOVs and the studio's painting.
  *  occlusion (4 planes float): directional environment light R, G, B (SSDO) and scalar

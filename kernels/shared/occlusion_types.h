@@ -64,7 +64,7 @@ SEMSHADE_STATIC_ASSERT(sizeof(SemshadeBounceParams) == 176, "BounceParams layout
 
 /* Per-lane gathers: lane l reads element idx[l]. PoCL turns the explicit component list into
  * 16 scalar loads feeding one vector, which keeps the rest of the sample loop in float16
- * (DESIGN.md §6); with one lane they are plain loads. */
+ * (docs/ARCHITECTURE.md, "Speed on PoCL"); with one lane they are plain loads. */
 #if SEMSHADE_LANES == 16
 #define SS_CONVERT_FLOATL convert_float16
 #define SS_LANES16(F)                                                                                        \
