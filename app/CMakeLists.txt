@@ -1,3 +1,4 @@
+# Front ends: the semshade CLI (app/cli) always; the studio (app/studio) as described below.
 add_subdirectory(cli)
 
 # semshade-studio needs Dear ImGui (Debian's libimgui-dev), GLFW and OpenGL; without them the

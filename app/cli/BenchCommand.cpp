@@ -1,3 +1,4 @@
+// semshade bench: registers every bench subcommand and runs bench gbuffer (G-buffer ms per atom count).
 #include "CliUtil.hpp"
 #include "Commands.hpp"
 #include "cl/Context.hpp"

@@ -1,3 +1,4 @@
+# The semshade executable: main.cpp plus one file per subcommand, linked against semshade_core.
 add_executable(semshade main.cpp DevicesCommand.cpp RenderCommand.cpp BenchCommand.cpp BenchPassesCommand.cpp BenchAccuracyCommand.cpp BenchLodCommand.cpp
   PresetCommand.cpp InfoCommand.cpp ClutterCommand.cpp ExperimentCommand.cpp CliUtil.cpp
   BenchMotionCommand.cpp ZoomStages.cpp)

@@ -1,3 +1,4 @@
+// Helpers shared by the CLI subcommands (CliUtil.hpp): device, structure and generated shading flags.
 #include "CliUtil.hpp"
 
 #include "preset/ParameterTable.hpp"

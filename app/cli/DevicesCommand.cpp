@@ -1,3 +1,4 @@
+// semshade devices: every OpenCL platform and device, with the default one marked.
 #include "Commands.hpp"
 #include "cl/Device.hpp"
 

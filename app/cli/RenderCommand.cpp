@@ -1,3 +1,4 @@
+// semshade render: one still image (or a progressively refined one), any buffer as EXR, and --stats JSON.
 #include "CliUtil.hpp"
 #include "Commands.hpp"
 #include "cl/Context.hpp"

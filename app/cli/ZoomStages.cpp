@@ -1,3 +1,4 @@
+// The four shipped zoom stages (ZoomStages.hpp): each hiv-zoom-N preset and its stageN bookmark.
 #include "ZoomStages.hpp"
 
 #include "preset/Preset.hpp"

@@ -1,3 +1,4 @@
+// Buffer display for the inspector (AovDisplay.hpp): any AOV to 8-bit RGBA, raw values under a pixel.
 #include "AovDisplay.hpp"
 
 #include "render/Renderer.hpp"

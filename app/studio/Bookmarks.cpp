@@ -1,3 +1,4 @@
+// Camera bookmark editing (Bookmarks.hpp): take, apply, add, rename, delete; names non-empty and unique.
 #include "Bookmarks.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// The studio's orbit camera (CameraController.hpp): orbit, pan and zoom math, no UI.
 #include "CameraController.hpp"
 
 #include <algorithm>

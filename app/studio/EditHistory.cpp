@@ -1,3 +1,4 @@
+// Undo/redo of settings edits (EditHistory.hpp), with continuous gestures merged into one entry.
 #include "EditHistory.hpp"
 
 #include "preset/Preset.hpp"

@@ -1,3 +1,4 @@
+// An RGBA8 OpenGL texture filled from host memory (GlTexture.hpp).
 #include "GlTexture.hpp"
 
 #include <GL/gl.h>

@@ -1,3 +1,4 @@
+// The studio's region-flag logic (RegionFlags.hpp): own and inherited flags, editing, the node under a pixel.
 #include "RegionFlags.hpp"
 
 #include "scene/RegionLevels.hpp"

@@ -1,3 +1,4 @@
+// The render worker (RenderWorker.hpp): owns OpenCL, renders view requests and exports, refines at rest.
 #include "RenderWorker.hpp"
 
 #include "cl/Device.hpp"

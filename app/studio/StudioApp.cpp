@@ -1,3 +1,4 @@
+// The studio window (StudioApp.hpp): document, undo history, camera, render worker, panels, frame loop.
 #include "StudioApp.hpp"
 
 #include "Panels.hpp"

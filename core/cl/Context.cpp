@@ -1,3 +1,4 @@
+// OpenCL context, profiling queue, buffers and the launch log (Context.hpp).
 #include "cl/Context.hpp"
 
 #include <stdexcept>

@@ -1,3 +1,4 @@
+// Platform and device discovery and the device selection rule (Device.hpp).
 #include "cl/Device.hpp"
 
 #include <algorithm>

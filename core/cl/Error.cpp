@@ -1,3 +1,4 @@
+// OpenCL error names and checked-call failures that name the call and source line (Error.hpp).
 #include "cl/Error.hpp"
 
 #include <filesystem>

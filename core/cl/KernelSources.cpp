@@ -1,3 +1,4 @@
+// Kernel source sets and #include expansion with #line directives (KernelSources.hpp).
 #include "cl/KernelSources.hpp"
 
 #include <algorithm>

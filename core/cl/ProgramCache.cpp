@@ -1,3 +1,4 @@
+// Program builds cached in memory and on disk, keyed by expanded source, options, device (ProgramCache.hpp).
 #include "cl/ProgramCache.hpp"
 
 #include "cl/Device.hpp"

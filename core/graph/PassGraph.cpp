@@ -1,3 +1,4 @@
+// Pass-graph culling (PassGraph.hpp): a reverse walk keeps the passes whose outputs something needed reads.
 #include "graph/PassGraph.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// Atomic file writes (AtomicFile.hpp): temporary file, fsync, rename.
 #include "io/AtomicFile.hpp"
 
 #include <fcntl.h>

@@ -1,3 +1,4 @@
+// Reading and writing host images through OpenImageIO (Image.hpp); writes are atomic.
 #include "io/Image.hpp"
 
 #include "io/AtomicFile.hpp"

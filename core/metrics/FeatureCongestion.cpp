@@ -1,3 +1,4 @@
+// Feature Congestion visual clutter on the host (FeatureCongestion.hpp has the conventions and deviations).
 #include "metrics/FeatureCongestion.hpp"
 
 #include "io/Image.hpp"

@@ -1,3 +1,4 @@
+// BilateralBlurPass: parameters and the horizontal + vertical launches of kernels/bilateral_blur.cl.
 #include "passes/BilateralBlurPass.hpp"
 
 #include "shared/gbuffer_types.h"

@@ -1,3 +1,4 @@
+// BouncePass: parameters, sample table and launch of kernels/bounce.cl.
 #include "passes/BouncePass.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// CompositePass: lights, sRGB tables and the launch of kernels/composite.cl.
 #include "passes/CompositePass.hpp"
 
 #include "shared/composite_types.h"

@@ -1,3 +1,4 @@
+// Buffer allocation shared by the passes and the host's sRGB decode table (FrameInputs.hpp).
 #include "passes/FrameInputs.hpp"
 
 #include <cmath>

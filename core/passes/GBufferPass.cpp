@@ -1,3 +1,4 @@
+// GBufferPass: host culling, LOD choice, chunking, and the transform, bin and shade launches of gbuffer.cl.
 #include "passes/GBufferPass.hpp"
 
 #include "scene/MortonOrder.hpp"

@@ -1,3 +1,4 @@
+// LabelRegionsPass: per-instance region and flag tables, and the launch of kernels/label_regions.cl.
 #include "passes/LabelRegionsPass.hpp"
 
 namespace semshade {

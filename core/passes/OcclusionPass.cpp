@@ -1,3 +1,4 @@
+// OcclusionPass: hemisphere sample table, parameters, one- or two-level launch of kernels/occlusion.cl.
 #include "passes/OcclusionPass.hpp"
 
 #include "shared/sampling.h"

@@ -1,3 +1,4 @@
+// ShadowMarchPass: parameters and the launch of kernels/shadow_march.cl.
 #include "passes/ShadowMarchPass.hpp"
 
 #include "shared/gbuffer_types.h"

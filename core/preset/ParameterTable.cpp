@@ -1,3 +1,4 @@
+// The one parameter table (ParameterTable.hpp): parsing, validation, quality levels, preview settings.
 #include "preset/ParameterTable.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// Preset JSON reading and writing against the parameter table (Preset.hpp).
 #include "preset/Preset.hpp"
 
 #include "io/AtomicFile.hpp"

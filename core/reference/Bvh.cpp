@@ -1,3 +1,4 @@
+// Bounding-volume hierarchy build and ray-box entry test for the reference tracer (Bvh.hpp).
 #include "reference/Bvh.hpp"
 
 #include <algorithm>

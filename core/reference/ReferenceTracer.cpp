@@ -1,3 +1,4 @@
+// The object-space ground truth in double precision (ReferenceTracer.hpp).
 #include "reference/ReferenceTracer.hpp"
 
 #include "shared/frame_layout.h"

@@ -1,3 +1,4 @@
+// Camera construction and framing distance (Camera.hpp).
 #include "render/Camera.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// The Renderer: each frame's pass graph with its culling reasons, progressive refinement, AOV read-back.
 #include "render/Renderer.hpp"
 
 #include "passes/BilateralBlurPass.hpp"

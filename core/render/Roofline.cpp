@@ -1,3 +1,4 @@
+// Roofline measurement with kernels/roofline.cl (Roofline.hpp).
 #include "render/Roofline.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// Scene specs (SceneSource.hpp): "NAME?key=value" parsing, the built-in scenes, dispatch to file loaders.
 #include "scene/SceneSource.hpp"
 
 #include "scene/HivScene.hpp"

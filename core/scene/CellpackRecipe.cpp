@@ -1,3 +1,4 @@
+// cellPACK 2.x recipes read, validated and packed into a Scene (CellpackRecipe.hpp).
 #include "scene/CellpackRecipe.hpp"
 
 #include "io/OneLine.hpp"

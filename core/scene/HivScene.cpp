@@ -1,3 +1,4 @@
+// builtin:hiv: the HIV-1 virion in blood plasma, packed procedurally (HivScene.hpp).
 #include "scene/HivScene.hpp"
 
 #include "scene/Packer.hpp"

@@ -1,3 +1,4 @@
+// Level-of-detail sphere sets by k-means clustering of each template's atoms (LodSpheres.hpp).
 #include "scene/LodSpheres.hpp"
 
 #include "scene/MortonOrder.hpp"

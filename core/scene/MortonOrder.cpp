@@ -1,3 +1,4 @@
+// Morton (Z-order) sorting of points (MortonOrder.hpp).
 #include "scene/MortonOrder.hpp"
 
 #include <algorithm>

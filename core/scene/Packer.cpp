@@ -1,3 +1,4 @@
+// The deterministic overlap-free instance packer (Packer.hpp).
 #include "scene/Packer.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// Procedural molecule stand-ins sized from molecular mass (ProceduralMolecule.hpp).
 #include "scene/ProceduralMolecule.hpp"
 
 #include "scene/Packer.hpp"

@@ -1,3 +1,4 @@
+// Semantic level selection, region ids per level and region-flag inheritance (RegionLevels.hpp).
 #include "scene/RegionLevels.hpp"
 
 #include "shared/frame_layout.h"

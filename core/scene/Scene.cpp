@@ -1,3 +1,4 @@
+// The scene model (Scene.hpp): hierarchy paths, bounds, counts, memory and validation.
 #include "scene/Scene.hpp"
 
 #include <algorithm>

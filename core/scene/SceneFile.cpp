@@ -1,3 +1,4 @@
+// Scene files: reading and writing the versioned JSON format (SceneFile.hpp).
 #include "scene/SceneFile.hpp"
 #include "scene/StructureImport.hpp"
 

@@ -1,3 +1,4 @@
+// PDB and mmCIF files read with gemmi and mapped onto a Scene (StructureImport.hpp).
 #include "scene/StructureImport.hpp"
 
 #include "io/OneLine.hpp"
