@@ -16,6 +16,7 @@ add_executable(semshade_tests
   structure_test.cpp
   fuzz_replay_test.cpp
   fuzz/LoaderFuzz.cpp
+  preset_library_test.cpp
   progressive_test.cpp
   visibility_test.cpp)
 target_link_libraries(semshade_tests PRIVATE semshade_core GTest::gtest)
@@ -29,6 +30,10 @@ include(GoogleTest)
 gtest_discover_tests(semshade_tests PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 add_test(NAME cli_errors COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_errors.sh $<TARGET_FILE:semshade>)
 set_tests_properties(cli_errors PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}")
+# cmake --install into a temporary prefix, then render, list presets and save a user preset
+# from the studio with the source and build trees hidden (a private mount namespace).
+add_test(NAME install COMMAND ${CMAKE_SOURCE_DIR}/tests/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(install PROPERTIES TIMEOUT 600)
 
 # Studio: the UI-free logic under GoogleTest; the executable under Xvfb (when it is built).
 add_executable(semshade_studio_tests test_main.cpp studio_logic_test.cpp)
