@@ -20,6 +20,7 @@ add_library(semshade_core STATIC
   io/DidYouMean.cpp
   io/InstallPaths.cpp
   io/Image.cpp
+  io/InputFile.cpp
   metrics/FeatureCongestion.cpp
   graph/PassGraph.cpp
   passes/BilateralBlurPass.cpp

@@ -210,6 +210,30 @@ expect_error "--preset nope;no such file" "${R[@]}" --preset nope
 expect_error "--occlusion-samples 999;[0, 256]" "${R[@]}" --occlusion-samples 999
 expect_error "--shading;fancy" "${R[@]}" --shading-mode fancy
 
+# Hostile input: nesting, non-regular files, long values, colliding outputs, absurd numbers.
+python3 -c "print('{\"version\":1,\"occlusion\":{\"near_radius\":' + '['*100000 + ']'*100000 + '}}')" >"$WORK/deep.json"
+expect_error "deep.json: /occlusion/near_radius/0/0;nested deeper than 64 levels" preset check "$WORK/deep.json"
+expect_error "deep.json: /occlusion/near_radius/0/0;nested deeper than 64 levels" "${R[@]}" --preset "$WORK/deep.json"
+python3 -c "print('{\"version\":1,\"compartments\":[' + '{\"name\":\"a\",\"children\":['*80 + ']}'*80 + ']}')" >"$WORK/deep-scene.json"
+expect_error "deep-scene.json: /compartments/0/children/0;nested deeper than 64 levels" info --scene "$WORK/deep-scene.json"
+mkfifo "$WORK/fifo.json"
+expect_error "fifo.json: is a FIFO, not a regular file" preset check "$WORK/fifo.json"
+mkdir "$WORK/dir-preset.json"
+expect_error "dir-preset.json: is a directory" preset check "$WORK/dir-preset.json"
+ln -s "$WORK/loop-b.json" "$WORK/loop-a.json"
+ln -s "$WORK/loop-a.json" "$WORK/loop-b.json"
+expect_error "loop-a.json: a symbolic link loop" preset check "$WORK/loop-a.json"
+python3 -c "print('{\"version\":1,\"occlusion\":{\"near_radius\":[' + ','.join(['1'] * 100000) + ']}}')" >"$WORK/long.json"
+expect_error "/occlusion/near_radius;got [1,1,1" preset check "$WORK/long.json"
+if [ "$(wc -c <"$WORK/empty.err")" -gt 300 ]; then fail "a long bad value is quoted whole: $(wc -c <"$WORK/empty.err") bytes"; fi
+printf '{"version":1,"compartments":[{"name":"a"}],"templates":[{"name":"t","spheres":[[0,0,0,1]]}],"instances":[{"template":"t","compartment":"a","position":[1e308,0,0]}]}' >"$WORK/far.json"
+expect_error "far.json: /instances/0/position/0;1e9" info --scene "$WORK/far.json"
+expect_exit 2 "--stats;the same file as --out" render --scene builtin:sphere --out out.png --stats out.png
+expect_exit 2 "--aov depth;the same file as --aov depth" "${R[@]}" --aov depth,normal,depth
+expect_exit 2 "--fov;1e-30" "${R[@]}" --fov 1e-30
+expect_exit 2 "--atoms;'-5'" bench gbuffer --atoms=-5
+expect_exit 2 "--atoms;'1e3x'" bench gbuffer --atoms 1000,1e3x
+
 # Success: the png, one exr per AOV, and a stats file that is valid JSON.
 ok="$WORK/ok"
 mkdir -p "$ok"

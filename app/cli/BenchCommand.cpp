@@ -2,10 +2,12 @@
 #include "CliUtil.hpp"
 #include "Commands.hpp"
 #include "cl/Context.hpp"
+#include "io/InputFile.hpp"
 #include "render/Renderer.hpp"
 #include "render/Roofline.hpp"
 #include "scene/SceneSource.hpp"
 
+#include <charconv>
 #include <cstdio>
 #include <memory>
 #include <sstream>
@@ -22,15 +24,23 @@ struct BenchOptions {
 
 int runGBufferBench(const BenchOptions& o) {
     if (o.runs < 5) throw UsageError("--runs must be at least 5 (medians of fewer runs mislead)");
+    std::vector<int> counts; // all checked before any device work
+    std::stringstream ss(o.atoms);
+    for (std::string item; std::getline(ss, item, ',');) {
+        int n = 0;
+        const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), n);
+        if (item.empty() || ec != std::errc() || end != item.data() + item.size() || n < 1 || n > 50'000'000)
+            throw UsageError("--atoms: '" + io::quoteForMessage(item) + "' is not an atom count in [1, 50000000]");
+        counts.push_back(n);
+    }
+    if (counts.empty()) throw UsageError("--atoms: no atom count given");
     cl::Context ctx(cl::selectDevice(o.device));
     std::printf("device: %s | %s\n", ctx.device().platformName.c_str(), ctx.device().name.c_str());
     const Roofline roof = measureRoofline(ctx);
     std::printf("roofline: copy %.1f GB/s, FP32 FMA %.0f GFLOP/s (medians of 7)\n", roof.copyGBs, roof.fmaGflops);
     std::printf("%-10s %9s %8s %10s %10s %11s %12s %10s\n", "atoms", "visible", "size", "total ms", "shade ms",
                 "Mspheres/s", "GB/s (frac)", "dev MB");
-    std::stringstream ss(o.atoms);
-    for (std::string item; std::getline(ss, item, ',');) {
-        const int n = std::stoi(item);
+    for (const int n : counts) {
         const Scene scene = makeSpheresScene(n, 1);
         Renderer renderer(ctx, scene);
         const Camera cam = makeCamera(scene, CameraSpec{}, o.width, o.height);

@@ -84,6 +84,19 @@ int runRender(const RenderOptions& o) {
             throw UsageError("--aov: unknown buffer '" + a + "' (known: " + list + ")");
         }
     }
+    // Every output is a distinct file: --stats onto --out would replace the image with JSON.
+    {
+        std::vector<std::pair<std::string, std::filesystem::path>> outputs = {{"--out", out}};
+        for (const auto& a : aovs) outputs.push_back({"--aov " + a, aovPath(out, a)});
+        if (!o.stats.empty()) outputs.push_back({"--stats", o.stats});
+        std::error_code ec;
+        for (size_t i = 0; i < outputs.size(); ++i)
+            for (size_t j = 0; j < i; ++j)
+                if (std::filesystem::weakly_canonical(outputs[i].second, ec) ==
+                    std::filesystem::weakly_canonical(outputs[j].second, ec))
+                    throw UsageError(outputs[i].first + " " + outputs[i].second.string() + ": the same file as " +
+                                     outputs[j].first);
+    }
     CameraSpec camSpec;
     camSpec.viewDir = parseVec3("--view-dir", o.viewDir);
     camSpec.up = parseVec3("--up", o.up);
@@ -202,9 +215,13 @@ Action addRenderCommand(CLI::App& app) {
     o->viewDirOpt = cmd->add_option("--view-dir", o->viewDir, "Direction from camera to scene centre, x,y,z")
                         ->capture_default_str();
     o->upOpt = cmd->add_option("--up", o->up, "Up direction, x,y,z")->capture_default_str();
+    // Below ~0.1 degree the framing distance grows past what float depth can resolve (1e-30
+    // put the camera at 5e33 Å and rendered nothing).
     auto* fov = cmd->add_option("--fov", o->fov, "Vertical field of view in degrees (perspective)")
+                    ->check(CLI::Range(0.1, 179.0))
                     ->capture_default_str();
-    o->orthoOpt = cmd->add_option("--ortho", o->ortho, "Orthographic projection with this view height in Å");
+    o->orthoOpt = cmd->add_option("--ortho", o->ortho, "Orthographic projection with this view height in Å")
+                      ->check(CLI::Range(1e-3, 1e8));
     fov->excludes(o->orthoOpt);
     std::string aovList;
     for (const auto& a : Renderer::aovNames())

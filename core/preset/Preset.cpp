@@ -2,6 +2,7 @@
 #include "preset/Preset.hpp"
 
 #include "io/AtomicFile.hpp"
+#include "io/InputFile.hpp"
 #include "io/OneLine.hpp"
 #include "preset/ParameterTable.hpp"
 
@@ -39,7 +40,7 @@ std::string jsonPointer(const std::vector<std::string>& parts) {
 // The value's text in the form ParamDef::set() parses.
 std::string valueText(const ParamDef& def, const Json& v, const std::string& where) {
     const auto fail = [&](const std::string& expected) -> std::string {
-        throw std::invalid_argument(where + ": expected " + expected + ", got " + v.dump());
+        throw std::invalid_argument(where + ": expected " + expected + ", got " + io::quoteForMessage(v.dump()));
     };
     const auto number = [&](const Json& x) -> std::string {
         if (!x.is_number()) fail("a number in " + def.rangeText());
@@ -203,6 +204,7 @@ void parseObject(const Json& obj, std::vector<std::string>& path, const std::str
 
 /// parsePreset without the one-line guard.
 static Settings parsePresetText(const std::string& text, const std::string& source, Settings s) {
+    io::checkJsonDepth(text, source); // before anything recurses over the tree
     Json j;
     try {
         j = Json::parse(text);
@@ -213,7 +215,8 @@ static Settings parsePresetText(const std::string& text, const std::string& sour
     if (!j.contains("version")) throw std::invalid_argument(source + ": /version: missing (this build writes " +
                                                             std::to_string(kPresetVersion) + ")");
     if (!j["version"].is_number_integer() || j["version"].get<int64_t>() != kPresetVersion) // int64: 2^32+1 is not 1
-        throw std::invalid_argument(source + ": /version: " + j["version"].dump() + " is not supported (expected " +
+        throw std::invalid_argument(source + ": /version: " + io::quoteForMessage(j["version"].dump()) +
+                                    " is not supported (expected " +
                                     std::to_string(kPresetVersion) + ")");
     Json rest = j;
     rest.erase("version");
@@ -241,11 +244,8 @@ Settings parsePreset(const std::string& text, const std::string& source, Setting
 }
 
 Settings loadPreset(const std::filesystem::path& path, Settings base) {
-    std::ifstream in(path);
-    if (!in) throw std::invalid_argument(path.string() + ": cannot open preset");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return parsePreset(ss.str(), path.string(), std::move(base));
+    const std::string text = io::oneLineErrors([&] { return io::readInputFile(path, "preset", kMaxPresetBytes); });
+    return parsePreset(text, path.string(), std::move(base));
 }
 
 std::string presetToJson(const Settings& s) {

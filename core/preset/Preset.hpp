@@ -7,12 +7,15 @@
 
 #include "preset/Settings.hpp"
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
 namespace semshade {
 
 constexpr int kPresetVersion = 1;
+/// Largest preset file read (a preset with 300,000 region entries is ~11 MB).
+constexpr uint64_t kMaxPresetBytes = uint64_t(64) << 20;
 
 /// Parses preset text; `source` names the file in messages ("presets/x.json: /occlusion/samples: ...").
 Settings parsePreset(const std::string& text, const std::string& source, Settings base = Settings{});

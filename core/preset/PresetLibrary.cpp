@@ -53,7 +53,10 @@ std::vector<PresetEntry> listPresets() {
 
 fs::path resolvePreset(const std::string& arg) {
     std::error_code ec;
-    if (fs::exists(arg, ec)) return arg; // loading reports a file of the wrong kind
+    // Anything that exists as a directory entry (a dangling or looping link included) is a
+    // path: loading says what is wrong with it.
+    const fs::file_type type = fs::symlink_status(arg, ec).type();
+    if (type != fs::file_type::not_found && type != fs::file_type::none) return arg;
     if (isBareName(arg)) {
         const std::string name = stemOf(arg);
         for (const fs::path& dir : {userPresetDir(), shippedPresetDir()}) {

@@ -1,6 +1,8 @@
 // cellPACK 2.x recipes read, validated and packed into a Scene (CellpackRecipe.hpp).
 #include "scene/CellpackRecipe.hpp"
 
+#include "io/InputFile.hpp"
+
 #include "io/OneLine.hpp"
 #include "scene/HivScene.hpp"
 #include "scene/Packer.hpp"
@@ -337,7 +339,7 @@ static Scene packRecipe(const json& root, const std::string& label, const Recipe
         const json& fv = root["format_version"];
         const std::string v = fv.is_string() ? fv.get<std::string>() : fv.dump();
         if (v.empty() || v[0] != '2')
-            ctx.fail("/format_version", "unsupported cellPACK format '" + v + "' (this reader knows 2.x)");
+            ctx.fail("/format_version", "unsupported cellPACK format '" + io::quoteForMessage(v) + "' (this reader knows 2.x)");
     }
     for (const char* k : {"objects", "composition"})
         if (!root.contains(k) || !root[k].is_object()) ctx.fail("", std::string("a recipe needs an object '") + k + "'");

@@ -3,6 +3,7 @@
 #include "scene/StructureImport.hpp"
 
 #include "io/AtomicFile.hpp"
+#include "io/InputFile.hpp"
 #include "io/OneLine.hpp"
 #include "scene/CellpackRecipe.hpp"
 #include "scene/ProceduralMolecule.hpp"
@@ -227,7 +228,7 @@ MoleculeTemplate parseSpheres(const Reader& rd, const std::string& name, const j
         for (int k = 0; k < 4; ++k) {
             if (!s[k].is_number()) rd.fail(q + "/" + std::to_string(k), "expected a number, got " + Reader::typeName(s[k]));
             const double d = s[k].get<double>();
-            if (!std::isfinite(d) || std::abs(d) > 1e9)
+            if (!std::isfinite(d) || std::abs(d) > kMaxSceneCoordinate)
                 rd.fail(q + "/" + std::to_string(k), "must be finite (and |value| <= 1e9 Å)");
             v[k] = float(d);
         }
@@ -319,6 +320,7 @@ Scene parseSceneJson(const std::string& text, const std::string& label) {
 
 Scene parseSceneText(const std::string& text, const std::string& label) {
     const Reader rd(label);
+    io::checkJsonDepth(text, label); // before anything recurses over the tree
     json root;
     try {
         root = json::parse(text);
@@ -353,7 +355,7 @@ Scene parseSceneText(const std::string& text, const std::string& label) {
     rd.checkKeys(root, "", {"version", "name", "compartments", "templates", "instances"});
     if (!root.contains("version")) rd.fail("", "missing required key 'version' (this reader knows version 1)");
     if (!root["version"].is_number_integer() || root["version"].get<int64_t>() != kSceneFileVersion)
-        rd.fail("/version", "unsupported version " + root["version"].dump() + " (this reader knows version 1)");
+        rd.fail("/version", "unsupported version " + io::quoteForMessage(root["version"].dump()) + " (this reader knows version 1)");
 
     Scene scene;
     scene.name = root.contains("name") ? rd.string(root["name"], "/name") : label;
@@ -426,6 +428,9 @@ Scene parseSceneText(const std::string& text, const std::string& label) {
         if (c == nodeByPath.end()) rd.fail(p + "/compartment", "unknown compartment '" + cp + "'");
         inst.node = c->second;
         inst.position = rd.vec3(j["position"], p + "/position");
+        for (int k = 0; k < 3; ++k)
+            if (std::abs(inst.position[k]) > kMaxSceneCoordinate)
+                rd.fail(p + "/position/" + std::to_string(k), "|value| must be <= 1e9 Å");
         if (j.contains("rotation")) {
             const json& q = j["rotation"];
             if (!q.is_array() || q.size() != 4) rd.fail(p + "/rotation", "expected a quaternion [w, x, y, z]");
@@ -448,21 +453,9 @@ Scene parseSceneText(const std::string& text, const std::string& label) {
 }
 
 Scene readSceneFile(const std::filesystem::path& path) {
-    const std::string label = path.string();
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) throw std::invalid_argument("scene file " + label + ": no such file");
-    if (std::filesystem::is_directory(path, ec)) throw std::invalid_argument("scene file " + label + ": is a directory");
-    const auto size = std::filesystem::file_size(path, ec);
-    if (ec) throw std::invalid_argument("scene file " + label + ": cannot read (" + ec.message() + ")");
-    if (size > kMaxSceneFileBytes)
-        throw std::invalid_argument("scene file " + label + ": " + std::to_string(size) +
-                                    " bytes, more than the limit of 1 GiB");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw std::invalid_argument("scene file " + label + ": cannot open for reading");
-    std::string text(size_t(size), '\0');
-    in.read(text.data(), std::streamsize(size));
-    if (!in) throw std::invalid_argument("scene file " + label + ": read failed");
-    return parseSceneJson(text, label);
+    const std::string text =
+        io::oneLineErrors([&] { return io::readInputFile(path, "scene file", kMaxSceneFileBytes); });
+    return parseSceneJson(text, path.string());
 }
 
 std::string sceneToJson(const Scene& s) {

@@ -66,6 +66,8 @@ constexpr size_t kMaxTemplateSpheres = 5'000'000;
 constexpr size_t kMaxSceneTemplateSpheres = 50'000'000;
 constexpr size_t kMaxSceneInstances = 20'000'000;
 constexpr uint64_t kMaxSceneAtoms = 10'000'000'000ull;
+/// Largest |coordinate| of a template sphere or an instance position, in Å (a metre is 1e10).
+constexpr double kMaxSceneCoordinate = 1e9;
 
 /// True when the path names a scene file (extension .json, any case).
 bool isSceneFilePath(const std::filesystem::path& path);
