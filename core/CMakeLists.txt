@@ -18,6 +18,7 @@ add_library(semshade_core STATIC
   cl/ProgramCache.cpp
   io/AtomicFile.cpp
   io/Image.cpp
+  io/Progress.cpp
   metrics/FeatureCongestion.cpp
   graph/PassGraph.cpp
   passes/BilateralBlurPass.cpp

@@ -16,6 +16,7 @@ add_executable(semshade_tests
   structure_test.cpp
   fuzz_replay_test.cpp
   fuzz/LoaderFuzz.cpp
+  progress_test.cpp
   progressive_test.cpp
   visibility_test.cpp)
 target_link_libraries(semshade_tests PRIVATE semshade_core GTest::gtest)
