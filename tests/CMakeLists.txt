@@ -30,6 +30,9 @@ include(GoogleTest)
 gtest_discover_tests(semshade_tests PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 add_test(NAME cli_errors COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_errors.sh $<TARGET_FILE:semshade>)
 set_tests_properties(cli_errors PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}")
+# Progress lines: plain when stderr is no terminal, none with --quiet, final lines on a pty.
+add_test(NAME cli_progress COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_progress.sh $<TARGET_FILE:semshade>)
+set_tests_properties(cli_progress PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}" TIMEOUT 600)
 
 # Studio: the UI-free logic under GoogleTest; the executable under Xvfb (when it is built).
 add_executable(semshade_studio_tests test_main.cpp studio_logic_test.cpp)

@@ -8,11 +8,13 @@ bin=$1
 src=$2
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-"$bin" bench accuracy --quick --views stage1,hard --width 64 --height 36 \
+# SEMSHADE_PROGRESS_MIN_SECONDS=0: every step's progress line, however fast the machine.
+SEMSHADE_PROGRESS_MIN_SECONDS=0 "$bin" bench accuracy --quick --views stage1,hard --width 64 --height 36 \
     --reference-rays 16 --converged-frames 1 --reference-cache "$dir/cache" --out "$dir/acc" >"$dir/stdout" 2>"$dir/stderr"
 grep -q 'mean standard error' "$dir/stdout"
 grep -q 'wrote ' "$dir/stdout"
-grep -q '100.0%' "$dir/stderr" # the progress indicator
+grep -q '^semshade: \[2/2\] hard reference: 64x36 pixels, 16 rays per pixel and radius, ' "$dir/stderr" # the progress lines
+grep -q '^semshade: \[1/2\] stage1 configurations: 6 configurations, ' "$dir/stderr"
 /usr/bin/python3 - "$dir/acc.csv" "$dir/acc.json" <<'PY'
 import csv, json, math, sys
 rows = list(csv.DictReader(open(sys.argv[1])))

@@ -190,10 +190,11 @@ expect_error "--preset nope;no such file" "${R[@]}" --preset nope
 expect_error "--occlusion-samples 999;[0, 256]" "${R[@]}" --occlusion-samples 999
 expect_error "--shading-mode;fancy" "${R[@]}" --shading-mode fancy
 
-# Success: the png, one exr per AOV, and a stats file that is valid JSON.
+# Success: the png, one exr per AOV, and a stats file that is valid JSON. --quiet: a cold
+# kernel cache would print progress lines (tests/cli_progress.sh checks those).
 ok="$WORK/ok"
 mkdir -p "$ok"
-run_in "$ok" render --scene 'builtin:spheres?atoms=2000' --width 96 --height 64 --out ok.png \
+run_in "$ok" render --quiet --scene 'builtin:spheres?atoms=2000' --width 96 --height 64 --out ok.png \
     --aov depth,normal,id --stats ok.json
 cases=$((cases + 1))
 if [ "$rc" -ne 0 ]; then

@@ -7,6 +7,7 @@
 // error; against the converged frame they are sampling noise and blur alone, so the difference
 // is the screen-space approximation itself. Writes CSV + JSON (atomically); the Pareto plot is
 // drawn from the JSON by tests/bench/pareto_plot.py.
+#include "CliProgress.hpp"
 #include "CliUtil.hpp"
 #include "Commands.hpp"
 #include "ZoomStages.hpp"
@@ -355,11 +356,6 @@ nlohmann::json errorsJson(const Errors& e) {
             {"image_mae", e.imgMae}};
 }
 
-void progress(const std::string& what, double fraction) {
-    std::fprintf(stderr, "\r  %-48s %5.1f%%", what.c_str(), 100.0 * fraction);
-    std::fflush(stderr);
-}
-
 int runAccuracyBench(AccuracyOptions o) {
     if (o.quick) {
         o.width = std::min(o.width, 160);
@@ -378,7 +374,8 @@ int runAccuracyBench(AccuracyOptions o) {
     io::checkWritableTarget(csvPath);
 
     cl::Context ctx(cl::selectDevice(o.device));
-    const Scene scene = loadScene(o.scene);
+    ctx.setProgress(&progress());
+    const Scene scene = loadScene(o.scene, &progress());
     scene.validate();
     std::printf("device: %s | %s\nscene: %s (%llu atoms)\n", ctx.device().platformName.c_str(),
                 ctx.device().name.c_str(), o.scene.c_str(),
@@ -437,13 +434,15 @@ int runAccuracyBench(AccuracyOptions o) {
             ro.mode = refMode;
             ro.rays = o.referenceRays;
             ro.threads = o.threads;
-            ro.progress = [&](double f) { progress(tag + " reference", f); };
+            ro.progress = &progress();
+            ro.progressName = tag + " reference";
             ref = tracer.render(o.width, o.height, ro);
-            std::fprintf(stderr, "\n");
             if (!cached.empty()) saveReference(cached, key, ref);
         } else {
             ref.mode = refMode;
-            std::fprintf(stderr, "  %s reference read from %s\n", tag.c_str(), cached.string().c_str());
+            if (!quiet())
+                std::fprintf(stderr, "semshade: %s reference read from %s\n", tag.c_str(),
+                             cached.string().c_str());
         }
 
         renderer.setSettings(base);
@@ -466,7 +465,7 @@ int runAccuracyBench(AccuracyOptions o) {
         refT.rgb = compositeDisplay(ctx, renderer.gbuffer(), base, refRgbv, ref.shadow);
 
         // Converged screen space.
-        progress(tag + " converged screen space", 0.0);
+        ProgressStep converging = progress().step(tag + " converged screen space");
         std::vector<float> convRgbv, convShadow;
         convergedScreenSpace(ctx, renderer, scene, cam, base, o.convergedFrames, convRgbv, convShadow);
         Target convT;
@@ -475,8 +474,7 @@ int runAccuracyBench(AccuracyOptions o) {
             convT.vis[i] = convRgbv[4 * i + 3];
         convT.rgb = compositeDisplay(ctx, renderer.gbuffer(), base, convRgbv, convShadow);
         const Errors convVsRef = compare(convT, refT, mask);
-        progress(tag + " converged screen space", 1.0);
-        std::fprintf(stderr, "\n");
+        converging.done();
         std::printf("%s: reference %.1f s (mean standard error %.4f, max %.4f, %zu pixels); converged screen "
                     "space vs reference: visibility RMSE %.4f, image RMSE %.4f\n",
                     view.name.c_str(), ref.seconds, ref.meanError(), ref.maxError(), maskCount,
@@ -490,9 +488,9 @@ int runAccuracyBench(AccuracyOptions o) {
                              {"pixels", maskCount},
                              {"converged_vs_reference", errorsJson(convVsRef)}});
 
-        for (size_t ci = 0; ci < configs.size(); ++ci) {
+        ProgressStep sweeping = progress().step(tag + " configurations", configs.size(), "configurations");
+        for (size_t ci = 0; ci < configs.size(); ++ci, sweeping.advance()) {
             const Config& c = configs[ci];
-            progress(tag + " " + c.name, double(ci) / configs.size());
             Settings s = base;
             c.apply(s);
             renderer.setSettings(s);
@@ -552,8 +550,7 @@ int runAccuracyBench(AccuracyOptions o) {
                 er.imgRmse, er.imgMae, ec.visRmse, ec.visMae, ec.imgRmse, ec.imgMae);
             csv += line;
         }
-        progress(tag + " configurations", 1.0);
-        std::fprintf(stderr, "\n");
+        sweeping.done();
     }
 
     // Summary over views: mean ms and mean errors per configuration, in sweep order.
@@ -629,6 +626,7 @@ Action addAccuracyBenchCommand(CLI::App& bench) {
     a->add_option("--out", o->out, "Output prefix: PREFIX.csv and PREFIX.json")->capture_default_str();
     a->add_flag("--quick", o->quick, "Small run: <= 160x90, 64 reference rays, 6 configurations");
     addDeviceOption(*a, o->device);
+    addQuietOption(*a);
     return [o] { return runAccuracyBench(*o); };
 }
 

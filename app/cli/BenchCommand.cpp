@@ -1,3 +1,4 @@
+#include "CliProgress.hpp"
 #include "CliUtil.hpp"
 #include "Commands.hpp"
 #include "cl/Context.hpp"
@@ -22,6 +23,7 @@ struct BenchOptions {
 int runGBufferBench(const BenchOptions& o) {
     if (o.runs < 5) throw std::invalid_argument("--runs must be at least 5 (medians of fewer runs mislead)");
     cl::Context ctx(cl::selectDevice(o.device));
+    ctx.setProgress(&progress());
     std::printf("device: %s | %s\n", ctx.device().platformName.c_str(), ctx.device().name.c_str());
     const Roofline roof = measureRoofline(ctx);
     std::printf("roofline: copy %.1f GB/s, FP32 FMA %.0f GFLOP/s (medians of 7)\n", roof.copyGBs, roof.fmaGflops);
@@ -77,6 +79,7 @@ Action addBenchCommand(CLI::App& app) {
     g->add_option("--runs", o->runs, "Timed runs per configuration (>= 5)")->capture_default_str();
     g->add_option("--atoms", o->atoms, "Comma-separated atom counts")->capture_default_str();
     addDeviceOption(*g, o->device);
+    addQuietOption(*g);
     const Action passes = addPassesBenchCommand(*bench);
     const Action accuracy = addAccuracyBenchCommand(*bench);
     const Action lod = addLodBenchCommand(*bench);

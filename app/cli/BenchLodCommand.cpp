@@ -2,6 +2,7 @@
 // hiv-zoom-N presets and their stageN bookmarks). LOD off and on frames alternate in one run,
 // so both see the same machine load; each line is the median of >= 5 frames per setting,
 // with the G-buffer split into host work and its three kernels to show what bounds it.
+#include "CliProgress.hpp"
 #include "CliUtil.hpp"
 #include "Commands.hpp"
 #include "ZoomStages.hpp"
@@ -84,8 +85,9 @@ int runLodBench(const LodBenchOptions& o) {
         if (o.lodPixels > 0) s.lodPixels = float(o.lodPixels);
     }
     cl::Context ctx(cl::selectDevice(o.device));
+    ctx.setProgress(&progress());
     const auto loadStart = std::chrono::steady_clock::now();
-    const Scene scene = loadScene(o.scene);
+    const Scene scene = loadScene(o.scene, &progress());
     const double loadMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - loadStart).count();
     std::printf("device: %s | %s\n", ctx.device().platformName.c_str(), ctx.device().name.c_str());
@@ -160,6 +162,7 @@ Action addLodBenchCommand(CLI::App& bench) {
     c->add_option("--quality", o->quality, "Quality level: low|medium|high|ultra")->capture_default_str();
     c->add_option("--lod-pixels", o->lodPixels, "Override lod.pixels of the presets (px)");
     addDeviceOption(*c, o->device);
+    addQuietOption(*c);
     return [o] { return runLodBench(*o); };
 }
 

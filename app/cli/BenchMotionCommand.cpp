@@ -5,6 +5,7 @@
 //   full     the preset at full resolution and quality (what moving costs without previews),
 //   preview  movingCameraSettings() at previewExtent() (what the studio renders while moving),
 // then the last view rests: Renderer::refine() frames until the estimate converges.
+#include "CliProgress.hpp"
 #include "CliUtil.hpp"
 #include "Commands.hpp"
 #include "ZoomStages.hpp"
@@ -73,7 +74,8 @@ int runMotionBench(const MotionOptions& o) {
     if (o.maxRefine < 1) throw std::invalid_argument("--max-refine must be at least 1");
     const Quality quality = parseQuality(o.quality);
     cl::Context ctx(cl::selectDevice(o.device));
-    const Scene scene = loadScene(o.scene);
+    ctx.setProgress(&progress());
+    const Scene scene = loadScene(o.scene, &progress());
     std::printf("device: %s | %s\nscene: %s (%llu atoms)\n", ctx.device().platformName.c_str(),
                 ctx.device().name.c_str(), o.scene.c_str(), static_cast<unsigned long long>(scene.atomCount()));
     const Roofline roof = measureRoofline(ctx);
@@ -140,6 +142,7 @@ Action addMotionBenchCommand(CLI::App& bench) {
     c->add_option("--max-refine", o->maxRefine, "Refinement frame limit at rest")->capture_default_str();
     c->add_option("--quality", o->quality, "Quality level: low|medium|high|ultra")->capture_default_str();
     addDeviceOption(*c, o->device);
+    addQuietOption(*c);
     return [o] { return runMotionBench(*o); };
 }
 

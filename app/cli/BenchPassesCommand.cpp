@@ -4,6 +4,7 @@
 // and the plain (region test off) occlusion kernel in one run. The G-buffer is split into
 // host work and its three kernels; sample rates count the samples the occlusion kernel takes
 // (2 radii × samples per surface pixel; background pixels take none).
+#include "CliProgress.hpp"
 #include "CliUtil.hpp"
 #include "Commands.hpp"
 #include "cl/Context.hpp"
@@ -63,7 +64,8 @@ double surfacePixels(Renderer& r) {
 int runPassesBench(const PassesOptions& o) {
     if (o.runs < 5) throw std::invalid_argument("--runs must be at least 5");
     cl::Context ctx(cl::selectDevice(o.device));
-    const Scene scene = loadScene(o.scene);
+    ctx.setProgress(&progress());
+    const Scene scene = loadScene(o.scene, &progress());
     std::printf("device: %s | %s\nscene: %s (%llu atoms)\n", ctx.device().platformName.c_str(),
                 ctx.device().name.c_str(), o.scene.c_str(),
                 static_cast<unsigned long long>(scene.atomCount()));
@@ -169,6 +171,7 @@ Action addPassesBenchCommand(CLI::App& bench) {
     p->add_option("--distance", o->distance, "Camera distance in Å (default: frame the scene)");
     addSettingsOptions(*p, o->shading);
     addDeviceOption(*p, o->device);
+    addQuietOption(*p);
     return [o] { return runPassesBench(*o); };
 }
 

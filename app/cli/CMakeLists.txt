@@ -1,5 +1,5 @@
 add_executable(semshade main.cpp DevicesCommand.cpp RenderCommand.cpp BenchCommand.cpp BenchPassesCommand.cpp BenchAccuracyCommand.cpp BenchLodCommand.cpp
-  PresetCommand.cpp InfoCommand.cpp ClutterCommand.cpp ExperimentCommand.cpp CliUtil.cpp
+  PresetCommand.cpp InfoCommand.cpp ClutterCommand.cpp ExperimentCommand.cpp CliUtil.cpp CliProgress.cpp
   BenchMotionCommand.cpp ZoomStages.cpp)
 target_link_libraries(semshade PRIVATE semshade_core CLI11::CLI11)
 # experiment clutter-zoom runs app/cli/plot_clutter_zoom.py with Debian's python3 (matplotlib).

@@ -9,6 +9,7 @@
 //   clutter-zoom-sheet.png  contact sheet: rows = configuration, columns = zoom, value under each
 //   clutter-zoom-plot.png   clutter vs zoom per configuration (app/cli/plot_clutter_zoom.py,
 //                           matplotlib), unless --no-plot
+#include "CliProgress.hpp"
 #include "CliUtil.hpp"
 #include "Commands.hpp"
 #include "ZoomStages.hpp"
@@ -240,9 +241,10 @@ int runClutterZoom(const ExperimentOptions& o) {
 
     std::printf("clutter-zoom: loading %s\n", o.scene.c_str());
     std::fflush(stdout);
-    const Scene scene = loadScene(o.scene);
+    const Scene scene = loadScene(o.scene, &progress());
     scene.validate();
     cl::Context ctx(cl::selectDevice(o.device));
+    ctx.setProgress(&progress());
     Renderer renderer(ctx, scene);
 
     std::vector<Measurement> ms;
@@ -311,6 +313,7 @@ Action addExperimentCommand(CLI::App& app) {
         ->capture_default_str();
     zoom->add_flag("--no-plot", o->noPlot, "Skip the matplotlib line plot");
     addDeviceOption(*zoom, o->device);
+    addQuietOption(*zoom);
     return [o] { return runClutterZoom(*o); };
 }
 

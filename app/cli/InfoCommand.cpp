@@ -8,6 +8,7 @@
 //            templates, instances, atoms            (molecules held by this node itself),
 //            subtree {templates, instances, atoms}} (this node and all below it) ]
 // `templates` counts distinct templates used. Counts are integers; lengths in Å.
+#include "CliProgress.hpp"
 #include "CliUtil.hpp"
 #include "Commands.hpp"
 #include "io/AtomicFile.hpp"
@@ -51,7 +52,7 @@ struct LoadedScene {
 
 LoadedScene load(const std::string& spec) {
     const auto t0 = std::chrono::steady_clock::now();
-    LoadedScene l{loadScene(spec), 0.0};
+    LoadedScene l{loadScene(spec, &progress()), 0.0};
     l.scene.validate();
     l.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return l;
@@ -168,6 +169,7 @@ Action addInfoCommand(CLI::App& app) {
     cmd->add_flag("--json", *json, "Print JSON (stable keys, documented in app/cli/InfoCommand.cpp)");
     auto structure = std::make_shared<StructureFlags>();
     addStructureOptions(*cmd, *structure);
+    addQuietOption(*cmd);
     return [scene, json, structure] { return runInfo(withStructureFlags(*scene, *structure), *json); };
 }
 
@@ -179,6 +181,7 @@ Action addExportSceneCommand(CLI::App& app) {
     cmd->add_option("--out", *out, "Scene file to write (.json); written atomically")->required();
     auto structure = std::make_shared<StructureFlags>();
     addStructureOptions(*cmd, *structure);
+    addQuietOption(*cmd);
     return [scene, out, structure] { return runExport(withStructureFlags(*scene, *structure), *out); };
 }
 

@@ -1,3 +1,4 @@
+#include "CliProgress.hpp"
 #include "CliUtil.hpp"
 #include "Commands.hpp"
 #include "cl/Context.hpp"
@@ -108,11 +109,17 @@ int runRender(const RenderOptions& o) {
         if (!o.upOpt->count()) camSpec.up = glm::dvec3(it->up[0], it->up[1], it->up[2]);
     }
 
-    const Scene scene = loadScene(withStructureFlags(o.scene, o.structure));
+    // Camera flags and the device fail here, before seconds of scene building (and its
+    // progress lines) come ahead of the one-line error. makeCamera's checks need no scene.
+    makeCamera(makeSphereScene(), camSpec, o.width, o.height);
+    const cl::DeviceInfo device = cl::selectDevice(o.device);
+
+    const Scene scene = loadScene(withStructureFlags(o.scene, o.structure), &progress());
     scene.validate();
     const Camera camera = makeCamera(scene, camSpec, o.width, o.height);
 
-    cl::Context ctx(cl::selectDevice(o.device));
+    cl::Context ctx(device);
+    ctx.setProgress(&progress());
     Renderer renderer(ctx, scene);
     renderer.setSettings(settings);
     for (const auto& path : renderer.unknownRegionPaths())
@@ -122,13 +129,23 @@ int runRender(const RenderOptions& o) {
     if (o.refine > 1) {
         ProgressiveOptions po;
         po.maxFrames = o.refine;
-        do
+        // The total is the most frames; convergence usually stops it sooner.
+        ProgressStep step = progress().step("refining", uint64_t(o.refine), "frames");
+        do {
             stats = renderer.refine(camera, FrameSize::of(o.width, o.height), aovs, po);
-        while (!stats.progress.converged);
+            step.set(uint64_t(stats.progress.frames));
+        } while (!stats.progress.converged);
+        char summary[96];
+        std::snprintf(summary, sizeof summary, "%d frames, estimated error %.5f", stats.progress.frames,
+                      stats.progress.blurredError);
+        step.done(summary);
         std::printf("refined %d frames (estimated error %.5f raw, %.5f blurred)\n", stats.progress.frames,
                     stats.progress.standardError, stats.progress.blurredError);
     } else {
+        ProgressStep step =
+            progress().step("rendering " + std::to_string(o.width) + "x" + std::to_string(o.height));
         stats = renderer.render(camera, FrameSize::of(o.width, o.height), aovs);
+        step.done();
     }
 
     // PNG gets the display image; EXR the linear HDR composite.
@@ -225,6 +242,7 @@ Action addRenderCommand(CLI::App& app) {
         ->check(CLI::Range(1, 4096));
     cmd->add_option("--stats", o->stats, "Write frame statistics (device, per-pass ms, memory) as JSON");
     addDeviceOption(*cmd, o->device);
+    addQuietOption(*cmd);
     return [o] { return runRender(*o); };
 }
 

@@ -41,6 +41,10 @@ class Context {
     cl_context context() const { return context_.get(); }
     cl_command_queue queue() const { return queue_.get(); }
     ProgramCache& programs() { return *programs_; }
+    /// Where this context's long steps report (kernel compiles, and the LOD build of the
+    /// G-buffer pass that draws with it); null: nowhere. The sink must outlive the context.
+    void setProgress(ProgressSink* progress) { programs_->setProgress(progress); }
+    ProgressSink* progress() const { return programs_->progress(); }
 
     /// Pixels per work-item the hot kernels are compiled for: 16 on CPU devices (explicit
     /// float16 is what PoCL vectorises well), 1 on GPUs, unless overridden at construction.

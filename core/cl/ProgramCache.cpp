@@ -2,7 +2,9 @@
 
 #include "cl/Device.hpp"
 #include "io/AtomicFile.hpp"
+#include "io/Progress.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -42,6 +44,25 @@ std::string buildLog(cl_program program, cl_device_id device) {
     return log;
 }
 
+// The -D defines of a build, "[LANES=16 TWO_LEVELS=1]": what tells a program's variants apart
+// when one file is built with several options.
+std::string variantOf(const std::string& options) {
+    std::string out;
+    size_t at = 0;
+    while ((at = options.find("-D", at)) != std::string::npos) {
+        if (at > 0 && options[at - 1] != ' ') {
+            at += 2;
+            continue;
+        }
+        const size_t end = std::min(options.find(' ', at), options.size());
+        std::string define = options.substr(at + 2, end - at - 2);
+        if (define.rfind("SEMSHADE_", 0) == 0) define.erase(0, 9);
+        out += (out.empty() ? "" : " ") + define;
+        at = end;
+    }
+    return out.empty() ? "" : " [" + out + "]";
+}
+
 } // namespace
 
 ProgramCache::ProgramCache(cl_context context, const DeviceInfo& device, SourceSet sources,
@@ -68,7 +89,9 @@ cl_program ProgramCache::program(const std::string& clFile, const std::string& o
     if (p) {
         ++stats_.loadedFromDisk;
     } else {
+        ProgressStep step = startStep(progress_, "compiling kernels/" + clFile + variantOf(options));
         p = build(clFile, source, options, k);
+        step.done();
         ++stats_.compiledFromSource;
         storeBinary(p, k);
     }

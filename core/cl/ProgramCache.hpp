@@ -10,6 +10,10 @@
 #include <map>
 #include <string>
 
+namespace semshade {
+class ProgressSink;
+}
+
 namespace semshade::cl {
 
 struct DeviceInfo;
@@ -31,6 +35,10 @@ class ProgramCache {
     cl_kernel kernel(const std::string& clFile, const std::string& kernelName, const std::string& options);
 
     const ProgramCacheStats& stats() const { return stats_; }
+    /// Where compiles from source (cache misses, seconds each on PoCL) report; null: nowhere.
+    void setProgress(ProgressSink* progress) { progress_ = progress; }
+    ProgressSink* progress() const { return progress_; }
+    const std::filesystem::path& directory() const { return directory_; }
     const SourceSet& sources() const { return sources_; }
     /// Cache key of a program: hex digest of source + options + device identity.
     std::string key(const std::string& expandedSource, const std::string& options) const;
@@ -49,6 +57,7 @@ class ProgramCache {
     std::map<std::string, ProgramHandle> programs_;
     std::map<std::string, KernelHandle> kernels_;
     ProgramCacheStats stats_;
+    ProgressSink* progress_ = nullptr;
 };
 
 } // namespace semshade::cl

@@ -60,7 +60,7 @@ const std::vector<TemplateLod>& GBufferPass::lodLevels() {
     if (!scene_) throw std::logic_error("GBufferPass::lodLevels before setScene");
     if (!lodBuilt_) {
         const auto t0 = std::chrono::steady_clock::now();
-        lodSets_ = buildSceneLod(*scene_, lodBuild_);
+        lodSets_ = buildSceneLod(*scene_, lodBuild_, ctx_.progress());
         lodBuildMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         lodBuilt_ = true;
         upload();

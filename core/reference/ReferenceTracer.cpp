@@ -1,5 +1,6 @@
 #include "reference/ReferenceTracer.hpp"
 
+#include "io/Progress.hpp"
 #include "shared/frame_layout.h"
 #include "shared/gbuffer_types.h"
 #include "shared/regions.h"
@@ -451,17 +452,16 @@ ReferenceFrame ReferenceTracer::render(int width, int height, const ReferenceOpt
     std::vector<std::thread> pool;
     for (int k = 0; k < threads; ++k)
         pool.emplace_back(work);
-    auto last = std::chrono::steady_clock::now();
+    ProgressStep step = startStep(o.progress, o.progressName, uint64_t(height), "rows");
     while (rowsDone.load() < height) {
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
-        if (o.progress && std::chrono::steady_clock::now() - last > std::chrono::milliseconds(500)) {
-            last = std::chrono::steady_clock::now();
-            o.progress(double(rowsDone.load()) / height);
-        }
+        step.set(uint64_t(rowsDone.load()));
     }
     for (auto& t : pool)
         t.join();
-    if (o.progress) o.progress(1.0);
+    step.set(uint64_t(height));
+    step.done(std::to_string(width) + "x" + std::to_string(height) + " pixels, " + std::to_string(o.rays) +
+              " rays per pixel and radius");
     f.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return f;
 }

@@ -45,6 +45,8 @@
 
 namespace semshade {
 
+class ProgressSink;
+
 enum class ReferenceMode { Matched, Hit, Unbounded };
 ReferenceMode parseReferenceMode(const std::string& name); ///< matched|hit|unbounded, else throws
 const char* toString(ReferenceMode m);
@@ -54,8 +56,9 @@ struct ReferenceOptions {
     int rays = 1024;   ///< per pixel and radius
     uint64_t seed = 1; ///< pseudo-random stream (independent per pixel)
     int threads = 0;   ///< 0: every hardware thread
-    /// Called on the calling thread about every 0.5 s with the fraction of rows done.
-    std::function<void(double)> progress;
+    /// Where the rows traced so far are reported (optional), as a step of this name.
+    ProgressSink* progress = nullptr;
+    std::string progressName = "tracing reference";
 };
 
 /// One pixel's estimate.

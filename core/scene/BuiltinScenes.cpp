@@ -1,7 +1,7 @@
-#include "scene/SceneSource.hpp"
-
+#include "io/Progress.hpp"
 #include "scene/HivScene.hpp"
 #include "scene/SceneFile.hpp"
+#include "scene/SceneSource.hpp"
 #include "scene/StructureImport.hpp"
 
 #include <charconv>
@@ -128,7 +128,7 @@ Scene makeSpheresScene(int atoms, uint32_t seed) {
     return s;
 }
 
-Scene loadScene(const std::string& text) {
+Scene loadScene(const std::string& text, ProgressSink* progress) {
     const SceneSpec spec = parseSceneSpec(text);
     if (spec.name == "builtin:sphere") {
         rejectUnknown(spec, {"radius"});
@@ -136,8 +136,12 @@ Scene loadScene(const std::string& text) {
     }
     if (spec.name == "builtin:spheres") {
         rejectUnknown(spec, {"atoms", "seed"});
-        return makeSpheresScene(parseNumber(spec, "atoms", 3000, 1, 50'000'000),
-                                parseNumber<uint32_t>(spec, "seed", 1u, 0u, 0xffffffffu));
+        const int atoms = parseNumber(spec, "atoms", 3000, 1, 50'000'000);
+        const uint32_t seed = parseNumber<uint32_t>(spec, "seed", 1u, 0u, 0xffffffffu);
+        ProgressStep step = startStep(progress, "building builtin:spheres"); // 50 million atoms take seconds
+        Scene s = makeSpheresScene(atoms, seed);
+        step.done(formatCount(s.atomCount()) + " atoms");
+        return s;
     }
     if (spec.name == "builtin:hiv") {
         rejectUnknown(spec, {"scale", "seed", "cut", "plasma_atom_volume"});
@@ -146,20 +150,21 @@ Scene loadScene(const std::string& text) {
         p.seed = parseNumber<uint32_t>(spec, "seed", 1u, 0u, 0xffffffffu);
         p.cutaway = parseNumber(spec, "cut", 1, 0, 1) == 1;
         p.plasmaAtomVolume = parseNumber(spec, "plasma_atom_volume", p.plasmaAtomVolume, 10.0, 5000.0);
-        return makeHivScene(p);
+        return makeHivScene(p, nullptr, progress);
     }
     if (spec.name.rfind("builtin:", 0) == 0)
         throw std::invalid_argument("unknown built-in scene '" + spec.name +
                                     "' (available: builtin:sphere, builtin:spheres, builtin:hiv)");
     if (isSceneFilePath(spec.name)) {
         if (!spec.params.empty()) throw std::invalid_argument("scene file " + spec.name + ": takes no ?parameters");
-        return readSceneFile(spec.name);
+        return readSceneFile(spec.name, progress);
     }
     if (isStructureFilePath(spec.name)) { // file.cif?model=1&assembly=1
         rejectUnknown(spec, {"model", "assembly"});
         StructureImportOptions o;
         o.model = parseNumber(spec, "model", 1, 1, 1'000'000);
         o.assembly = parseNumber(spec, "assembly", 0, 0, 1'000'000);
+        o.progress = progress;
         return importStructure(spec.name, o);
     }
     std::error_code ec;

@@ -1,6 +1,7 @@
 #include "scene/CellpackRecipe.hpp"
 
 #include "io/OneLine.hpp"
+#include "io/Progress.hpp"
 #include "scene/HivScene.hpp"
 #include "scene/Packer.hpp"
 #include "scene/ProceduralMolecule.hpp"
@@ -137,7 +138,7 @@ class RecipeBuilder {
     void addRoot(int node) { comps_.push_back({node, 0.5 * (lo_ + hi_), -1.0, {}, -1}); }
 
     /// One pack over every ingredient of every compartment.
-    std::vector<PackOutcome> pack(std::vector<std::string>* compartmentOfRequest) {
+    std::vector<PackOutcome> pack(std::vector<std::string>* compartmentOfRequest, ProgressStep* progress) {
         Packer packer(scene_);
         std::vector<PackRequest> requests;
         for (const Ingredient& ing : ingredients_) {
@@ -172,7 +173,7 @@ class RecipeBuilder {
             if (compartmentOfRequest) compartmentOfRequest->push_back(scene_.path(int(req.node)));
         }
         Rng rng(options_.seed);
-        return packer.pack(requests, rng);
+        return packer.pack(requests, rng, progress);
     }
 
     std::vector<RecipeCompartment> compartments() const {
@@ -385,7 +386,14 @@ static Scene packRecipe(const json& root, const std::string& label, const Recipe
     builder.addRoot(scene.addNode(rootId, -1, packColor(80, 130, 220)));
     builder.readEntry(rootId, 0, 0);
     std::vector<std::string> compartmentOf;
-    const auto out = builder.pack(&compartmentOf);
+    ProgressStep step =
+        startStep(options.progress, "packing recipe " + io::oneLine(scene.name), 0, "molecules");
+    const auto out = builder.pack(&compartmentOf, &step);
+    long long requested = 0, placed = 0;
+    for (const PackOutcome& o : out)
+        requested += o.requested, placed += o.placed;
+    step.done(formatCount(uint64_t(placed)) + " of " + formatCount(uint64_t(requested)) +
+              " molecules placed");
     if (counts) {
         counts->clear();
         for (size_t i = 0; i < out.size(); ++i)

@@ -37,6 +37,8 @@
 
 namespace semshade {
 
+class ProgressSink;
+
 constexpr long long kMaxRecipeMolecules = 1'000'000;
 constexpr long long kMaxRecipeCompartments = 1'000;
 constexpr int kMaxRecipeDepth = 32;
@@ -59,6 +61,7 @@ struct RecipeOptions {
     uint32_t seed = 1;
     double atomVolume = 20.0; ///< Å^3 per sphere of the stand-ins (20 = heavy atoms)
     long long maxMolecules = kMaxRecipeMolecules; ///< refuse recipes asking for more (fuzzing lowers it)
+    ProgressSink* progress = nullptr;             ///< reports "packing recipe NAME" (optional)
 };
 
 /// True when a parsed JSON document looks like a cellPACK recipe rather than a scene file.

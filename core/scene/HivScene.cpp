@@ -1,13 +1,14 @@
 #include "scene/HivScene.hpp"
 
+#include "io/Progress.hpp"
 #include "scene/Packer.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <deque>
 #include <map>
-#include <tuple>
 #include <stdexcept>
+#include <tuple>
 
 namespace semshade {
 namespace {
@@ -125,8 +126,9 @@ const std::vector<PlasmaIngredient>& bloodPlasmaRecipe() {
     return recipe;
 }
 
-Scene makeHivScene(const HivParams& params, HivReport* report) {
+Scene makeHivScene(const HivParams& params, HivReport* report, ProgressSink* progress) {
     checkParams(params);
+    ProgressStep building = startStep(progress, "building builtin:hiv");
     const double S = params.scale;
     Scene scene;
     scene.name = "builtin:hiv";
@@ -139,6 +141,11 @@ Scene makeHivScene(const HivParams& params, HivReport* report) {
     Builder b{scene, {}, {}};
     Rng root(params.seed);
     Packer packer(scene, 24.0);
+    // Each packing of a part as a step of its own: the plasma alone is most of the time.
+    const auto pack = [&](const char* part, const std::vector<PackRequest>& requests, Rng& rng) {
+        ProgressStep step = startStep(progress, std::string("packing ") + part, 0, "molecules");
+        b.record(packer.pack(requests, rng, &step));
+    };
     const glm::dvec3 O(0.0);
 
     HivLayout L;
@@ -174,7 +181,7 @@ Scene makeHivScene(const HivParams& params, HivReport* report) {
         r.orientation = Orientation::Radial;
         r.containment = Containment::Centre;
         Rng g = root.fork(1);
-        b.record(packer.pack({r}, g));
+        pack("Env spikes", {r}, g);
     }
     {
         const uint32_t tOuter = b.add(makeLipid("lipid_outer", rgb(0.64, 0.86, 0.46), rgb(0.46, 0.68, 0.33)));
@@ -309,7 +316,7 @@ Scene makeHivScene(const HivParams& params, HivReport* report) {
         r.containment = Containment::Centre;
         r.attempts = 40;
         Rng g = root.fork(3);
-        b.record(packer.pack({r}, g));
+        pack("matrix", {r}, g);
     }
 
     // ---- genome: NC, RT and IN first, then two RNA strands as bead chains threading them ----
@@ -333,7 +340,7 @@ Scene makeHivScene(const HivParams& params, HivReport* report) {
         protein("RT", 117000, 2, 302, rgb(0.74, 0.46, 0.86), 10.0 * S * S * S);
         protein("IN", 32000, 1, 303, rgb(0.96, 0.56, 0.20), 20.0 * S * S * S);
         Rng gp = root.fork(21);
-        b.record(packer.pack(reqs, gp));
+        pack("genome proteins", reqs, gp);
 
         // Self-avoiding walks (bead spacing 6 Å as in single-stranded RNA) inside the capsid,
         // around everything placed so far; beads only touch their chain neighbours.
@@ -425,7 +432,7 @@ Scene makeHivScene(const HivParams& params, HivReport* report) {
             reqs.push_back(r);
         }
         Rng g = root.fork(5);
-        b.record(packer.pack(reqs, g));
+        pack("virion lumen", reqs, g);
     }
 
     // ---- plasma: the cellPACK recipe at its own concentration, in a slab around the virion ----
@@ -466,7 +473,7 @@ Scene makeHivScene(const HivParams& params, HivReport* report) {
             reqs.push_back(r);
         }
         Rng g = root.fork(6);
-        b.record(packer.pack(reqs, g));
+        pack("plasma", reqs, g);
     }
 
     // ---- cut-away: leave out the front half (z > 0) of the virion but not the genome, as
@@ -486,6 +493,8 @@ Scene makeHivScene(const HivParams& params, HivReport* report) {
     for (const auto& inst : scene.instances) b.count(inst.templateIndex, inst.node).kept++;
 
     scene.finalize();
+    building.done(formatCount(scene.instances.size()) + " molecules, " + formatCount(scene.atomCount()) +
+                  " atoms");
     if (report) {
         report->layout = L;
         report->counts.assign(b.counts.begin(), b.counts.end());

@@ -35,6 +35,8 @@
 
 namespace semshade {
 
+class ProgressSink;
+
 struct HivParams {
     double scale = 1.0;     ///< [0.2, 2]
     uint32_t seed = 1;
@@ -88,7 +90,9 @@ struct HivReport {
     std::vector<HivCount> counts;
 };
 
-/// Throws std::invalid_argument naming a parameter outside its range.
-Scene makeHivScene(const HivParams& params = {}, HivReport* report = nullptr);
+/// Throws std::invalid_argument naming a parameter outside its range. Reports "building
+/// builtin:hiv" and, inside it, the packing of each part to `progress` (optional).
+Scene makeHivScene(const HivParams& params = {}, HivReport* report = nullptr,
+                   ProgressSink* progress = nullptr);
 
 } // namespace semshade

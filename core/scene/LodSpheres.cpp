@@ -1,5 +1,6 @@
 #include "scene/LodSpheres.hpp"
 
+#include "io/Progress.hpp"
 #include "scene/MortonOrder.hpp"
 
 #include <algorithm>
@@ -231,7 +232,7 @@ TemplateLod buildTemplateLod(const MoleculeTemplate& t, const LodBuildOptions& o
     return lod;
 }
 
-std::vector<TemplateLod> buildSceneLod(const Scene& scene, const LodBuildOptions& o) {
+std::vector<TemplateLod> buildSceneLod(const Scene& scene, const LodBuildOptions& o, ProgressSink* progress) {
     // Templates are independent: one worker per core takes them largest first. Each result
     // depends on its template alone, so the levels do not depend on the thread count.
     const size_t n = scene.templates.size();
@@ -241,10 +242,16 @@ std::vector<TemplateLod> buildSceneLod(const Scene& scene, const LodBuildOptions
     std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
         return scene.templates[a].atoms.size() > scene.templates[b].atoms.size();
     });
+    uint64_t atoms = 0;
+    for (const auto& t : scene.templates)
+        atoms += t.atoms.size();
+    ProgressStep step = startStep(progress, "building LOD", atoms, "atoms");
     std::atomic<size_t> next{0};
     const auto work = [&] {
-        for (size_t i; (i = next.fetch_add(1)) < n;)
+        for (size_t i; (i = next.fetch_add(1)) < n;) {
             out[order[i]] = buildTemplateLod(scene.templates[order[i]], o);
+            step.advance(scene.templates[order[i]].atoms.size());
+        }
     };
     const size_t threads = std::clamp<size_t>(std::thread::hardware_concurrency(), 1, std::max<size_t>(n, 1));
     std::vector<std::thread> pool;
@@ -253,6 +260,7 @@ std::vector<TemplateLod> buildSceneLod(const Scene& scene, const LodBuildOptions
     work();
     for (auto& t : pool)
         t.join();
+    step.done(formatCount(n) + " templates, " + formatCount(atoms) + " atoms");
     return out;
 }
 

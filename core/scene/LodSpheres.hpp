@@ -11,6 +11,8 @@
 
 namespace semshade {
 
+class ProgressSink;
+
 /// One coarse sphere set of a template.
 struct LodLevel {
     std::vector<glm::vec4> spheres;  ///< template-local centre (Å) in xyz, radius (Å) in w
@@ -38,7 +40,9 @@ struct LodBuildOptions {
 /// stop once a level would not have fewer spheres than the one before; templates of one atom
 /// get none.
 TemplateLod buildTemplateLod(const MoleculeTemplate& t, const LodBuildOptions& o = {});
-std::vector<TemplateLod> buildSceneLod(const Scene& scene, const LodBuildOptions& o = {});
+/// Every template's levels, in parallel; reports "building LOD" (atoms clustered) to `progress`.
+std::vector<TemplateLod> buildSceneLod(const Scene& scene, const LodBuildOptions& o = {},
+                                       ProgressSink* progress = nullptr);
 
 /// Radius of the cluster sphere at `centre` standing in for the member atoms: the sphere of
 /// the members' summed volume, cbrt(Σ r³), at most their bounding sphere (coincident atoms).

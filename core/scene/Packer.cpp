@@ -1,5 +1,7 @@
 #include "scene/Packer.hpp"
 
+#include "io/Progress.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -361,7 +363,8 @@ void Packer::addObstacle(size_t i) {
     insert(scratch_);
 }
 
-std::vector<PackOutcome> Packer::pack(const std::vector<PackRequest>& requests, Rng& rng) {
+std::vector<PackOutcome> Packer::pack(const std::vector<PackRequest>& requests, Rng& rng,
+                                      ProgressStep* progress) {
     std::vector<PackOutcome> out(requests.size());
     std::vector<Rng> streams;
     for (size_t i = 0; i < requests.size(); ++i) streams.push_back(rng.fork(i + 1));
@@ -396,7 +399,9 @@ std::vector<PackOutcome> Packer::pack(const std::vector<PackRequest>& requests, 
         return a.sizeClass != b.sizeClass ? a.sizeClass > b.sizeClass : a.key < b.key;
     });
     std::vector<bool> empty(requests.size(), false);
+    if (progress) progress->setTotal(copies.size());
     for (const Copy& copy : copies) {
+        if (progress) progress->advance();
         const size_t i = copy.request;
         if (empty[i]) continue;
         const PackRequest& r = requests[i];

@@ -17,6 +17,8 @@
 
 namespace semshade {
 
+class ProgressStep;
+
 /// splitmix64: tiny, fast, identical on every platform.
 class Rng {
   public:
@@ -143,8 +145,10 @@ class Packer {
 
     /// Random sequential placement: size classes largest first, copies of one class
     /// interleaved at random (as cellPACK's priority-weighted picking); each request draws
-    /// positions from its own forked stream. Outcomes in the order of `requests`.
-    std::vector<PackOutcome> pack(const std::vector<PackRequest>& requests, Rng& rng);
+    /// positions from its own forked stream. Outcomes in the order of `requests`. `progress`
+    /// (optional) advances by one per copy tried and gets the copies as its total.
+    std::vector<PackOutcome> pack(const std::vector<PackRequest>& requests, Rng& rng,
+                                  ProgressStep* progress = nullptr);
 
     size_t sphereCount() const { return spheres_.size(); }
 

@@ -1,18 +1,18 @@
 #include "scene/SceneFile.hpp"
-#include "scene/StructureImport.hpp"
 
 #include "io/AtomicFile.hpp"
 #include "io/OneLine.hpp"
+#include "io/Progress.hpp"
 #include "scene/CellpackRecipe.hpp"
 #include "scene/ProceduralMolecule.hpp"
-
-#include <nlohmann/json.hpp>
+#include "scene/StructureImport.hpp"
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
@@ -304,7 +304,7 @@ void writeCompartments(std::ostringstream& o, const Scene& s, const std::vector<
 } // namespace
 
 /// parseSceneJson without the one-line guard.
-static Scene parseSceneText(const std::string& text, const std::string& label);
+static Scene parseSceneText(const std::string& text, const std::string& label, ProgressSink* progress);
 
 bool isSceneFilePath(const std::filesystem::path& path) {
     std::string ext = path.extension().string();
@@ -312,12 +312,13 @@ bool isSceneFilePath(const std::filesystem::path& path) {
     return ext == ".json";
 }
 
-Scene parseSceneJson(const std::string& text, const std::string& label) {
-    return io::oneLineErrors([&] { return parseSceneText(text, label); });
+Scene parseSceneJson(const std::string& text, const std::string& label, ProgressSink* progress) {
+    return io::oneLineErrors([&] { return parseSceneText(text, label, progress); });
 }
 
-Scene parseSceneText(const std::string& text, const std::string& label) {
+Scene parseSceneText(const std::string& text, const std::string& label, ProgressSink* progress) {
     const Reader rd(label);
+    ProgressStep reading = startStep(progress, "reading scene file " + io::oneLine(label));
     json root;
     try {
         root = json::parse(text);
@@ -348,7 +349,12 @@ Scene parseSceneText(const std::string& text, const std::string& label) {
                                     "; numbers must be finite)");
     }
     rd.expectObject(root, "");
-    if (isCellpackRecipe(root)) return packCellpackRecipe(root, label);
+    if (isCellpackRecipe(root)) {
+        reading.done();
+        RecipeOptions recipe;
+        recipe.progress = progress;
+        return packCellpackRecipe(root, label, recipe);
+    }
     rd.checkKeys(root, "", {"version", "name", "compartments", "templates", "instances"});
     if (!root.contains("version")) rd.fail("", "missing required key 'version' (this reader knows version 1)");
     if (!root["version"].is_number_integer() || root["version"].get<int64_t>() != kSceneFileVersion)
@@ -443,10 +449,12 @@ Scene parseSceneText(const std::string& text, const std::string& label) {
     }
     scene.finalize();
     scene.validate();
+    reading.done(formatCount(scene.instances.size()) + " molecules, " + formatCount(scene.atomCount()) +
+                 " atoms");
     return scene;
 }
 
-Scene readSceneFile(const std::filesystem::path& path) {
+Scene readSceneFile(const std::filesystem::path& path, ProgressSink* progress) {
     const std::string label = path.string();
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw std::invalid_argument("scene file " + label + ": no such file");
@@ -461,7 +469,7 @@ Scene readSceneFile(const std::filesystem::path& path) {
     std::string text(size_t(size), '\0');
     in.read(text.data(), std::streamsize(size));
     if (!in) throw std::invalid_argument("scene file " + label + ": read failed");
-    return parseSceneJson(text, label);
+    return parseSceneJson(text, label, progress);
 }
 
 std::string sceneToJson(const Scene& s) {

@@ -57,6 +57,8 @@
 
 namespace semshade {
 
+class ProgressSink;
+
 constexpr int kSceneFileVersion = 1;
 constexpr uint64_t kMaxSceneFileBytes = uint64_t(1) << 30;
 constexpr size_t kMaxSceneCompartments = 10'000;
@@ -73,10 +75,11 @@ bool isSceneFilePath(const std::filesystem::path& path);
 /// Parses scene-file text (or a cellPACK 2.x recipe, which it packs: CellpackRecipe.hpp);
 /// `label` names the file in error messages. Throws
 /// std::invalid_argument("label: /json/path: what") or ("label:line:column: ...") for syntax.
-Scene parseSceneJson(const std::string& text, const std::string& label);
+/// `progress` (optional) hears "reading scene file LABEL" and a recipe's packing.
+Scene parseSceneJson(const std::string& text, const std::string& label, ProgressSink* progress = nullptr);
 
 /// Reads and parses a scene file (size limit checked before reading).
-Scene readSceneFile(const std::filesystem::path& path);
+Scene readSceneFile(const std::filesystem::path& path, ProgressSink* progress = nullptr);
 
 /// The scene as scene-file text: templates as explicit sphere lists, numbers in their
 /// shortest exact form, one instance per line. parseSceneJson(sceneToJson(s)) == s.

@@ -9,6 +9,8 @@
 
 namespace semshade {
 
+class ProgressSink;
+
 struct SceneSpec {
     std::string name;                          ///< "builtin:spheres" or a path
     std::map<std::string, std::string> params; ///< the ?key=value pairs
@@ -17,8 +19,9 @@ struct SceneSpec {
 /// Splits "builtin:spheres?count=3000&seed=7"; throws std::invalid_argument on malformed text.
 SceneSpec parseSceneSpec(const std::string& text);
 
-/// Loads a scene; errors name the spec and the offending parameter.
-Scene loadScene(const std::string& text);
+/// Loads a scene; errors name the spec and the offending parameter. Building, packing and
+/// reading report to `progress` (optional).
+Scene loadScene(const std::string& text, ProgressSink* progress = nullptr);
 
 /// One sphere of radius 10 Å at `centre` (default the origin) in compartment "sphere".
 Scene makeSphereScene(glm::dvec3 centre = glm::dvec3(0.0), double radius = 10.0);

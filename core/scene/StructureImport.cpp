@@ -1,16 +1,16 @@
 #include "scene/StructureImport.hpp"
 
 #include "io/OneLine.hpp"
-
-#include <gemmi/elem.hpp>
-#include <gemmi/gz.hpp>
-#include <gemmi/mmread.hpp>
-#include <gemmi/polyheur.hpp>
+#include "io/Progress.hpp"
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <gemmi/elem.hpp>
+#include <gemmi/gz.hpp>
+#include <gemmi/mmread.hpp>
+#include <gemmi/polyheur.hpp>
 #include <map>
 #include <stdexcept>
 
@@ -306,6 +306,7 @@ Scene importStructure(const std::string& path, const StructureImportOptions& opt
     if (!std::filesystem::exists(path, ec)) failFile(path, "no such file");
     if (std::filesystem::is_directory(path, ec)) failFile(path, "is a directory, not a structure file");
     checkOptions(path, options);
+    ProgressStep step = startStep(options.progress, "reading structure " + path);
     gemmi::Structure st;
     try {
         st = gemmi::read_structure(gemmi::MaybeGzipped(path),
@@ -314,7 +315,9 @@ Scene importStructure(const std::string& path, const StructureImportOptions& opt
         failParse(path, e);
     }
     try {
-        return buildScene(path, st, options);
+        Scene scene = buildScene(path, st, options);
+        step.done(formatCount(scene.atomCount()) + " atoms");
+        return scene;
     } catch (const std::runtime_error& e) { // gemmi's own failures while mapping
         failParse(path, e);
     }

@@ -42,9 +42,12 @@
 
 namespace semshade {
 
+class ProgressSink;
+
 struct StructureImportOptions {
     int model = 1;    ///< 1-based index of the model in the file
     int assembly = 0; ///< 0: asymmetric unit; N: gemmi's assembly named "N"
+    ProgressSink* progress = nullptr; ///< reports "reading structure PATH" (large mmCIF files take seconds)
 };
 
 /// True for .pdb, .ent, .cif, .mmcif, each optionally followed by .gz (case-insensitive).
