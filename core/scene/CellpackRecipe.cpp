@@ -382,12 +382,13 @@ static Scene packRecipe(const json& root, const std::string& label, const Recipe
 
     Scene scene;
     scene.name = root.contains("name") && root["name"].is_string() ? root["name"].get<std::string>() : label;
+    // The stand-ins' atoms take as long as the packing: the step covers both.
+    ProgressStep step =
+        startStep(options.progress, "packing recipe " + io::oneLine(scene.name), 0, "molecules");
     RecipeBuilder builder(ctx, objects, composition, options, scene, lo, hi);
     builder.addRoot(scene.addNode(rootId, -1, packColor(80, 130, 220)));
     builder.readEntry(rootId, 0, 0);
     std::vector<std::string> compartmentOf;
-    ProgressStep step =
-        startStep(options.progress, "packing recipe " + io::oneLine(scene.name), 0, "molecules");
     const auto out = builder.pack(&compartmentOf, &step);
     long long requested = 0, placed = 0;
     for (const PackOutcome& o : out)
