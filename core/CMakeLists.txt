@@ -11,6 +11,7 @@ add_custom_command(
   COMMENT "Embedding OpenCL kernel sources")
 
 add_library(semshade_core STATIC
+  cl/CacheLocation.cpp
   cl/Context.cpp
   cl/Device.cpp
   cl/Error.cpp

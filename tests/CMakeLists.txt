@@ -3,6 +3,7 @@ add_executable(semshade_tests
   test_main.cpp
   blur_test.cpp
   bounce_test.cpp
+  cache_location_test.cpp
   clutter_test.cpp
   gbuffer_test.cpp
   levels_test.cpp
@@ -20,7 +21,8 @@ add_executable(semshade_tests
   progressive_test.cpp
   visibility_test.cpp)
 target_link_libraries(semshade_tests PRIVATE semshade_core GTest::gtest)
-target_compile_definitions(semshade_tests PRIVATE SEMSHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(semshade_tests PRIVATE SEMSHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  SEMSHADE_BINARY_DIR="${CMAKE_BINARY_DIR}")
 target_include_directories(semshade_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/support
   ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
 # Kernel binaries cached inside the build tree, never in the user's home, so tests never
@@ -31,7 +33,7 @@ gtest_discover_tests(semshade_tests PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}
 add_test(NAME cli_errors COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_errors.sh $<TARGET_FILE:semshade>)
 set_tests_properties(cli_errors PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}")
 # Progress lines: plain when stderr is no terminal, none with --quiet, final lines on a pty.
-add_test(NAME cli_progress COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_progress.sh $<TARGET_FILE:semshade>)
+add_test(NAME cli_progress COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_progress.sh $<TARGET_FILE:semshade> ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli_progress PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}" TIMEOUT 600)
 
 # Studio: the UI-free logic under GoogleTest; the executable under Xvfb (when it is built).

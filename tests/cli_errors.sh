@@ -241,7 +241,7 @@ EOF
 fi
 
 # --help of every (sub)command exits 0 and prints usage.
-for cmd in "" devices render bench "bench gbuffer" "bench passes" "bench accuracy" "bench lod" preset "preset check" "preset diff" info export-scene clutter experiment "experiment clutter-zoom"; do
+for cmd in "" devices render bench "bench gbuffer" "bench passes" "bench accuracy" "bench lod" preset "preset check" "preset diff" info export-scene clutter experiment "experiment clutter-zoom" warm-kernels; do
     cases=$((cases + 1))
     # shellcheck disable=SC2086
     run_in "$WORK" $cmd --help

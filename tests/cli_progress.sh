@@ -6,10 +6,14 @@
 # machine is, and a fresh semshade kernel cache makes the kernel builds steps (PoCL's own cache
 # stays as ctest sets it), so nothing here depends on a timing.
 #
-# usage: tests/cli_progress.sh path/to/semshade      (ctest runs it as `cli_progress`)
+# Plus warm-kernels, the build's warm-up: it launches every kernel of kernels/*.cl that renders
+# use (all but the roofline's), counted here from the sources.
+#
+# usage: tests/cli_progress.sh path/to/semshade SOURCE_DIR      (ctest runs it as `cli_progress`)
 set -uo pipefail
 
-BIN=${1:?usage: cli_progress.sh path/to/semshade}
+BIN=${1:?usage: cli_progress.sh path/to/semshade SOURCE_DIR}
+SRC=${2:?usage: cli_progress.sh path/to/semshade SOURCE_DIR}
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/semshade-progress.XXXXXX")
 trap 'rm -rf "$WORK"' EXIT
 export SEMSHADE_PROGRESS_MIN_SECONDS=0
@@ -71,6 +75,12 @@ if command -v script >/dev/null 2>&1; then
     SEMSHADE_CACHE_DIR="$WORK/cache-tty-q" script -qec "'$BIN' render -q --scene 'builtin:spheres?atoms=2000' --width 64 --height 48 --out '$WORK/t.png'" /dev/null >"$WORK/ttyq.log" 2>&1
     grep -q 'semshade: ' "$WORK/ttyq.log" && fail "terminal -q: progress printed: $(cat "$WORK/ttyq.log")"
 fi
+
+# (6) warm-kernels launches every render kernel; with -q its stderr stays empty.
+kernels=$(grep -hE '^(__)?kernel ' "$SRC"/kernels/*.cl | sed 's/(.*//' | awk '{print $NF}' | grep -vc '^roofline_')
+"$BIN" warm-kernels -q >"$WORK/warm.out" 2>"$WORK/warm.err" || fail "warm-kernels failed: $(cat "$WORK/warm.err")"
+[ -s "$WORK/warm.err" ] && fail "warm-kernels -q: stderr not empty: $(cat "$WORK/warm.err")"
+has "$WORK/warm.out" "warm-kernels" "^warm-kernels: [0-9]+ programs \\([0-9]+ compiled, [0-9]+ from the cache\\), $kernels kernels launched "
 
 if [ "$failures" -ne 0 ]; then
     echo "cli_progress: $failures failure(s)" >&2

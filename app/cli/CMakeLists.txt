@@ -1,5 +1,6 @@
 add_executable(semshade main.cpp DevicesCommand.cpp RenderCommand.cpp BenchCommand.cpp BenchPassesCommand.cpp BenchAccuracyCommand.cpp BenchLodCommand.cpp
   PresetCommand.cpp InfoCommand.cpp ClutterCommand.cpp ExperimentCommand.cpp CliUtil.cpp CliProgress.cpp
+  WarmKernelsCommand.cpp
   BenchMotionCommand.cpp ZoomStages.cpp)
 target_link_libraries(semshade PRIVATE semshade_core CLI11::CLI11)
 # experiment clutter-zoom runs app/cli/plot_clutter_zoom.py with Debian's python3 (matplotlib).
@@ -9,3 +10,24 @@ if(NOT SEMSHADE_DEBIAN_PYTHON3)
 endif()
 target_compile_definitions(semshade PRIVATE SEMSHADE_PRESET_DIR="${CMAKE_SOURCE_DIR}/presets"
   SEMSHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SEMSHADE_PYTHON3="${SEMSHADE_DEBIAN_PYTHON3}")
+
+# Warm the kernel caches as a build step, so the first render is not the one that compiles
+# them (README, "Two commands on a fresh Debian 12 machine"): the freshly linked semshade compiles and launches every kernel
+# into <build>/kernel-cache and <build>/pocl-cache, where binaries in this build tree look
+# (core/cl/CacheLocation.hpp). Again whenever a kernel source changes. Without an OpenCL
+# device it only warns.
+option(SEMSHADE_WARM_KERNELS "Compile and cache every kernel after building semshade" ON)
+if(SEMSHADE_WARM_KERNELS)
+  file(GLOB SEMSHADE_WARM_KERNEL_SOURCES CONFIGURE_DEPENDS
+       ${CMAKE_SOURCE_DIR}/kernels/*.cl ${CMAKE_SOURCE_DIR}/kernels/shared/*.h)
+  set(SEMSHADE_WARM_STAMP ${CMAKE_CURRENT_BINARY_DIR}/warm-kernels.stamp)
+  add_custom_command(
+    OUTPUT ${SEMSHADE_WARM_STAMP}
+    COMMAND ${CMAKE_COMMAND} -DSEMSHADE=$<TARGET_FILE:semshade> -DSTAMP=${SEMSHADE_WARM_STAMP}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/WarmKernels.cmake
+    DEPENDS ${SEMSHADE_WARM_KERNEL_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/WarmKernels.cmake
+    COMMENT "Warming the kernel caches (semshade warm-kernels)"
+    VERBATIM)
+  add_custom_target(semshade_warm_kernels ALL DEPENDS ${SEMSHADE_WARM_STAMP})
+  add_dependencies(semshade_warm_kernels semshade)
+endif()

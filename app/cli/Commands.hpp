@@ -18,6 +18,7 @@ Action addInfoCommand(CLI::App& app);
 Action addClutterCommand(CLI::App& app);
 Action addExportSceneCommand(CLI::App& app);
 Action addExperimentCommand(CLI::App& app);
+Action addWarmKernelsCommand(CLI::App& app);
 /// `bench passes`, registered under the bench subcommand.
 Action addPassesBenchCommand(CLI::App& bench);
 /// `bench accuracy`, registered under the bench subcommand.

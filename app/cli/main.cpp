@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
     add(semshade::cli::addPresetCommand(app));
     add(semshade::cli::addClutterCommand(app));
     add(semshade::cli::addExperimentCommand(app));
+    add(semshade::cli::addWarmKernelsCommand(app));
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

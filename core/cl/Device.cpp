@@ -1,5 +1,7 @@
 #include "cl/Device.hpp"
 
+#include "cl/CacheLocation.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -47,6 +49,7 @@ std::string DeviceInfo::typeName() const {
 }
 
 std::vector<DeviceInfo> listDevices() {
+    preparePoclCacheDirectory(); // before the first OpenCL call loads PoCL
     cl_uint platformCount = 0;
     const cl_int status = clGetPlatformIDs(0, nullptr, &platformCount);
     if (status == -1001 /* CL_PLATFORM_NOT_FOUND_KHR */ || (status == CL_SUCCESS && platformCount == 0))

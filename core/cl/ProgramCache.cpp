@@ -1,5 +1,6 @@
 #include "cl/ProgramCache.hpp"
 
+#include "cl/CacheLocation.hpp"
 #include "cl/Device.hpp"
 #include "io/AtomicFile.hpp"
 #include "io/Progress.hpp"
@@ -26,13 +27,6 @@ std::string digest(const std::string& data) {
     std::snprintf(text, sizeof text, "%016llx%016llx", static_cast<unsigned long long>(a),
                   static_cast<unsigned long long>(b));
     return text;
-}
-
-std::filesystem::path defaultDirectory() {
-    if (const char* d = std::getenv("SEMSHADE_CACHE_DIR"); d && *d) return d;
-    if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return std::filesystem::path(x) / "semshade";
-    if (const char* h = std::getenv("HOME"); h && *h) return std::filesystem::path(h) / ".cache" / "semshade";
-    return {};
 }
 
 std::string buildLog(cl_program program, cl_device_id device) {
@@ -70,7 +64,7 @@ ProgramCache::ProgramCache(cl_context context, const DeviceInfo& device, SourceS
     : context_(context), device_(device.device), sources_(std::move(sources)) {
     deviceIdentity_ = device.platformName + "|" + device.platformVersion + "|" + device.name + "|" +
                       device.version + "|" + device.driverVersion;
-    if (directory.empty()) directory = defaultDirectory();
+    if (directory.empty()) directory = defaultProgramCacheDirectory();
     if (directory != "-") directory_ = directory;
 }
 

@@ -26,8 +26,8 @@ struct ProgramCacheStats {
 
 class ProgramCache {
   public:
-    /// `directory` empty → $SEMSHADE_CACHE_DIR, else $XDG_CACHE_HOME/semshade, else
-    /// ~/.cache/semshade; "-" disables the disk cache.
+    /// `directory` empty → defaultProgramCacheDirectory() (cl/CacheLocation.hpp); "-" disables
+    /// the disk cache.
     ProgramCache(cl_context context, const DeviceInfo& device, SourceSet sources,
                  std::filesystem::path directory = {});
 
