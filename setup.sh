@@ -76,7 +76,8 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$jobs"
 
 # Compiled kernels live in the build tree, never in ~/.cache: a rebuilt checkout never sees
-# binaries from another one.
+# binaries from another one. Binaries in build/bin pick these directories by themselves, and
+# the build has already filled them (semshade warm-kernels), so the render below starts warm.
 export POCL_CACHE_DIR="$PWD/build/pocl-cache"
 export SEMSHADE_CACHE_DIR="$PWD/build/kernel-cache"
 mkdir -p "$POCL_CACHE_DIR" "$SEMSHADE_CACHE_DIR"
