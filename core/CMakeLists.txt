@@ -11,6 +11,7 @@ add_custom_command(
   COMMENT "Embedding OpenCL kernel sources")
 
 add_library(semshade_core STATIC
+  cl/CacheLocation.cpp
   cl/Context.cpp
   cl/Device.cpp
   cl/Error.cpp
@@ -21,6 +22,7 @@ add_library(semshade_core STATIC
   io/InstallPaths.cpp
   io/Image.cpp
   io/InputFile.cpp
+  io/Progress.cpp
   metrics/FeatureCongestion.cpp
   graph/PassGraph.cpp
   passes/BilateralBlurPass.cpp

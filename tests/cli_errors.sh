@@ -234,10 +234,11 @@ expect_exit 2 "--fov;1e-30" "${R[@]}" --fov 1e-30
 expect_exit 2 "--atoms;'-5'" bench gbuffer --atoms=-5
 expect_exit 2 "--atoms;'1e3x'" bench gbuffer --atoms 1000,1e3x
 
-# Success: the png, one exr per AOV, and a stats file that is valid JSON.
+# Success: the png, one exr per AOV, and a stats file that is valid JSON. --quiet: a cold
+# kernel cache would print progress lines (tests/cli_progress.sh checks those).
 ok="$WORK/ok"
 mkdir -p "$ok"
-run_in "$ok" render --scene 'builtin:spheres?atoms=2000' --width 96 --height 64 --out ok.png \
+run_in "$ok" render --quiet --scene 'builtin:spheres?atoms=2000' --width 96 --height 64 --out ok.png \
     --aov depth,normal,id --stats ok.json
 cases=$((cases + 1))
 if [ "$rc" -ne 0 ]; then
@@ -320,7 +321,7 @@ for cmd in render info export-scene "bench gbuffer" "bench passes" "bench accura
 done
 
 # --help of every (sub)command exits 0 and prints usage.
-for cmd in "" devices render bench "bench gbuffer" "bench passes" "bench accuracy" "bench lod" "bench motion" preset "preset list" "preset check" "preset diff" info export-scene clutter experiment "experiment clutter-zoom"; do
+for cmd in "" devices render bench "bench gbuffer" "bench passes" "bench accuracy" "bench lod" "bench motion" preset "preset list" "preset check" "preset diff" info export-scene clutter experiment "experiment clutter-zoom" warm-kernels; do
     cases=$((cases + 1))
     # shellcheck disable=SC2086
     run_in "$WORK" $cmd --help

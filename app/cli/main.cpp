@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
     add(semshade::cli::addClutterCommand(app));
     add(semshade::cli::addExperimentCommand(app));
     add(semshade::cli::addManPageCommand(app));
+    add(semshade::cli::addWarmKernelsCommand(app));
     semshade::cli::nameTextTypes(app);
     try {
         app.parse(argc, argv);

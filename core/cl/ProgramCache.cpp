@@ -1,9 +1,12 @@
 // Program builds cached in memory and on disk, keyed by expanded source, options, device (ProgramCache.hpp).
 #include "cl/ProgramCache.hpp"
 
+#include "cl/CacheLocation.hpp"
 #include "cl/Device.hpp"
 #include "io/AtomicFile.hpp"
+#include "io/Progress.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -27,13 +30,6 @@ std::string digest(const std::string& data) {
     return text;
 }
 
-std::filesystem::path defaultDirectory() {
-    if (const char* d = std::getenv("SEMSHADE_CACHE_DIR"); d && *d) return d;
-    if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return std::filesystem::path(x) / "semshade";
-    if (const char* h = std::getenv("HOME"); h && *h) return std::filesystem::path(h) / ".cache" / "semshade";
-    return {};
-}
-
 std::string buildLog(cl_program program, cl_device_id device) {
     size_t size = 0;
     clGetProgramBuildInfo(program, device, CL_PROGRAM_BUILD_LOG, 0, nullptr, &size);
@@ -43,6 +39,25 @@ std::string buildLog(cl_program program, cl_device_id device) {
     return log;
 }
 
+// The -D defines of a build, "[LANES=16 TWO_LEVELS=1]": what tells a program's variants apart
+// when one file is built with several options.
+std::string variantOf(const std::string& options) {
+    std::string out;
+    size_t at = 0;
+    while ((at = options.find("-D", at)) != std::string::npos) {
+        if (at > 0 && options[at - 1] != ' ') {
+            at += 2;
+            continue;
+        }
+        const size_t end = std::min(options.find(' ', at), options.size());
+        std::string define = options.substr(at + 2, end - at - 2);
+        if (define.rfind("SEMSHADE_", 0) == 0) define.erase(0, 9);
+        out += (out.empty() ? "" : " ") + define;
+        at = end;
+    }
+    return out.empty() ? "" : " [" + out + "]";
+}
+
 } // namespace
 
 ProgramCache::ProgramCache(cl_context context, const DeviceInfo& device, SourceSet sources,
@@ -50,7 +65,7 @@ ProgramCache::ProgramCache(cl_context context, const DeviceInfo& device, SourceS
     : context_(context), device_(device.device), sources_(std::move(sources)) {
     deviceIdentity_ = device.platformName + "|" + device.platformVersion + "|" + device.name + "|" +
                       device.version + "|" + device.driverVersion;
-    if (directory.empty()) directory = defaultDirectory();
+    if (directory.empty()) directory = defaultProgramCacheDirectory();
     if (directory != "-") directory_ = directory;
 }
 
@@ -69,7 +84,9 @@ cl_program ProgramCache::program(const std::string& clFile, const std::string& o
     if (p) {
         ++stats_.loadedFromDisk;
     } else {
+        ProgressStep step = startStep(progress_, "compiling kernels/" + clFile + variantOf(options));
         p = build(clFile, source, options, k);
+        step.done();
         ++stats_.compiledFromSource;
         storeBinary(p, k);
     }

@@ -1,8 +1,8 @@
 // Scene specs (SceneSource.hpp): "NAME?key=value" parsing, the built-in scenes, dispatch to file loaders.
-#include "scene/SceneSource.hpp"
-
+#include "io/Progress.hpp"
 #include "scene/HivScene.hpp"
 #include "scene/SceneFile.hpp"
+#include "scene/SceneSource.hpp"
 #include "scene/StructureImport.hpp"
 
 #include <charconv>
@@ -134,7 +134,7 @@ const char* const kSceneSpecHelp =
     "builtin:spheres[?atoms=N&seed=N], a scene .json, a cellPACK recipe .json, or a structure file "
     "(.pdb, .ent, .cif, .mmcif, optionally .gz)[?model=N&assembly=N]";
 
-Scene loadScene(const std::string& text) {
+Scene loadScene(const std::string& text, ProgressSink* progress) {
     const SceneSpec spec = parseSceneSpec(text);
     if (spec.name == "builtin:sphere") {
         rejectUnknown(spec, {"radius"});
@@ -142,8 +142,12 @@ Scene loadScene(const std::string& text) {
     }
     if (spec.name == "builtin:spheres") {
         rejectUnknown(spec, {"atoms", "seed"});
-        return makeSpheresScene(parseNumber(spec, "atoms", 3000, 1, 50'000'000),
-                                parseNumber<uint32_t>(spec, "seed", 1u, 0u, 0xffffffffu));
+        const int atoms = parseNumber(spec, "atoms", 3000, 1, 50'000'000);
+        const uint32_t seed = parseNumber<uint32_t>(spec, "seed", 1u, 0u, 0xffffffffu);
+        ProgressStep step = startStep(progress, "building builtin:spheres"); // 50 million atoms take seconds
+        Scene s = makeSpheresScene(atoms, seed);
+        step.done(formatCount(s.atomCount()) + " atoms");
+        return s;
     }
     if (spec.name == "builtin:hiv") {
         rejectUnknown(spec, {"scale", "seed", "cut", "plasma_atom_volume"});
@@ -152,20 +156,21 @@ Scene loadScene(const std::string& text) {
         p.seed = parseNumber<uint32_t>(spec, "seed", 1u, 0u, 0xffffffffu);
         p.cutaway = parseNumber(spec, "cut", 1, 0, 1) == 1;
         p.plasmaAtomVolume = parseNumber(spec, "plasma_atom_volume", p.plasmaAtomVolume, 10.0, 5000.0);
-        return makeHivScene(p);
+        return makeHivScene(p, nullptr, progress);
     }
     if (spec.name.rfind("builtin:", 0) == 0)
         throw std::invalid_argument("unknown built-in scene '" + spec.name +
                                     "' (available: builtin:sphere, builtin:spheres, builtin:hiv)");
     if (isSceneFilePath(spec.name)) {
         if (!spec.params.empty()) throw std::invalid_argument("scene file " + spec.name + ": takes no ?parameters");
-        return readSceneFile(spec.name);
+        return readSceneFile(spec.name, progress);
     }
     if (isStructureFilePath(spec.name)) { // file.cif?model=1&assembly=1
         rejectUnknown(spec, {"model", "assembly"});
         StructureImportOptions o;
         o.model = parseNumber(spec, "model", 1, 1, 1'000'000);
         o.assembly = parseNumber(spec, "assembly", 0, 0, 1'000'000);
+        o.progress = progress;
         return importStructure(spec.name, o);
     }
     std::error_code ec;

@@ -4,6 +4,7 @@
 #include "io/InputFile.hpp"
 
 #include "io/OneLine.hpp"
+#include "io/Progress.hpp"
 #include "scene/HivScene.hpp"
 #include "scene/Packer.hpp"
 #include "scene/ProceduralMolecule.hpp"
@@ -140,7 +141,7 @@ class RecipeBuilder {
     void addRoot(int node) { comps_.push_back({node, 0.5 * (lo_ + hi_), -1.0, {}, -1}); }
 
     /// One pack over every ingredient of every compartment.
-    std::vector<PackOutcome> pack(std::vector<std::string>* compartmentOfRequest) {
+    std::vector<PackOutcome> pack(std::vector<std::string>* compartmentOfRequest, ProgressStep* progress) {
         Packer packer(scene_);
         std::vector<PackRequest> requests;
         for (const Ingredient& ing : ingredients_) {
@@ -175,7 +176,7 @@ class RecipeBuilder {
             if (compartmentOfRequest) compartmentOfRequest->push_back(scene_.path(int(req.node)));
         }
         Rng rng(options_.seed);
-        return packer.pack(requests, rng);
+        return packer.pack(requests, rng, progress);
     }
 
     std::vector<RecipeCompartment> compartments() const {
@@ -384,11 +385,19 @@ static Scene packRecipe(const json& root, const std::string& label, const Recipe
 
     Scene scene;
     scene.name = root.contains("name") && root["name"].is_string() ? root["name"].get<std::string>() : label;
+    // The stand-ins' atoms take as long as the packing: the step covers both.
+    ProgressStep step =
+        startStep(options.progress, "packing recipe " + io::oneLine(scene.name), 0, "molecules");
     RecipeBuilder builder(ctx, objects, composition, options, scene, lo, hi);
     builder.addRoot(scene.addNode(rootId, -1, packColor(80, 130, 220)));
     builder.readEntry(rootId, 0, 0);
     std::vector<std::string> compartmentOf;
-    const auto out = builder.pack(&compartmentOf);
+    const auto out = builder.pack(&compartmentOf, &step);
+    long long requested = 0, placed = 0;
+    for (const PackOutcome& o : out)
+        requested += o.requested, placed += o.placed;
+    step.done(formatCount(uint64_t(placed)) + " of " + formatCount(uint64_t(requested)) +
+              " molecules placed");
     if (counts) {
         counts->clear();
         for (size_t i = 0; i < out.size(); ++i)
