@@ -30,7 +30,8 @@ done
 
 cd "$(dirname "$(readlink -f "$0")")"
 
-# Debian 12 packages (README "Dependencies"). Build: cmake, g++, pkg-config. OpenCL: PoCL's CPU
+# Debian 12 packages (README "Dependencies"). Build: cmake, make (cmake only recommends it, and
+# --no-install-recommends leaves it out), g++, pkg-config. OpenCL: PoCL's CPU
 # device, the ICD loader, C and C++ headers, clinfo. Libraries: GLFW, glm, Dear ImGui 1.86,
 # OpenImageIO (+ opencv-core, which its CMake config names), gemmi, nlohmann-json, CLI11.
 # Tests: GoogleTest, Google Benchmark, Xvfb + xdotool + Mesa + ImageMagick (screenshots) for the
@@ -38,7 +39,7 @@ cd "$(dirname "$(readlink -f "$0")")"
 # (tests/reference/), whose test images include matplotlib's sample photograph; DejaVu for the
 # clutter-zoom contact sheet.
 packages=(
-    cmake g++ pkg-config
+    cmake make g++ pkg-config
     pocl-opencl-icd ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers clinfo
     libglfw3-dev libglm-dev libimgui-dev libopenimageio-dev openimageio-tools libopencv-core-dev
     gemmi-dev tao-pegtl-dev zlib1g-dev nlohmann-json3-dev libcli11-dev
