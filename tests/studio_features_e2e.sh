@@ -2,8 +2,10 @@
 # End to end with real X events (Xvfb + xdotool) for the studio's newer features, on a small
 # builtin:hiv with a copy of a shipped preset:
 #   - progressive refinement: the view converges (log "refine N/N ... converged") and then the
-#     process stops using the CPU (under 1.5 CPU-seconds in 3 s: the idle UI redraws at 10
-#     frames/s in software GL; a refining worker alone takes up to 2 per s);
+#     process stops using the CPU (under 0.15 CPU-seconds in 3 s: with no input, the worker
+#     asleep and no timer due the UI draws no frame at all and sleeps in glfwWaitEvents; a
+#     refining worker alone takes up to 2 per s, and redrawing 10 frames/s in software GL once
+#     took a whole core on a fresh Debian root);
 #   - visibility: clicking virion/capsid's V box hides it (edit logged, the viewport changes);
 #   - previews: dragging the view renders half-size single frames, the resting view full size;
 #   - Views: "Add current view", orbit away with the arrow keys, "go" comes back (logged);
@@ -65,7 +67,7 @@ sleep 3
 t1=$(cpu_ticks)
 hz=$(getconf CLK_TCK)
 echo "studio_features_e2e: CPU while converged: $(( (t1 - t0) * 1000 / hz )) ms in 3 s"
-[ $(( (t1 - t0) * 1000 / hz )) -lt 1500 ] || fail "still using the CPU after converging ($((t1 - t0)) ticks in 3 s)"
+[ $(( (t1 - t0) * 1000 / hz )) -lt 150 ] || fail "still using the CPU after converging ($((t1 - t0)) ticks in 3 s)"
 xdotool key ctrl+s
 wait_for '^studio: saved ' 30 || fail "Ctrl+S did not save"
 cp "$tmp/edit.json" "$tmp/baseline.json"

@@ -10,12 +10,14 @@
 #include <algorithm>
 #include <chrono>
 #include <climits>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <imgui.h>
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -246,10 +248,10 @@ void StudioApp::openScene(const std::string& spec) {
     });
 }
 
-void StudioApp::pollSceneLoad() {
+bool StudioApp::pollSceneLoad() {
     if (loadingSpec_.empty() || !sceneLoad_.valid() ||
         sceneLoad_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
-        return;
+        return false;
     const std::string spec = std::exchange(loadingSpec_, {});
     std::shared_ptr<const Scene> next;
     std::unique_ptr<RegionLevels> levels;
@@ -263,7 +265,7 @@ void StudioApp::pollSceneLoad() {
     } catch (const std::exception& e) {
         error = "scene " + spec + ": " + e.what() + " (kept " + sceneSpec_ + ")";
         addMessage("scene " + spec + " not opened: " + e.what());
-        return;
+        return true;
     }
     // Everything that points into the old scene goes; the document stays.
     worker_->setScene(next);
@@ -284,6 +286,7 @@ void StudioApp::pollSceneLoad() {
                std::to_string(scene_->nodes.size()) + " compartments)");
     for (const auto& p : unknownPaths_)
         addMessage("region flags for '" + p + "' name no node of " + scene_->name + " (kept, written back)");
+    return true;
 }
 
 void StudioApp::rebuildLevels() {
@@ -336,15 +339,18 @@ void StudioApp::setHighlight(int node, bool withDescendants) {
     viewTexture_.upload(d.width, d.height, rgba);
 }
 
-void StudioApp::pollWorker() {
-    for (auto& m : worker_->takeMessages())
+bool StudioApp::pollWorker() {
+    bool changed = false;
+    for (auto& m : worker_->takeMessages()) {
         addMessage(m);
+        changed = true;
+    }
     auto r = worker_->take();
-    if (!r || r->id < sceneFirstId_) return; // none, or a frame of the previous scene
+    if (!r || r->id < sceneFirstId_) return changed; // none, or a frame of the previous scene
     if (!r->ok) {
         error = r->error;
         addMessage("frame " + std::to_string(r->id) + " failed: " + r->error);
-        return;
+        return true;
     }
     frame_ = std::move(r);
     const bool withThumbnails = !frame_->thumbnails.empty();
@@ -375,6 +381,7 @@ void StudioApp::pollWorker() {
                   p.converged ? " converged" : "", withThumbnails ? " thumbnails" : "");
     std::printf("studio: %s\n", line);
     std::fflush(stdout);
+    return true;
 }
 
 void StudioApp::submitIfChanged() {
@@ -385,7 +392,10 @@ void StudioApp::submitIfChanged() {
     const bool stable = viewportWidth == lastViewportW_ && viewportHeight == lastViewportH_;
     lastViewportW_ = viewportWidth;
     lastViewportH_ = viewportHeight;
-    if (!stable) return;
+    if (!stable) {
+        framesToDraw_ = std::max(framesToDraw_, 1); // the next frame sees whether it held
+        return;
+    }
     if (!framed_) {
         camera_->reset(double(viewportWidth) / double(viewportHeight));
         framed_ = true;
@@ -450,7 +460,49 @@ void StudioApp::autosave() {
     }
 }
 
+double StudioApp::nextDeadline() const {
+    double d = std::numeric_limits<double>::infinity();
+    // A preview is on screen: the resting view (full size, refined) is due kRestSeconds after
+    // the camera last moved (submitIfChanged).
+    if (submitted_.preview && viewportWidth > 0 && viewportHeight > 0)
+        d = std::min(d, lastCameraMove_ + kRestSeconds);
+    // A scene loads in the background (std::async has no completion callback): look again.
+    if (!loadingSpec_.empty()) d = std::min(d, now() + 0.1);
+    // autosave() has something to write (unsaved changes not yet autosaved) or to remove.
+    if (options_.frames == 0) {
+        const bool pending = dirty() ? presetToJson(settings_) != autosavedJson_ : !autosavedJson_.empty();
+        if (pending) d = std::min(d, lastAutosave_ + 5.0);
+    }
+    // A text field has the focus: its cursor blinks (ImGui: 0.8 s on, 0.4 s off).
+    if (ImGui::GetIO().WantTextInput) d = std::min(d, now() + 0.4);
+    return d;
+}
+
 // ---- window ------------------------------------------------------------------------------
+
+void StudioApp::noteInput() {
+    settleUntil_ = now() + kSettleSeconds;
+}
+
+// Every kind of input and window event marks the UI as settling (ImGui's own callbacks chain
+// to the ones installed before it: key, char, mouse button, scroll, focus, cursor enter).
+void StudioApp::installInputCallbacks(GLFWwindow* w) {
+    static const auto note = [](GLFWwindow* win) {
+        if (auto* app = static_cast<StudioApp*>(glfwGetWindowUserPointer(win))) app->noteInput();
+    };
+    glfwSetCharCallback(w, [](GLFWwindow* win, unsigned int) { note(win); });
+    glfwSetMouseButtonCallback(w, [](GLFWwindow* win, int, int, int) { note(win); });
+    glfwSetScrollCallback(w, [](GLFWwindow* win, double, double) { note(win); });
+    glfwSetCursorPosCallback(w, [](GLFWwindow* win, double, double) { note(win); });
+    glfwSetCursorEnterCallback(w, [](GLFWwindow* win, int) { note(win); });
+    glfwSetWindowFocusCallback(w, [](GLFWwindow* win, int) { note(win); });
+    glfwSetWindowSizeCallback(w, [](GLFWwindow* win, int, int) { note(win); });
+    glfwSetFramebufferSizeCallback(w, [](GLFWwindow* win, int, int) { note(win); });
+    glfwSetWindowRefreshCallback(w, [](GLFWwindow* win) { note(win); });
+    glfwSetWindowIconifyCallback(w, [](GLFWwindow* win, int) { note(win); });
+    glfwSetWindowCloseCallback(w, [](GLFWwindow* win) { note(win); });
+    glfwSetDropCallback(w, [](GLFWwindow* win, int, const char**) { note(win); });
+}
 
 void StudioApp::initWindow() {
     glfwSetErrorCallback(glfwErrorCallback);
@@ -485,6 +537,7 @@ void StudioApp::initWindow() {
     // Ours first: ImGui's backend chains to callbacks installed before it.
     glfwSetWindowUserPointer(window_, this);
     glfwSetKeyCallback(window_, &StudioApp::keyCallback);
+    installInputCallbacks(window_);
     ImGui_ImplGlfw_InitForOpenGL(window_, true);
     ImGui_ImplOpenGL3_Init("#version 330 core");
     updateTitle();
@@ -506,7 +559,9 @@ void StudioApp::shutdownWindow() {
 
 void StudioApp::keyCallback(GLFWwindow* w, int key, int /*scancode*/, int action, int mods) {
     auto* app = static_cast<StudioApp*>(glfwGetWindowUserPointer(w));
-    if (app && (action == GLFW_PRESS || action == GLFW_REPEAT)) app->keyPresses_.push_back({key, mods});
+    if (!app) return;
+    app->noteInput();
+    if (action == GLFW_PRESS || action == GLFW_REPEAT) app->keyPresses_.push_back({key, mods});
 }
 
 void StudioApp::handleShortcuts() {
@@ -731,36 +786,55 @@ bool StudioApp::takeScreenshot(const std::string& path, int w, int h) {
 
 int StudioApp::run() {
     initWindow();
-    worker_ = std::make_unique<RenderWorker>(scene_, deviceSpec, [] { glfwPostEmptyEvent(); });
+    worker_ = std::make_unique<RenderWorker>(scene_, deviceSpec, [this] {
+        workerWoke_ = true;
+        glfwPostEmptyEvent();
+    });
 
     long uiFrames = 0;
     bool screenshotNow = false;
     int status = 0;
     const double start = now();
-    double last = start;
-    double lastEvent = start;
+    double lastFrame = start;   // when the last UI frame began
+    bool lastFrameLive = false; // it was drawn at the full rate
+    bool wasBusy = false;
+    settleUntil_ = start + kSettleSeconds; // the first frames lay the window out
+    // Full rate (~60 frames/s) while the worker renders, a button is held, a scripted run
+    // counts frames or input just arrived (ImGui 1.86 needs frames between two clicks to see a
+    // double-click); otherwise a frame only for a change, and none while nothing changes.
+    const auto live = [&] {
+        const ImGuiIO& io = ImGui::GetIO();
+        return options_.frames > 0 || worker_->busy() || io.MouseDown[0] || io.MouseDown[1] ||
+               io.MouseDown[2] || now() < settleUntil_;
+    };
     while (true) {
-        const bool busy = worker_->busy();
-        // Pace: ~60 frames/s while something moves, renders or input just arrived (ImGui 1.86
-        // needs a frame between two clicks to see a double-click), ~10 while idle.
-        const bool active = busy || ImGui::GetIO().MouseDown[0] || ImGui::GetIO().MouseDown[1] ||
-                            ImGui::GetIO().MouseDown[2] || options_.frames > 0 || now() - lastEvent < 0.5;
-        const double frameStart = now();
-        const double budget = active ? 1.0 / 60.0 : 0.1;
-        const double sinceLast = frameStart - last;
-        if (sinceLast < budget) {
-            glfwWaitEventsTimeout(budget - sinceLast);
-            if (now() - frameStart < 0.95 * (budget - sinceLast)) lastEvent = now(); // woken by an event
-        } else {
+        const bool iconified = glfwGetWindowAttrib(window_, GLFW_ICONIFIED) != 0;
+        const bool liveBefore = !iconified && live();
+        double deadline = std::numeric_limits<double>::infinity();
+        if (iconified) {
+            glfwWaitEvents(); // nothing is drawn; restoring the window is an event
+        } else if (liveBefore) {
+            const double wait = lastFrame + 1.0 / 60.0 - now();
+            if (wait > 0.0)
+                glfwWaitEventsTimeout(wait);
+            else
+                glfwPollEvents();
+        } else if (framesToDraw_ > 0) {
             glfwPollEvents();
+        } else {
+            // Idle: sleep until input, the worker's wake-up (glfwPostEmptyEvent) or the next
+            // deadline; with none due, until an event. A deadline that a frame did not clear
+            // is never chased faster than the full rate.
+            deadline = std::max(nextDeadline(), lastFrame + 1.0 / 60.0);
+            const double wait = deadline - now();
+            if (std::isinf(deadline))
+                glfwWaitEvents();
+            else if (wait > 0.0)
+                glfwWaitEventsTimeout(wait);
+            else
+                glfwPollEvents();
         }
         const double t = now();
-        if (busy) {
-            busyTime_ += t - last;
-            ++busyFrames_;
-        }
-        if (t > last) uiFps = 0.9 * uiFps + 0.1 / std::max(t - last, 1e-4);
-        last = t;
 
         if (glfwWindowShouldClose(window_)) {
             if (options_.frames > 0 || !dirty() || quitRequested_) break;
@@ -768,9 +842,25 @@ int StudioApp::run() {
             quitRequested_ = true;
             confirmDiscard("Quit", [this] { glfwSetWindowShouldClose(window_, GLFW_TRUE); });
         }
-        pollWorker();
-        pollSceneLoad();
+        bool changed = pollWorker();
+        changed |= pollSceneLoad();
+        changed |= workerWoke_.exchange(false); // device ready, an export done, a frame dropped
+        const bool busy = worker_->busy();
+        changed |= busy != wasBusy;
+        wasBusy = busy;
+        // ImGui settles new content's sizes over two frames.
+        if (changed) framesToDraw_ = std::max(framesToDraw_, 2);
         if (glfwGetWindowAttrib(window_, GLFW_ICONIFIED)) continue; // minimised: nothing to draw
+        const bool liveNow = live();
+        if (!liveNow && framesToDraw_ == 0 && t < deadline) continue; // nothing changed: no frame
+        if (framesToDraw_ > 0) --framesToDraw_;
+        if (busy && lastFrameLive) {
+            busyTime_ += t - lastFrame;
+            ++busyFrames_;
+        }
+        if (lastFrameLive && t > lastFrame) uiFps = 0.9 * uiFps + 0.1 / std::max(t - lastFrame, 1e-4);
+        lastFrame = t;
+        lastFrameLive = liveNow;
 
         ImGui_ImplOpenGL3_NewFrame();
         ImGui_ImplGlfw_NewFrame();

@@ -13,6 +13,7 @@
 #include "scene/RegionLevels.hpp"
 #include "scene/Scene.hpp"
 
+#include <atomic>
 #include <filesystem>
 #include <functional>
 #include <future>
@@ -140,8 +141,17 @@ class StudioApp {
     void frameBegin();
     void layoutAndDraw();
     void handleShortcuts();
-    void pollWorker();
-    void pollSceneLoad();
+    /// Both return whether anything changed that the UI shows.
+    bool pollWorker();
+    bool pollSceneLoad();
+    /// The earliest time something must happen without any event (the resting camera's full
+    /// view, an autosave, the text cursor's blink), +infinity when nothing is due: the loop
+    /// then sleeps in glfwWaitEvents() until input or the worker wakes it.
+    double nextDeadline() const;
+    /// Input arrived: ImGui reacts over the next frames (hover, clicks, double-clicks, key
+    /// repeat), so the loop draws at the full rate until kSettleSeconds after the last input.
+    void noteInput();
+    static void installInputCallbacks(GLFWwindow* w);
     void submitIfChanged();
     void drawModals();
     void autosave();
@@ -224,6 +234,13 @@ class StudioApp {
     std::vector<KeyPress> keyPresses_;
     bool enterPressed_ = false; ///< this frame (modal dialogs)
     static void keyCallback(GLFWwindow* w, int key, int scancode, int action, int mods);
+
+    // Event-driven drawing: full rate while something moves, renders or input just arrived;
+    // otherwise a frame only when something changed, and none at all while nothing does.
+    static constexpr double kSettleSeconds = 0.5;
+    double settleUntil_ = 0.0;            ///< draw at the full rate until then (input)
+    int framesToDraw_ = 0;                ///< further frames owed to a change (a new frame, a message)
+    std::atomic<bool> workerWoke_{false}; ///< set by the worker's wake-up (any thread)
 
     // UI rate while the worker renders (the responsiveness requirement).
     long busyFrames_ = 0;
