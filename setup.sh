@@ -30,14 +30,18 @@ done
 
 cd "$(dirname "$(readlink -f "$0")")"
 
-# Debian 12 packages (README "Dependencies"). Build: cmake, make (cmake only recommends it, and
-# --no-install-recommends leaves it out), g++, pkg-config. OpenCL: PoCL's CPU
-# device, the ICD loader, C and C++ headers, clinfo. Libraries: GLFW, glm, Dear ImGui 1.86,
-# OpenImageIO (+ opencv-core, which its CMake config names), gemmi, nlohmann-json, CLI11.
-# Tests: GoogleTest, Google Benchmark, Xvfb + xdotool + Mesa + ImageMagick (screenshots) for the
-# studio, matplotlib for plots; numpy, scipy and PIL for the Feature Congestion reference
-# (tests/reference/), whose test images include matplotlib's sample photograph; DejaVu for the
-# clutter-zoom contact sheet.
+# Debian 12 packages (README "Packages"), installed without recommends, so each one needed is
+# named here; tests/fresh-machine.sh checks the list on a minimal (debootstrap minbase) root.
+# Build: cmake, make (cmake only recommends it: a minimal Debian 12 has no make and the
+# configure step fails), g++, pkg-config. OpenCL: PoCL's CPU device, the ICD loader, C and C++
+# headers, clinfo. Libraries: GLFW, glm, Dear ImGui 1.86, OpenImageIO (+ opencv-core, which its
+# CMake config names), gemmi (+ PEGTL and zlib, which its headers use), nlohmann-json, CLI11.
+# Tests: GoogleTest, Google Benchmark, Xvfb + xauth (xvfb-run) + xdotool + Mesa + ImageMagick
+# (screenshots) for the studio, matplotlib for plots; structure files that Debian ships as test
+# data (pdbfixer, pymol-data, freesasa, prody-tests); numpy, scipy and PIL for the Feature
+# Congestion reference (tests/reference/), whose test images include matplotlib's sample
+# photograph; DejaVu for the clutter-zoom contact sheet. (procps, which cmake depends on, and
+# coreutils, util-linux, mawk, libc-bin from the base system cover the tests' shell tools.)
 packages=(
     cmake make g++ pkg-config
     pocl-opencl-icd ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers clinfo

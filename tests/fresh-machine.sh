@@ -163,6 +163,24 @@ trap cleanup EXIT
 trap 'echo "fresh-machine: interrupted" >&2; exit 130' INT
 trap 'echo "fresh-machine: terminated" >&2; exit 143' TERM
 
+# run_logged LOG COMMAND...: COMMAND's output to stdout and to LOG, its exit status in
+# $cmd_status. It runs in the background and is waited for, so that TERM or Ctrl-C reach this
+# script's traps at once (bash runs traps only after a foreground command ends); the cleanup
+# then stops what it left in the root.
+cmd_status=0
+run_logged() {
+    local log=$1
+    shift
+    set +e
+    (
+        "$@" 2>&1 | tee "$log"
+        exit "${PIPESTATUS[0]}"
+    ) &
+    wait "$!"
+    cmd_status=$?
+    set -e
+}
+
 summary=()
 stage_start=0
 stage() { # NAME: starts a stage, ending the previous one
@@ -187,18 +205,21 @@ echo "fresh-machine: repository $repo at $rev"
 echo "fresh-machine: mirror $mirror (from the host's apt sources); root $root"
 
 stage "debootstrap"
-if [ -z "$tarball" ]; then
-    debootstrap --variant=minbase bookworm "$root" "$mirror"
-else
-    if [ ! -s "$tarball" ]; then
-        echo "fresh-machine: making the debootstrap tarball $tarball"
-        debootstrap --variant=minbase --make-tarball="$tarball.part" bookworm "$work/tarball-tmp" "$mirror"
-        mv "$tarball.part" "$tarball"
-        rm -rf --one-file-system "$work/tarball-tmp"
-    fi
-    echo "fresh-machine: unpacking $tarball"
-    debootstrap --variant=minbase --unpack-tarball="$tarball" bookworm "$root" "$mirror"
+if [ -n "$tarball" ] && [ ! -s "$tarball" ]; then
+    echo "fresh-machine: making the debootstrap tarball $tarball"
+    run_logged "$work/tarball.log" debootstrap --variant=minbase --make-tarball="$tarball.part" bookworm \
+        "$work/tarball-tmp" "$mirror"
+    [ "$cmd_status" -eq 0 ] || die "debootstrap --make-tarball failed (exit $cmd_status, mirror $mirror)"
+    mv "$tarball.part" "$tarball"
+    rm -rf --one-file-system "$work/tarball-tmp"
 fi
+if [ -n "$tarball" ]; then
+    echo "fresh-machine: unpacking $tarball"
+    run_logged "$work/debootstrap.log" debootstrap --variant=minbase --unpack-tarball="$tarball" bookworm "$root" "$mirror"
+else
+    run_logged "$work/debootstrap.log" debootstrap --variant=minbase bookworm "$root" "$mirror"
+fi
+[ "$cmd_status" -eq 0 ] || die "debootstrap failed (exit $cmd_status, mirror $mirror; see the lines above)"
 
 stage "configure"
 {
@@ -237,10 +258,8 @@ in_root() { # COMMAND: runs COMMAND with bash in /root/semshade inside the root
 }
 
 stage "./setup.sh"
-set +e
-in_root './setup.sh' 2>&1 | tee "$work/setup.log"
-run_status=${PIPESTATUS[0]}
-set -e
+run_logged "$work/setup.log" in_root './setup.sh'
+run_status=$cmd_status
 echo "fresh-machine: ./setup.sh exit status $run_status"
 
 stage "png check"
@@ -283,16 +302,17 @@ stage "./setup.sh --test"
 # In its own network namespace: a chroot shares the host's abstract unix sockets, so the
 # tests' "xvfb-run -a" could pick an X display number that a host Xvfb holds (and a host
 # test could collide with ours). apt is not needed here: ./setup.sh installed everything.
-set +e
-unshare --net /bin/sh -c 'ip link set lo up 2>/dev/null; exec "$@"' sh \
+run_logged "$work/test.log" unshare --net /bin/sh -c 'ip link set lo up 2>/dev/null; exec "$@"' sh \
     env -i HOME=/root USER=root LOGNAME=root SHELL=/bin/bash TERM=dumb \
     PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
-    "$(command -v chroot)" "$root" /bin/bash -c 'cd /root/semshade && ./setup.sh --test' 2>&1 | tee "$work/test.log"
-test_status=${PIPESTATUS[0]}
-set -e
+    "$(command -v chroot)" "$root" /bin/bash -c 'cd /root/semshade && ./setup.sh --test'
+test_status=$cmd_status
 echo "fresh-machine: ./setup.sh --test exit status $test_status"
 
 stage "ctest check"
+# The studio's idle CPU, from the suite's own log (before "ctest -N" replaces that log).
+idle=$(grep -h 'CPU while converged' "$root/root/semshade/build/Testing/Temporary/LastTest.log" 2>/dev/null || true)
+[ -z "$idle" ] || echo "fresh-machine: $idle"
 ctest_line=$(grep -E '^[0-9]+% tests passed, [0-9]+ tests? failed out of [0-9]+' "$work/test.log" | tail -1 || true)
 total=$(in_root 'ctest --test-dir build -N 2>/dev/null' | sed -n 's/^Total Tests: \([0-9]*\)$/\1/p' || true)
 ctest_ok=0
@@ -302,8 +322,6 @@ if [[ $ctest_line =~ ^100%\ tests\ passed,\ 0\ tests\ failed\ out\ of\ ([0-9]+)$
     ctest_ok=1
 fi
 echo "fresh-machine: ctest summary: ${ctest_line:-none} (ctest -N lists ${total:-no} tests)"
-idle=$(grep -h 'CPU while converged' "$root/root/semshade/build/Testing/Temporary/LastTest.log" 2>/dev/null || true)
-[ -z "$idle" ] || echo "fresh-machine: $idle"
 stage_end
 
 echo "fresh-machine: ---- summary ($rev) ----"
@@ -313,6 +331,7 @@ echo "fresh-machine: ./setup.sh exit status $run_status"
 echo "fresh-machine: png: $png_line"
 echo "fresh-machine: ./setup.sh --test exit status $test_status"
 echo "fresh-machine: ctest: ${ctest_line:-no summary line}"
+[ -z "$idle" ] || echo "fresh-machine: $idle"
 failed=()
 [ "$run_status" -eq 0 ] || failed+=("./setup.sh exited $run_status")
 [ "$png_status" -eq 0 ] || failed+=("build/semshade.png: $png_line")
