@@ -66,15 +66,17 @@ has "$WORK/r.err" "refine" '^semshade: refining: [0-9]+ frames, estimated error 
 "$BIN" info --scene 'builtin:spheres?atoms=2000' >/dev/null 2>"$WORK/info.err" || fail "info failed"
 has "$WORK/info.err" "info" '^semshade: building builtin:spheres: '
 
-# (5) A terminal: script(1) gives the command a pty; the final lines arrive there too.
-if command -v script >/dev/null 2>&1; then
+# (5) A terminal: script(1) (util-linux's bsdutils, in every Debian) gives the command a pty; the
+# final lines arrive there too.
+command -v script >/dev/null 2>&1 || fail "script(1) is missing: the terminal case cannot run"
+{
     SEMSHADE_CACHE_DIR="$WORK/cache-tty" script -qec "'$BIN' render --scene 'builtin:spheres?atoms=2000' --width 64 --height 48 --out '$WORK/t.png'" /dev/null >"$WORK/tty.log" 2>&1
     tr -d '\r' <"$WORK/tty.log" | sed 's/\x1b\[K//g' >"$WORK/tty.txt"
     has "$WORK/tty.txt" "terminal" 'semshade: compiling kernels/gbuffer\.cl \[LANES=[0-9]+\]: [0-9.]+ s'
     has "$WORK/tty.txt" "terminal" 'wrote .*t\.png'
     SEMSHADE_CACHE_DIR="$WORK/cache-tty-q" script -qec "'$BIN' render -q --scene 'builtin:spheres?atoms=2000' --width 64 --height 48 --out '$WORK/t.png'" /dev/null >"$WORK/ttyq.log" 2>&1
     grep -q 'semshade: ' "$WORK/ttyq.log" && fail "terminal -q: progress printed: $(cat "$WORK/ttyq.log")"
-fi
+}
 
 # (6) warm-kernels launches every render kernel; with -q its stderr stays empty.
 kernels=$(grep -hE '^(__)?kernel ' "$SRC"/kernels/*.cl | sed 's/(.*//' | awk '{print $NF}' | grep -vc '^roofline_')
