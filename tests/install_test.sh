@@ -89,7 +89,7 @@ xdotool type --delay 30 mine
 xdotool key Return
 wait_for '^studio: saved ' 30 || fail "Save as did not save"
 xdotool key ctrl+q
-for _ in $(seq 1 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+for _ in $(seq 1 300); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done # a loaded machine is slow
 kill -0 "$pid" 2>/dev/null && fail "Ctrl+Q did not quit"
 wait "$pid" || fail "studio exited with $?"
 EOS

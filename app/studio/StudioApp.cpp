@@ -580,7 +580,13 @@ void StudioApp::handleShortcuts() {
     for (const KeyPress& k : presses)
         enterPressed_ |= k.key == GLFW_KEY_ENTER || k.key == GLFW_KEY_KP_ENTER;
     ImGuiIO& io = ImGui::GetIO();
-    if (io.WantTextInput || ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) return;
+    if (ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) return; // a dialog has the keys
+    // Ctrl+Q quits from a text field too: no text field uses it, and WantTextInput is a frame
+    // old, so the first key after a dialog closed would otherwise be lost (quitting still
+    // asks before unsaved changes are discarded).
+    for (const KeyPress& k : presses)
+        if (k.key == GLFW_KEY_Q && (k.mods & GLFW_MOD_CONTROL) != 0) glfwSetWindowShouldClose(window_, GLFW_TRUE);
+    if (io.WantTextInput) return;
     for (const KeyPress& k : presses) {
         const bool ctrl = (k.mods & GLFW_MOD_CONTROL) != 0, shift = (k.mods & GLFW_MOD_SHIFT) != 0;
         if (ctrl) {
@@ -590,7 +596,6 @@ void StudioApp::handleShortcuts() {
             if (k.key == GLFW_KEY_S && shift) {
                 openSaveAs();
             }
-            if (k.key == GLFW_KEY_Q) glfwSetWindowShouldClose(window_, GLFW_TRUE);
             continue;
         }
         // Arrows orbit 5 degrees, as a drag in the arrow's direction would.
