@@ -238,6 +238,11 @@ bind() { # host path, mounted at the same path in the root
     mount --bind "$1" "$root$1"
     mount --make-private "$root$1"
 }
+# The root is a mount point of its own, as / is on a real machine (and in systemd-nspawn): tests
+# that make a private mount namespace (the install test) change the propagation of /, which
+# fails on a plain directory.
+mount --bind "$root" "$root"
+mount --make-private "$root"
 bind /proc
 bind /sys
 bind /dev

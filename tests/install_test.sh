@@ -104,6 +104,8 @@ saved=$(sed -n 's/^studio: saved //p' "$tmp/studio.txt" | head -1)
 EOF
 chmod +x "$tmp/inside.sh"
 if [ "$(id -u)" -eq 0 ]; then ns=(unshare --mount --propagation private); else ns=(unshare --map-root-user --mount --propagation private); fi
+"${ns[@]}" true 2>/dev/null ||
+    fail "cannot make a private mount namespace (${ns[*]}); in a chroot, / must be a mount point (mount --bind ROOT ROOT)"
 "${ns[@]}" "$tmp/inside.sh" "$src" "$build" "$prefix" "$tmp" || fail "run with the trees hidden"
 (cd "$prefix/share/semshade/presets" && sha256sum --quiet -c "$tmp/presets.sha256") || fail "installed presets were changed"
 echo "install_test: ok (prefix $prefix, source and build trees hidden)"
