@@ -88,8 +88,13 @@ wait_for '^studio: edit add view: view' 10 || fail "Add current view did not add
 xdotool mousemove 760 400; sleep 0.3
 xdotool key Left Left Left
 sleep 1
+m=$(mark)
 click 566 875                         # go (row 1)
 wait_for '^studio: view view' 10 || fail "go did not move to the view"
+# The drag below starts from rest: a slow first frame of the new view (PoCL compiling a kernel
+# variant for it) would otherwise still be rendering through the whole drag, and its previews,
+# each superseded by the next, would never be drawn.
+wait_new "$m" "^studio: frame [0-9]* .* converged" 300 || fail "the view did not converge"
 
 # Previews: while a drag orbits the camera the frames are previews (preview.scale 0.5 of the
 # viewport, one frame each, no refinement); once it rests, the full size refines again.
