@@ -104,6 +104,7 @@ expect_exit 2 "--occlusion-samples 999;[0, 256]" "${R[@]}" --occlusion-samples 9
 expect_exit 2 "--light-key-color;'#12345' is not #rrggbb" "${R[@]}" --light-key-color '#12345'
 expect_exit 2 "--shading;'fancy';{semantic|ssdo|ssao|flat}" "${R[@]}" --shading fancy
 expect_exit 1 "$WORK/missing.json;no such file" info --scene "$WORK/missing.json"
+expect_exit 2 "semantik;did you mean 'semantic'?" preset check semantik
 
 # Usage errors (CLI11).
 expect_error "--bogus" "${R[@]}" --bogus

@@ -1,6 +1,7 @@
 // semshade preset list | check PRESET... | diff A B: list the user and shipped presets, validate
 // presets against the parameter table, and show which parameters and region flags two presets
 // set differently. PRESET is a file or a preset name, as for render --preset.
+#include "CliUtil.hpp"
 #include "Commands.hpp"
 #include "preset/ParameterTable.hpp"
 #include "io/OneLine.hpp"
@@ -19,7 +20,7 @@ std::filesystem::path resolvePresetArg(const std::string& arg) {
     try {
         return resolvePreset(arg);
     } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(arg + ": " + e.what());
+        throw UsageError(arg + ": " + e.what()); // a name that is no preset: usage, as for --preset
     }
 }
 
