@@ -16,6 +16,7 @@ add_executable(semshade_tests
   shadow_test.cpp
   structure_test.cpp
   fuzz_replay_test.cpp
+  input_limits_test.cpp
   fuzz/LoaderFuzz.cpp
   preset_library_test.cpp
   progress_test.cpp
@@ -31,8 +32,12 @@ target_include_directories(semshade_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${
 set(SEMSHADE_TEST_ENV "SEMSHADE_CACHE_DIR=${CMAKE_BINARY_DIR}/kernel-cache;POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
 include(GoogleTest)
 gtest_discover_tests(semshade_tests PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}" DISCOVERY_TIMEOUT 60)
-add_test(NAME cli_errors COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_errors.sh $<TARGET_FILE:semshade>)
-set_tests_properties(cli_errors PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}")
+add_test(NAME cli_runs COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_runs.sh $<TARGET_FILE:semshade>)
+set_tests_properties(cli_runs PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}")
+# The table of bad inputs (tests/bad_inputs/*.tsv): one row a command that must fail with one
+# line naming the culprit, a given exit status, and no file written or changed.
+add_test(NAME bad_inputs COMMAND ${CMAKE_SOURCE_DIR}/tests/bad_inputs/run.sh $<TARGET_FILE:semshade>)
+set_tests_properties(bad_inputs PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}" TIMEOUT 1200)
 # cmake --install into a temporary prefix, then render, list presets and save a user preset
 # from the studio with the source and build trees hidden (a private mount namespace).
 add_test(NAME install COMMAND ${CMAKE_SOURCE_DIR}/tests/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})

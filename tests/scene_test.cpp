@@ -455,7 +455,7 @@ TEST(SceneHiv, DeterministicForASeedAndAtomsApart) {
 }
 
 TEST(SceneHiv, ParametersAreValidated) {
-    EXPECT_NE(errorOf([] { loadScene("builtin:hiv?scale=5"); }).find("scale=5 is outside"), std::string::npos);
+    EXPECT_NE(errorOf([] { loadScene("builtin:hiv?scale=5"); }).find("scale='5' is outside"), std::string::npos);
     EXPECT_NE(errorOf([] { loadScene("builtin:hiv?cut=2"); }).find("cut"), std::string::npos);
     EXPECT_NE(errorOf([] { loadScene("builtin:hiv?frob=1"); }).find("known: scale, seed, cut, plasma_atom_volume"),
               std::string::npos);

@@ -375,7 +375,7 @@ int runAccuracyBench(AccuracyOptions o) {
 
     cl::Context ctx(cl::selectDevice(o.device));
     ctx.setProgress(&progress());
-    const Scene scene = loadScene(o.scene, &progress());
+    const Scene scene = loadSceneReporting(o.scene);
     scene.validate();
     std::printf("device: %s | %s\nscene: %s (%llu atoms)\n", ctx.device().platformName.c_str(),
                 ctx.device().name.c_str(), o.scene.c_str(),
@@ -617,6 +617,7 @@ Action addAccuracyBenchCommand(CLI::App& bench) {
         ->capture_default_str();
     a->add_option("--reference-mode", o->referenceMode, "What counts as occlusion in the reference (see README)")
         ->type_name("{matched|hit|unbounded}")
+        ->check(CLI::IsMember({"matched", "hit", "unbounded"}))
         ->capture_default_str();
     a->add_option("--converged-frames", o->convergedFrames,
                   "Sample sets (x 64 per radius) of the converged frame")

@@ -87,7 +87,7 @@ int runLodBench(const LodBenchOptions& o) {
     cl::Context ctx(cl::selectDevice(o.device));
     ctx.setProgress(&progress());
     const auto loadStart = std::chrono::steady_clock::now();
-    const Scene scene = loadScene(o.scene, &progress());
+    const Scene scene = loadSceneReporting(o.scene);
     const double loadMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - loadStart).count();
     std::printf("device: %s | %s\n", ctx.device().platformName.c_str(), ctx.device().name.c_str());
@@ -159,7 +159,10 @@ Action addLodBenchCommand(CLI::App& bench) {
     c->add_option("--width", o->width, "Image width in pixels")->capture_default_str();
     c->add_option("--height", o->height, "Image height in pixels")->capture_default_str();
     c->add_option("--runs", o->runs, "Timed frames per stage and setting (>= 5)")->capture_default_str();
-    c->add_option("--quality", o->quality, "Quality level: low|medium|high|ultra")->capture_default_str();
+    c->add_option("--quality", o->quality, "Quality level")
+        ->type_name("{low|medium|high|ultra}")
+        ->check(CLI::IsMember({"low", "medium", "high", "ultra"}))
+        ->capture_default_str();
     c->add_option("--lod-pixels", o->lodPixels, "Override lod.pixels of the presets (px)");
     addDeviceOption(*c, o->device);
     addQuietOption(*c);

@@ -75,7 +75,7 @@ int runMotionBench(const MotionOptions& o) {
     const Quality quality = parseQuality(o.quality);
     cl::Context ctx(cl::selectDevice(o.device));
     ctx.setProgress(&progress());
-    const Scene scene = loadScene(o.scene, &progress());
+    const Scene scene = loadSceneReporting(o.scene);
     std::printf("device: %s | %s\nscene: %s (%llu atoms)\n", ctx.device().platformName.c_str(),
                 ctx.device().name.c_str(), o.scene.c_str(), static_cast<unsigned long long>(scene.atomCount()));
     const Roofline roof = measureRoofline(ctx);
@@ -140,7 +140,10 @@ Action addMotionBenchCommand(CLI::App& bench) {
     c->add_option("--frames", o->frames, "Moving frames per mode and stage (>= 5)")->capture_default_str();
     c->add_option("--degrees", o->degreesPerFrame, "Orbit step per frame")->capture_default_str();
     c->add_option("--max-refine", o->maxRefine, "Refinement frame limit at rest")->capture_default_str();
-    c->add_option("--quality", o->quality, "Quality level: low|medium|high|ultra")->capture_default_str();
+    c->add_option("--quality", o->quality, "Quality level")
+        ->type_name("{low|medium|high|ultra}")
+        ->check(CLI::IsMember({"low", "medium", "high", "ultra"}))
+        ->capture_default_str();
     addDeviceOption(*c, o->device);
     addQuietOption(*c);
     return [o] { return runMotionBench(*o); };

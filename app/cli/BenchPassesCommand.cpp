@@ -65,7 +65,7 @@ int runPassesBench(const PassesOptions& o) {
     if (o.runs < 5) throw UsageError("--runs must be at least 5");
     cl::Context ctx(cl::selectDevice(o.device));
     ctx.setProgress(&progress());
-    const Scene scene = loadScene(o.scene, &progress());
+    const Scene scene = loadSceneReporting(o.scene);
     std::printf("device: %s | %s\nscene: %s (%llu atoms)\n", ctx.device().platformName.c_str(),
                 ctx.device().name.c_str(), o.scene.c_str(),
                 static_cast<unsigned long long>(scene.atomCount()));

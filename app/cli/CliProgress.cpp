@@ -1,5 +1,9 @@
 #include "CliProgress.hpp"
 
+#include "io/OneLine.hpp"
+#include "scene/SceneSource.hpp"
+
+#include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <string>
@@ -32,6 +36,12 @@ ProgressSink& progress() {
         return std::make_unique<ProgressSink>(o);
     }();
     return *sink;
+}
+
+Scene loadSceneReporting(const std::string& spec) {
+    Scene scene = loadScene(spec, &progress());
+    for (const std::string& w : scene.warnings) std::fprintf(stderr, "semshade: warning: %s\n", io::oneLine(w).c_str());
+    return scene;
 }
 
 } // namespace semshade::cli

@@ -3,8 +3,10 @@
 #pragma once
 
 #include "io/Progress.hpp"
+#include "scene/Scene.hpp"
 
 #include <CLI/CLI.hpp>
+#include <string>
 
 namespace semshade::cli {
 
@@ -16,5 +18,10 @@ bool quiet();
 /// first use. SEMSHADE_PROGRESS_MIN_SECONDS replaces the 1 s under which a step prints nothing
 /// (0 shows every step; the CLI tests use it, as timings are no test's business).
 ProgressSink& progress();
+
+/// loadScene with progress(), then each of the scene's warnings (a recipe packed with
+/// ?partial=1 that placed fewer than it asked) as a "semshade: warning: ..." line on stderr,
+/// --quiet or not: a warning is a result, not progress.
+Scene loadSceneReporting(const std::string& spec);
 
 } // namespace semshade::cli

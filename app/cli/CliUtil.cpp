@@ -130,7 +130,8 @@ void addSettingsOptions(CLI::App& cmd, SettingsFlags& flags) {
                    "Preset JSON file, or the name of a user or shipped preset (see 'semshade preset list')")
         ->type_name("NAME|FILE");
     cmd.add_option("--quality", flags.quality, "Sample counts, march steps and blur radii")
-        ->type_name("{low|medium|high|ultra}");
+        ->type_name("{low|medium|high|ultra}")
+        ->check(CLI::IsMember({"low", "medium", "high", "ultra"}));
     // One flag per parameter of the table; applied last, validated by the table.
     for (const auto& def : parameterTable()) {
         const std::string name(def.name);

@@ -266,7 +266,7 @@ int runClutterZoom(const ExperimentOptions& o) {
 
     std::printf("clutter-zoom: loading %s\n", o.scene.c_str());
     std::fflush(stdout);
-    const Scene scene = loadScene(o.scene, &progress());
+    const Scene scene = loadSceneReporting(o.scene);
     scene.validate();
     cl::Context ctx(cl::selectDevice(o.device));
     ctx.setProgress(&progress());

@@ -52,7 +52,7 @@ struct LoadedScene {
 
 LoadedScene load(const std::string& spec) {
     const auto t0 = std::chrono::steady_clock::now();
-    LoadedScene l{loadScene(spec, &progress()), 0.0};
+    LoadedScene l{loadSceneReporting(spec), 0.0};
     l.scene.validate();
     l.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return l;

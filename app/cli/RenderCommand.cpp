@@ -64,8 +64,8 @@ int runRender(const RenderOptions& o) {
     // Validate everything cheap before touching a device or allocating a frame.
     for (const auto& [flag, value] : {std::pair{"--width", o.width}, std::pair{"--height", o.height}})
         if (value < 1 || value > kMaxSide)
-            throw std::invalid_argument(std::string(flag) + " " + std::to_string(value) + ": must be 1.." +
-                                        std::to_string(kMaxSide) + " pixels");
+            throw UsageError(std::string(flag) + " " + std::to_string(value) + ": must be 1.." +
+                             std::to_string(kMaxSide) + " pixels");
     if ((long long)o.width * o.height > kMaxPixels)
         throw UsageError("--width x --height " + std::to_string(o.width) + "x" +
                                     std::to_string(o.height) + ": at most " + std::to_string(kMaxPixels) +
@@ -121,14 +121,27 @@ int runRender(const RenderOptions& o) {
         if (!o.viewDirOpt->count())
             camSpec.viewDir = glm::dvec3(it->viewDir[0], it->viewDir[1], it->viewDir[2]);
         if (!o.upOpt->count()) camSpec.up = glm::dvec3(it->up[0], it->up[1], it->up[2]);
+        // One of the two came from the bookmark: makeCamera's "--up ... --view-dir" would name a
+        // flag the user did not give.
+        const Vec3f view{float(camSpec.viewDir.x), float(camSpec.viewDir.y), float(camSpec.viewDir.z)};
+        const Vec3f up{float(camSpec.up.x), float(camSpec.up.y), float(camSpec.up.z)};
+        if (o.viewDirOpt->count() != o.upOpt->count() && upViewSine(view, up) < kMinUpViewSine)
+            throw UsageError(o.viewDirOpt->count() ? "--view-dir " + o.viewDir + ": parallel to the up direction of --bookmark " +
+                                                         o.bookmark + " (give --up too)"
+                                                   : "--up " + o.up + ": parallel to the view direction of --bookmark " +
+                                                         o.bookmark + " (give --view-dir too)");
     }
 
     // Camera flags and the device fail here, before seconds of scene building (and its
     // progress lines) come ahead of the one-line error. makeCamera's checks need no scene.
-    makeCamera(makeSphereScene(), camSpec, o.width, o.height);
+    try {
+        makeCamera(makeSphereScene(), camSpec, o.width, o.height);
+    } catch (const std::invalid_argument& e) {
+        throw UsageError(e.what()); // camera flags only: a usage error
+    }
     const cl::DeviceInfo device = cl::selectDevice(o.device);
 
-    const Scene scene = loadScene(withStructureFlags(o.scene, o.structure), &progress());
+    const Scene scene = loadSceneReporting(withStructureFlags(o.scene, o.structure));
     scene.validate();
     const Camera camera = makeCamera(scene, camSpec, o.width, o.height);
 

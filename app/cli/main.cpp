@@ -4,6 +4,7 @@
 #include "CliUtil.hpp"
 #include "Commands.hpp"
 #include "io/DidYouMean.hpp"
+#include "io/OneLine.hpp"
 
 #include <cstdio>
 #include <exception>
@@ -39,18 +40,20 @@ int main(int argc, char** argv) {
             deepest = deepest->get_subcommands().front();
             command += " " + deepest->get_name();
         }
-        std::fprintf(stderr, "semshade: error: %s (see '%s --help')\n", semshade::cli::usageMessage(*deepest, e).c_str(),
-                     command.c_str());
+        std::fprintf(stderr, "semshade: error: %s (see '%s --help')\n",
+                     semshade::io::oneLine(semshade::cli::usageMessage(*deepest, e)).c_str(), command.c_str());
         return 2;
     }
     try {
         for (auto& [cmd, action] : actions)
             if (cmd->parsed()) return action();
     } catch (const semshade::cli::UsageError& e) {
-        std::fprintf(stderr, "semshade: error: %s\n", e.what());
+        // oneLine: the last guard of "one line, no terminal control, valid UTF-8" for messages
+        // that quote user input or a library's text.
+        std::fprintf(stderr, "semshade: error: %s\n", semshade::io::oneLine(e.what()).c_str());
         return 2;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "semshade: error: %s\n", e.what());
+        std::fprintf(stderr, "semshade: error: %s\n", semshade::io::oneLine(e.what()).c_str());
         return 1;
     } catch (...) {
         std::fprintf(stderr, "semshade: error: unknown exception\n");

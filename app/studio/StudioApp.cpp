@@ -3,6 +3,7 @@
 
 #include "Panels.hpp"
 #include "io/Image.hpp"
+#include "io/InputFile.hpp"
 #include "preset/ParameterTable.hpp"
 #include "preset/Preset.hpp"
 #include "preset/PresetLibrary.hpp"
@@ -65,6 +66,7 @@ StudioApp::StudioApp(StudioOptions options) : options_(std::move(options)) {
         Scene s = loadScene(options_.scene);
         s.validate();
         scene_ = std::make_shared<const Scene>(std::move(s));
+        for (const auto& w : scene_->warnings) addMessage("warning: " + w);
     } catch (const std::exception& e) {
         error = std::string("scene: ") + e.what();
         scene_ = std::make_shared<const Scene>(makeSphereScene());
@@ -174,9 +176,7 @@ bool StudioApp::loadPresetFile(const std::filesystem::path& path) {
         (void)RegionLevels(*scene_, s); // thresholds/levels must fit this scene
         setDocument(s, path, true);
         addMessage("loaded " + path.string());
-        for (const auto& p : unknownPaths_)
-            addMessage("region flags for '" + p + "' name no node of " + scene_->name +
-                       " (kept, written back)");
+        reportUnknownRegionPaths();
         return true;
     } catch (const std::exception& e) {
         error = e.what();
@@ -294,9 +294,21 @@ bool StudioApp::pollSceneLoad() {
     adopt(settings_, std::move(levels));
     addMessage("opened scene " + spec + " (" + std::to_string(scene_->instances.size()) + " instances, " +
                std::to_string(scene_->nodes.size()) + " compartments)");
-    for (const auto& p : unknownPaths_)
-        addMessage("region flags for '" + p + "' name no node of " + scene_->name + " (kept, written back)");
+    for (const auto& w : scene_->warnings) addMessage("warning: " + w);
+    reportUnknownRegionPaths();
     return true;
+}
+
+void StudioApp::reportUnknownRegionPaths() {
+    // One message for all: a preset made for another scene can name tens of thousands of paths.
+    if (unknownPaths_.empty()) return;
+    std::string names;
+    const size_t shown = std::min<size_t>(unknownPaths_.size(), 3);
+    for (size_t i = 0; i < shown; ++i) names += (i ? ", '" : "'") + io::quoteForMessage(unknownPaths_[i], 60) + "'";
+    if (unknownPaths_.size() > shown) names += " and " + std::to_string(unknownPaths_.size() - shown) + " more";
+    addMessage("region flags for " + std::to_string(unknownPaths_.size()) + " path" +
+               (unknownPaths_.size() == 1 ? "" : "s") + " name no node of " + scene_->name + " (kept, written back): " +
+               names);
 }
 
 void StudioApp::rebuildLevels() {

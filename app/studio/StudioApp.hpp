@@ -182,6 +182,8 @@ class StudioApp {
     uint64_t settingsVersion_ = 1;
     std::unique_ptr<RegionLevels> levels_;
     std::vector<std::string> unknownPaths_;
+    /// The region-flag paths of the preset that name no node of this scene, as one message.
+    void reportUnknownRegionPaths();
 
     // Last submitted request, to submit only on change.
     struct Submitted {

@@ -1,3 +1,5 @@
+// Reading user files with limits (InputFile.hpp): regular-file and size checks, gzip inflation
+// with an output cap, the JSON nesting pre-scan and message quoting.
 #include "io/InputFile.hpp"
 
 #include "io/OneLine.hpp"
@@ -6,6 +8,7 @@
 #include <stdexcept>
 #include <system_error>
 #include <vector>
+#include <zlib.h>
 
 namespace semshade::io {
 namespace fs = std::filesystem;
@@ -59,7 +62,7 @@ std::string pathAtDepth(const std::string& text, size_t limit) {
 
 } // namespace
 
-std::string readInputFile(const fs::path& path, const std::string& what, uint64_t maxBytes) {
+uint64_t checkInputFile(const fs::path& path, const std::string& what, uint64_t maxBytes) {
     const std::string label = what + " " + quoteForMessage(path.string(), 200);
     std::error_code ec;
     const fs::file_status st = fs::status(path, ec);
@@ -77,12 +80,56 @@ std::string readInputFile(const fs::path& path, const std::string& what, uint64_
     if (size > maxBytes)
         throw std::invalid_argument(label + ": " + std::to_string(size) + " bytes, more than the limit of " +
                                     std::to_string(maxBytes) + " bytes");
+    return size;
+}
+
+std::string readInputFile(const fs::path& path, const std::string& what, uint64_t maxBytes) {
+    const uint64_t size = checkInputFile(path, what, maxBytes);
+    const std::string label = what + " " + quoteForMessage(path.string(), 200);
     std::ifstream in(path, std::ios::binary);
     if (!in) throw std::invalid_argument(label + ": cannot open for reading");
     std::string text(size_t(size), '\0');
     in.read(text.data(), std::streamsize(size));
     if (in.gcount() != std::streamsize(size)) throw std::invalid_argument(label + ": read failed");
     return text;
+}
+
+std::string readMaybeGzippedInputFile(const fs::path& path, const std::string& what, uint64_t maxBytes,
+                                      uint64_t maxInflated) {
+    std::string data = readInputFile(path, what, maxBytes);
+    if (data.size() < 2 || uint8_t(data[0]) != 0x1f || uint8_t(data[1]) != 0x8b) return data;
+    const std::string label = what + " " + quoteForMessage(path.string(), 200);
+    z_stream z{};
+    if (inflateInit2(&z, 15 + 32) != Z_OK) throw std::invalid_argument(label + ": cannot start zlib");
+    std::string out;
+    char buffer[1 << 16];
+    z.next_in = reinterpret_cast<Bytef*>(data.data());
+    z.avail_in = uInt(data.size());
+    int rc = Z_OK;
+    while (rc != Z_STREAM_END) {
+        z.next_out = reinterpret_cast<Bytef*>(buffer);
+        z.avail_out = sizeof buffer;
+        rc = inflate(&z, Z_NO_FLUSH);
+        if (rc != Z_OK && rc != Z_STREAM_END) {
+            const std::string why = rc == Z_BUF_ERROR ? "truncated" : (z.msg ? z.msg : "corrupt");
+            const uint64_t at = z.total_in;
+            inflateEnd(&z);
+            throw std::invalid_argument(label + ": gzip data " + why + " at byte " + std::to_string(at));
+        }
+        out.append(buffer, sizeof buffer - z.avail_out);
+        if (out.size() > maxInflated) {
+            inflateEnd(&z);
+            throw std::invalid_argument(label + ": inflates to more than the limit of " + std::to_string(maxInflated) +
+                                        " bytes");
+        }
+        // Concatenated members (gzip allows them): go on with the next one.
+        if (rc == Z_STREAM_END && z.avail_in > 0) {
+            inflateReset(&z);
+            rc = Z_OK;
+        }
+    }
+    inflateEnd(&z);
+    return out;
 }
 
 void checkJsonDepth(const std::string& text, const std::string& source) {
@@ -96,9 +143,14 @@ void checkJsonDepth(const std::string& text, const std::string& source) {
         } else if (c == '"') {
             inString = true;
         } else if (c == '[' || c == '{') {
-            if (++depth > size_t(kMaxJsonDepth))
-                throw std::invalid_argument(source + ": " + pathAtDepth(text, size_t(kMaxJsonDepth)) +
-                                            ": nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+            if (++depth > size_t(kMaxJsonDepth)) {
+                // The pointer to the 64th level can be kilobytes long: its start says where the
+                // nesting begins, its end which key repeats, the middle nothing.
+                std::string where = pathAtDepth(text, size_t(kMaxJsonDepth));
+                if (where.size() > 120) where = where.substr(0, 70) + "/.../" + where.substr(where.size() - 40);
+                throw std::invalid_argument(source + ": " + oneLine(where) + ": nested deeper than " +
+                                            std::to_string(kMaxJsonDepth) + " levels");
+            }
         } else if ((c == ']' || c == '}') && depth > 0) {
             --depth;
         }

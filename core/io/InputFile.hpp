@@ -12,9 +12,19 @@ namespace semshade::io {
 
 constexpr int kMaxJsonDepth = 64;
 
-/// The whole file; throws std::invalid_argument("<what> <path>: ...") when it does not exist, is
-/// not a regular file (saying what it is), is larger than maxBytes, or cannot be read.
+/// Throws std::invalid_argument("<what> <path>: ...") when the file does not exist, is not a
+/// regular file (saying what it is: a FIFO, a directory, a device, a symbolic link loop) or is
+/// larger than maxBytes; else returns its size. For readers that open the file themselves.
+uint64_t checkInputFile(const std::filesystem::path& path, const std::string& what, uint64_t maxBytes);
+
+/// The whole file, after checkInputFile; throws the same way when it cannot be read.
 std::string readInputFile(const std::filesystem::path& path, const std::string& what, uint64_t maxBytes);
+
+/// readInputFile, inflated when the file is gzip data (by its magic bytes, not its name):
+/// at most maxInflated bytes of output, and a corrupt or truncated stream is an error naming
+/// the file and the offset, never a shorter text.
+std::string readMaybeGzippedInputFile(const std::filesystem::path& path, const std::string& what,
+                                      uint64_t maxBytes, uint64_t maxInflated);
 
 /// Throws std::invalid_argument("<source>: <json path>: nested deeper than 64 levels") when
 /// `text` (JSON) nests arrays/objects deeper than kMaxJsonDepth; a linear scan, so it runs

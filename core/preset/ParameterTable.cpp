@@ -2,6 +2,7 @@
 #include "preset/ParameterTable.hpp"
 
 #include "io/DidYouMean.hpp"
+#include "io/InputFile.hpp"
 #include "passes/FrameInputs.hpp"
 
 #include <algorithm>
@@ -28,7 +29,7 @@ std::vector<ParamDef> buildTable() {
          "--shading"},
         {"levels.thresholds", K::FloatList, 0, 1e9, "Å", "Camera-to-scene-centre distances, descending, one per "
          "level; between two, both region sets are blended; empty: derived from the scene radius", {},
-         FIELD(thresholds)},
+         FIELD(thresholds), {}, /*strictlyDescending=*/true},
         {"levels.list", K::IntList, 0, 64, "", "Explicit level numbers (0..D compartment depth, D+1 molecules, "
          "D+2 atoms); empty: every level in order", {}, FIELD(levels)},
         {"lod.enabled", K::Bool, 0, 1, "", "Level of detail: far instances are drawn with coarser k-means sphere "
@@ -118,9 +119,9 @@ double parseDouble(const ParamDef& p, const std::string& text) {
     const char* end = begin + text.size();
     const auto [ptr, ec] = std::from_chars(begin, end, v);
     if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(v))
-        throw std::invalid_argument(std::string(p.name) + ": '" + text + "' is not a number");
+        throw std::invalid_argument(std::string(p.name) + ": '" + io::quoteForMessage(text) + "' is not a number");
     if (v < p.min || v > p.max)
-        throw std::invalid_argument(std::string(p.name) + ": " + text + " is outside " + p.rangeText());
+        throw std::invalid_argument(std::string(p.name) + ": " + io::quoteForMessage(text) + " is outside " + p.rangeText());
     return v;
 }
 
@@ -130,7 +131,7 @@ std::array<float, 3> parseHexColor(const ParamDef& p, const std::string& text) {
                              return std::isxdigit(static_cast<unsigned char>(c)) != 0;
                          });
     if (!shapeOk)
-        throw std::invalid_argument(std::string(p.name) + ": '" + text + "' is not #rrggbb or r,g,b (linear)");
+        throw std::invalid_argument(std::string(p.name) + ": '" + io::quoteForMessage(text) + "' is not #rrggbb or r,g,b (linear)");
     std::array<float, 3> v{};
     for (int i = 0; i < 3; ++i)
         v[size_t(i)] = float(decodeSrgb(std::stoi(text.substr(size_t(1 + 2 * i), 2), nullptr, 16) / 255.0));
@@ -197,19 +198,19 @@ void ParamDef::set(Settings& s, const std::string& text) const {
     case ParamKind::Float: *static_cast<float*>(f) = float(parseDouble(*this, text)); return;
     case ParamKind::Int: {
         const double v = parseDouble(*this, text);
-        if (v != std::floor(v)) throw std::invalid_argument(std::string(name) + ": " + text + " is not an integer");
+        if (v != std::floor(v)) throw std::invalid_argument(std::string(name) + ": " + io::quoteForMessage(text) + " is not an integer");
         *static_cast<int*>(f) = int(v);
         return;
     }
     case ParamKind::Bool:
         if (text == "true" || text == "1" || text == "on") *static_cast<bool*>(f) = true;
         else if (text == "false" || text == "0" || text == "off") *static_cast<bool*>(f) = false;
-        else throw std::invalid_argument(std::string(name) + ": '" + text + "' is not one of " + rangeText());
+        else throw std::invalid_argument(std::string(name) + ": '" + io::quoteForMessage(text) + "' is not one of " + rangeText());
         return;
     case ParamKind::Enum: {
         const auto it = std::find(enumNames.begin(), enumNames.end(), text);
         if (it == enumNames.end())
-            throw std::invalid_argument(std::string(name) + ": '" + text + "' is not one of " + rangeText());
+            throw std::invalid_argument(std::string(name) + ": '" + io::quoteForMessage(text) + "' is not one of " + rangeText());
         // Every Enum field is an int-sized scoped enum.
         *static_cast<int*>(f) = int(it - enumNames.begin());
         return;
@@ -223,7 +224,7 @@ void ParamDef::set(Settings& s, const std::string& text) const {
     case ParamKind::Direction: {
         const auto parts = splitCommas(text);
         if (parts.size() != 3)
-            throw std::invalid_argument(std::string(name) + ": '" + text + "' needs three comma-separated numbers");
+            throw std::invalid_argument(std::string(name) + ": '" + io::quoteForMessage(text) + "' needs three comma-separated numbers");
         std::array<float, 3> v{};
         for (int i = 0; i < 3; ++i) v[i] = float(parseDouble(*this, parts[i]));
         // Directions are stored as given (so presets round-trip) and normalised where used.
@@ -235,7 +236,16 @@ void ParamDef::set(Settings& s, const std::string& text) const {
     }
     case ParamKind::FloatList: {
         std::vector<float> v;
-        for (const auto& part : splitCommas(text)) v.push_back(float(parseDouble(*this, part)));
+        const std::vector<std::string> parts = splitCommas(text);
+        for (const auto& part : parts) v.push_back(float(parseDouble(*this, part)));
+        // Checked here, not where the list is used, so that `preset check` refuses what `render`
+        // would (and names the file and the element).
+        for (size_t i = 1; strictlyDescending && i < v.size(); ++i)
+            if (!(v[i] < v[i - 1]))
+                throw std::invalid_argument(std::string(name) + ": must be strictly descending, but element " +
+                                            std::to_string(i) + " (" + io::quoteForMessage(parts[i]) +
+                                            ") is not below element " + std::to_string(i - 1) + " (" +
+                                            io::quoteForMessage(parts[i - 1]) + ")");
         *static_cast<std::vector<float>*>(f) = v;
         return;
     }
@@ -243,7 +253,7 @@ void ParamDef::set(Settings& s, const std::string& text) const {
         std::vector<int> v;
         for (const auto& part : splitCommas(text)) {
             const double d = parseDouble(*this, part);
-            if (d != std::floor(d)) throw std::invalid_argument(std::string(name) + ": " + part + " is not an integer");
+            if (d != std::floor(d)) throw std::invalid_argument(std::string(name) + ": " + io::quoteForMessage(part) + " is not an integer");
             v.push_back(int(d));
         }
         *static_cast<std::vector<int>*>(f) = v;

@@ -24,6 +24,8 @@ struct ParamDef {
     void* (*field)(Settings&) = nullptr;
     /// A shorter command-line name ("--shading" for shading.mode); the derived one stays an alias.
     std::string_view shortFlag = {};
+    /// FloatList only: each element must be smaller than the one before (distance thresholds).
+    bool strictlyDescending = false;
 
     std::string flag() const; ///< "--occlusion-samples", or shortFlag when set
     /// Every command-line name: flag(), plus the derived one when shortFlag replaces it.

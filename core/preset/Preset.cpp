@@ -98,11 +98,11 @@ std::optional<bool> RegionFlagOverrides::*kFlagFields[] = {
     &RegionFlagOverrides::castsShadow, &RegionFlagOverrides::receivesShadow, &RegionFlagOverrides::visible};
 constexpr int kFlagCount = 5;
 
-void parseRegions(const Json& regions, const std::string& where, Settings& s) {
+void parseRegions(const nlohmann::json& regions, const std::string& where, Settings& s) {
     if (!regions.is_object()) throw std::invalid_argument(where + "/regions: expected an object keyed by hierarchy path");
     s.regionFlags.clear();
     for (const auto& [path, flags] : regions.items()) {
-        const std::string at = where + "/regions/" + path;
+        const std::string at = where + "/regions/" + io::quoteForMessage(path);
         if (!flags.is_object()) throw std::invalid_argument(at + ": expected an object of flags");
         RegionFlagOverrides o;
         for (const auto& [key, value] : flags.items()) {
@@ -161,6 +161,9 @@ void parseCamera(const Json& camera, const std::string& source, Settings& s) {
         bm.distance = b["distance"].get<double>();
         vec("view_dir", bm.viewDir);
         vec("up", bm.up);
+        // The same test as makeCamera's, so that `preset check` refuses what `render` would.
+        if (upViewSine(bm.viewDir, bm.up) < kMinUpViewSine)
+            throw std::invalid_argument(at + "/up: parallel to view_dir (a camera needs an up direction off its view)");
         s.bookmarks.push_back(bm);
     }
 }
@@ -206,8 +209,19 @@ void parseObject(const Json& obj, std::vector<std::string>& path, const std::str
 static Settings parsePresetText(const std::string& text, const std::string& source, Settings s) {
     io::checkJsonDepth(text, source); // before anything recurses over the tree
     Json j;
+    nlohmann::json regions; // sorted map: a region map of 300,000 paths parses in n log n
+    bool hasRegions = false;
     try {
-        j = Json::parse(text);
+        // The document keeps its key order (ordered_json), but an ordered object inserts in
+        // linear time, so "regions" is dropped from that parse and read by a second one.
+        j = Json::parse(text, [&](int depth, Json::parse_event_t event, Json& parsed) {
+            if (depth == 1 && event == Json::parse_event_t::key && parsed == "regions") {
+                hasRegions = true;
+                return false;
+            }
+            return true;
+        });
+        if (hasRegions) regions = nlohmann::json::parse(text)["regions"];
     } catch (const nlohmann::json::exception& e) { // syntax, and out_of_range for numbers like 1e999
         throw std::invalid_argument(source + ": invalid JSON: " + e.what());
     }
@@ -230,10 +244,7 @@ static Settings parsePresetText(const std::string& text, const std::string& sour
         parseCamera(rest["camera"], source, s);
         rest.erase("camera");
     }
-    if (rest.contains("regions")) {
-        parseRegions(rest["regions"], source + ": ", s);
-        rest.erase("regions");
-    }
+    if (hasRegions) parseRegions(regions, source + ": ", s);
     std::vector<std::string> path;
     parseObject(rest, path, source, s);
     return s;
@@ -260,13 +271,17 @@ std::string presetToJson(const Settings& s) {
         (*node)[parts.back()] = valueJson(def, s);
     }
     Json regions = Json::object();
+    // ordered_map's operator[] searches linearly; the keys of a std::map are unique and sorted,
+    // so they go straight onto the vector it is made of (linear, not quadratic, in the regions).
+    auto& entries = static_cast<std::vector<std::pair<const std::string, Json>>&>(regions.get_ref<Json::object_t&>());
+    entries.reserve(s.regionFlags.size());
     for (const auto& [path, o] : s.regionFlags) {
         Json flags = Json::object();
         for (int i = 0; i < kFlagCount; ++i)
             if (o.*kFlagFields[i]) flags[kFlagNames[i]] = *(o.*kFlagFields[i]);
-        regions[path] = flags;
+        entries.emplace_back(path, std::move(flags));
     }
-    j["regions"] = regions;
+    j["regions"] = std::move(regions);
     Json marks = Json::array();
     for (const auto& b : s.bookmarks)
         marks.push_back({{"name", b.name},

@@ -1,7 +1,8 @@
 #include "preset/PresetLibrary.hpp"
 
-#include "io/InstallPaths.hpp"
 #include "io/DidYouMean.hpp"
+#include "io/InputFile.hpp"
+#include "io/InstallPaths.hpp"
 
 #include <algorithm>
 #include <fstream>
@@ -67,7 +68,7 @@ fs::path resolvePreset(const std::string& arg) {
     std::vector<std::string> names;
     for (const auto& e : listPresets()) names.push_back(e.name);
     const std::string close = io::closestName(stemOf(fs::path(arg).filename().string()), names);
-    throw std::invalid_argument("no such file or preset '" + arg + "'" +
+    throw std::invalid_argument("no such file or preset '" + io::quoteForMessage(arg, 200) + "'" +
                                 (close.empty() ? "" : " (did you mean '" + close + "'?)") +
                                 "; 'semshade preset list' shows the presets");
 }

@@ -46,6 +46,18 @@ struct RegionFlagOverrides {
 };
 
 /// A saved view: the camera looks at the scene centre from `distance` Å along `viewDir`.
+/// A camera needs an up direction off its view direction: |view × up| / (|view| |up|) at least
+/// this (makeCamera and the preset reader use the same test).
+constexpr double kMinUpViewSine = 1e-6;
+inline double upViewSine(const Vec3f& view, const Vec3f& up) {
+    const double cx = double(view[1]) * up[2] - double(view[2]) * up[1];
+    const double cy = double(view[2]) * up[0] - double(view[0]) * up[2];
+    const double cz = double(view[0]) * up[1] - double(view[1]) * up[0];
+    const double lv = std::sqrt(double(view[0]) * view[0] + double(view[1]) * view[1] + double(view[2]) * view[2]);
+    const double lu = std::sqrt(double(up[0]) * up[0] + double(up[1]) * up[1] + double(up[2]) * up[2]);
+    return std::sqrt(cx * cx + cy * cy + cz * cz) / (lv * lu);
+}
+
 struct CameraBookmark {
     std::string name;
     double distance = 0.0;

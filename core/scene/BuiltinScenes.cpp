@@ -1,4 +1,5 @@
 // Scene specs (SceneSource.hpp): "NAME?key=value" parsing, the built-in scenes, dispatch to file loaders.
+#include "io/InputFile.hpp"
 #include "io/Progress.hpp"
 #include "scene/HivScene.hpp"
 #include "scene/SceneFile.hpp"
@@ -9,22 +10,34 @@
 #include <cmath>
 #include <filesystem>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 
 namespace semshade {
 namespace {
+
+/// A limit as a user writes it ("0.001", "1000000"), not std::to_string's "0.001000".
+template <typename T> std::string limitText(T v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
+}
 
 template <typename T> T parseNumber(const SceneSpec& spec, const std::string& key, T fallback, T lo, T hi) {
     const auto it = spec.params.find(key);
     if (it == spec.params.end()) return fallback;
     T value{};
     const std::string& s = it->second;
+    const std::string named = "scene " + io::quoteForMessage(spec.name, 200) + ": parameter " + key + "='" +
+                              io::quoteForMessage(s) + "'";
+    const std::string range = "[" + limitText(lo) + ", " + limitText(hi) + "]";
     const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+    if (ec == std::errc::result_out_of_range && ptr == s.data() + s.size())
+        throw std::invalid_argument(named + " is outside " + range);
     if (ec != std::errc() || ptr != s.data() + s.size())
-        throw std::invalid_argument("scene " + spec.name + ": parameter " + key + "='" + s + "' is not a number");
-    if (value < lo || value > hi)
-        throw std::invalid_argument("scene " + spec.name + ": parameter " + key + "=" + s + " is outside [" +
-                                    std::to_string(lo) + ", " + std::to_string(hi) + "]");
+        throw std::invalid_argument(named + " is not a number");
+    // Written so that NaN (from_chars reads "nan") fails it too.
+    if (!(value >= lo && value <= hi)) throw std::invalid_argument(named + " is outside " + range);
     return value;
 }
 
@@ -131,7 +144,7 @@ Scene makeSpheresScene(int atoms, uint32_t seed) {
 
 const char* const kSceneSpecHelp =
     "Scene: builtin:hiv[?scale=F&seed=N&cut=0|1&plasma_atom_volume=V], builtin:sphere[?radius=R], "
-    "builtin:spheres[?atoms=N&seed=N], a scene .json, a cellPACK recipe .json, or a structure file "
+    "builtin:spheres[?atoms=N&seed=N], a scene .json, a cellPACK recipe .json[?partial=1], or a structure file "
     "(.pdb, .ent, .cif, .mmcif, optionally .gz)[?model=N&assembly=N]";
 
 Scene loadScene(const std::string& text, ProgressSink* progress) {
@@ -161,9 +174,9 @@ Scene loadScene(const std::string& text, ProgressSink* progress) {
     if (spec.name.rfind("builtin:", 0) == 0)
         throw std::invalid_argument("unknown built-in scene '" + spec.name +
                                     "' (available: builtin:sphere, builtin:spheres, builtin:hiv)");
-    if (isSceneFilePath(spec.name)) {
-        if (!spec.params.empty()) throw std::invalid_argument("scene file " + spec.name + ": takes no ?parameters");
-        return readSceneFile(spec.name, progress);
+    if (isSceneFilePath(spec.name)) { // recipe.json?partial=1
+        rejectUnknown(spec, {"partial"});
+        return readSceneFile(spec.name, progress, parseNumber(spec, "partial", 0, 0, 1) == 1);
     }
     if (isStructureFilePath(spec.name)) { // file.cif?model=1&assembly=1
         rejectUnknown(spec, {"model", "assembly"});

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <set>
 #include <stdexcept>
 
@@ -93,6 +94,7 @@ struct Ingredient {
     size_t compartment = 0;
     bool surface = false;
     int count = 0;
+    std::string pointer; ///< JSON path of the ingredient, for "placed N of M" messages
 };
 
 class RecipeBuilder {
@@ -150,6 +152,7 @@ class RecipeBuilder {
             req.templateIndex = ing.templateIndex;
             req.count = ing.count;
             req.attempts = 200;
+            req.giveUpAfter = kRecipeGiveUpCopies;
             req.tolerance = 2.0;
             if (ing.surface) {
                 if (c.surfaceNode < 0)
@@ -176,7 +179,32 @@ class RecipeBuilder {
             if (compartmentOfRequest) compartmentOfRequest->push_back(scene_.path(int(req.node)));
         }
         Rng rng(options_.seed);
-        return packer.pack(requests, rng, progress);
+        return packer.pack(requests, rng, progress, !options_.allowPartial);
+    }
+
+    /// The ingredients that did not all fit, in recipe order, as "'name' placed N of M (path)";
+    /// throws for the first unless the options allow a partial pack.
+    std::vector<std::string> shortfalls(const std::vector<PackOutcome>& out) const {
+        std::vector<std::string> lines;
+        // The pack stops at the first ingredient that gives up, so the others may be short only
+        // because it stopped: name the one that found no room.
+        std::vector<size_t> order(out.size());
+        std::iota(order.begin(), order.end(), size_t(0));
+        std::stable_partition(order.begin(), order.end(), [&](size_t i) { return out[i].gaveUp; });
+        for (const size_t i : order) {
+            if (out[i].placed >= out[i].requested) continue;
+            const Ingredient& ing = ingredients_[i];
+            const std::string what = "'" + io::oneLine(scene_.templates[ing.templateIndex].name) + "' in " +
+                                     io::oneLine(scene_.path(int(out[i].node)));
+            if (!options_.allowPartial)
+                ctx_.fail(ing.pointer + "/count",
+                          "no room for " + what + ": the packer gave up after " + formatCount(uint64_t(out[i].placed)) +
+                              " of " + formatCount(uint64_t(out[i].requested)) +
+                              " (lower the count, or load the recipe as FILE?partial=1 to keep what fits)");
+            lines.push_back(what + " " + formatCount(uint64_t(out[i].placed)) + " of " +
+                            formatCount(uint64_t(out[i].requested)) + " (" + ing.pointer + "/count)");
+        }
+        return lines;
     }
 
     std::vector<RecipeCompartment> compartments() const {
@@ -267,7 +295,7 @@ class RecipeBuilder {
             ctx_.fail(ip + "/count", "the recipe asks for more than the limit of " +
                                         std::to_string(options_.maxMolecules) + " molecules");
         total_ += count;
-        ingredients_.push_back({templateFor(name), compartment, surface, int(count)});
+        ingredients_.push_back({templateFor(name), compartment, surface, int(count), ip});
     }
 
     uint32_t templateFor(const std::string& name) {
@@ -396,8 +424,16 @@ static Scene packRecipe(const json& root, const std::string& label, const Recipe
     long long requested = 0, placed = 0;
     for (const PackOutcome& o : out)
         requested += o.requested, placed += o.placed;
+    // Before done(): a refused recipe ends its step as failed, so the error is the only line.
+    const std::vector<std::string> short_ = builder.shortfalls(out);
     step.done(formatCount(uint64_t(placed)) + " of " + formatCount(uint64_t(requested)) +
               " molecules placed");
+    if (!short_.empty()) {
+        std::string line = "recipe " + label + ": placed " + formatCount(uint64_t(placed)) + " of " +
+                           formatCount(uint64_t(requested)) + " molecules (partial=1); short: " + short_[0];
+        if (short_.size() > 1) line += " and " + std::to_string(short_.size() - 1) + " more ingredients";
+        scene.warnings.push_back(line);
+    }
     if (counts) {
         counts->clear();
         for (size_t i = 0; i < out.size(); ++i)

@@ -25,7 +25,10 @@
 // the object's `radius` when it has one, else from the mass and shape semshade knows for the
 // ingredient (the blood-plasma ingredients of HivScene.hpp), else the recipe is refused with the
 // object's JSON path. Other regions (leaflets, gradients) are refused naming the entry.
-// Limits: 1,000,000 molecules per recipe, 1,000 compartments, counts integers ≥ 0.
+// Limits: 1,000,000 molecules per recipe, 1,000 compartments, counts integers ≥ 0. A recipe
+// whose molecules do not all fit is refused, naming the ingredient (or, with ?partial=1, packed
+// as far as it goes with a warning); an ingredient stops after kRecipeGiveUpCopies copies in a
+// row found no room, so an overfull recipe fails in seconds rather than minutes.
 #pragma once
 
 #include "scene/Scene.hpp"
@@ -62,7 +65,15 @@ struct RecipeOptions {
     double atomVolume = 20.0; ///< Å^3 per sphere of the stand-ins (20 = heavy atoms)
     long long maxMolecules = kMaxRecipeMolecules; ///< refuse recipes asking for more (fuzzing lowers it)
     ProgressSink* progress = nullptr;             ///< reports "packing recipe NAME" (optional)
+    /// A recipe that does not fit its space is an error naming the first ingredient short
+    /// (its count's JSON path, placed of asked); with this, a warning in Scene::warnings and
+    /// the molecules that fit. Scene spec: recipe.json?partial=1.
+    bool allowPartial = false;
 };
+
+/// Consecutive copies of one ingredient that find no room (each after 200 tries) before the
+/// packer stops trying it: the space is full for that molecule.
+constexpr int kRecipeGiveUpCopies = 16;
 
 /// True when a parsed JSON document looks like a cellPACK recipe rather than a scene file.
 bool isCellpackRecipe(const nlohmann::json& root);

@@ -365,7 +365,7 @@ void Packer::addObstacle(size_t i) {
 }
 
 std::vector<PackOutcome> Packer::pack(const std::vector<PackRequest>& requests, Rng& rng,
-                                      ProgressStep* progress) {
+                                      ProgressStep* progress, bool stopAtFirstGiveUp) {
     std::vector<PackOutcome> out(requests.size());
     std::vector<Rng> streams;
     for (size_t i = 0; i < requests.size(); ++i) streams.push_back(rng.fork(i + 1));
@@ -374,6 +374,7 @@ std::vector<PackOutcome> Packer::pack(const std::vector<PackRequest>& requests, 
         const auto& r = requests[i];
         if (!r.volume) throw std::invalid_argument("packer: request without a volume");
         if (r.count < 0) throw std::invalid_argument("packer: negative count");
+        if (r.giveUpAfter < 0) throw std::invalid_argument("packer: negative giveUpAfter");
         if (r.node >= scene_.nodes.size()) throw std::invalid_argument("packer: node index out of range");
         // Size for ordering: a solid ball (LDL) blocks more than a sparse Y (IgG) of the same
         // bounding radius, so take the larger of the biggest proxy sphere and half the bounds.
@@ -400,15 +401,17 @@ std::vector<PackOutcome> Packer::pack(const std::vector<PackRequest>& requests, 
         return a.sizeClass != b.sizeClass ? a.sizeClass > b.sizeClass : a.key < b.key;
     });
     std::vector<bool> empty(requests.size(), false);
+    std::vector<int> failedInARow(requests.size(), 0);
     if (progress) progress->setTotal(copies.size());
     for (const Copy& copy : copies) {
         if (progress) progress->advance();
         const size_t i = copy.request;
-        if (empty[i]) continue;
+        if (empty[i] || out[i].gaveUp) continue;
         const PackRequest& r = requests[i];
         Rng& g = streams[i];
         proxy(r.templateIndex);
         const MoleculeTemplate& tpl = scene_.templates[r.templateIndex];
+        const int placedBefore = out[i].placed;
         for (int attempt = 0; attempt < r.attempts; ++attempt) {
             glm::dvec3 p;
             try {
@@ -444,6 +447,14 @@ std::vector<PackOutcome> Packer::pack(const std::vector<PackRequest>& requests, 
             scene_.instances.push_back(inst);
             out[i].placed++;
             break;
+        }
+        if (out[i].placed == placedBefore) {
+            if (r.giveUpAfter > 0 && ++failedInARow[i] >= r.giveUpAfter) {
+                out[i].gaveUp = true;
+                if (stopAtFirstGiveUp) break;
+            }
+        } else {
+            failedInARow[i] = 0;
         }
     }
     return out;

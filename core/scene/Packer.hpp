@@ -110,6 +110,10 @@ struct PackRequest {
     VolumePtr within; ///< optional: the molecule's bounding sphere must lie inside this volume
     PackedColor color = 0;
     int attempts = 80; ///< tries per copy before it counts as not placed
+    /// Stop trying this request after this many consecutive copies failed (0: never). Once a
+    /// volume is full every further copy costs `attempts` failed tries, so a recipe asking for
+    /// far more than fits would otherwise run for minutes to place nothing more.
+    int giveUpAfter = 0;
     /// Å by which collision spheres may interpenetrate. Proxies reach a few Å past the atoms,
     /// so a small tolerance packs denser while atoms still (almost) never touch.
     double tolerance = 0.0;
@@ -120,6 +124,7 @@ struct PackOutcome {
     uint32_t node = 0;
     int requested = 0;
     int placed = 0;
+    bool gaveUp = false; ///< stopped after PackRequest::giveUpAfter consecutive failures
 };
 
 class Packer {
@@ -146,9 +151,11 @@ class Packer {
     /// Random sequential placement: size classes largest first, copies of one class
     /// interleaved at random (as cellPACK's priority-weighted picking); each request draws
     /// positions from its own forked stream. Outcomes in the order of `requests`. `progress`
-    /// (optional) advances by one per copy tried and gets the copies as its total.
+    /// (optional) advances by one per copy tried and gets the copies as its total. With
+    /// `stopAtFirstGiveUp` the whole pack ends when any request gives up (its caller is going
+    /// to refuse the result anyway); otherwise only that request stops.
     std::vector<PackOutcome> pack(const std::vector<PackRequest>& requests, Rng& rng,
-                                  ProgressStep* progress = nullptr);
+                                  ProgressStep* progress = nullptr, bool stopAtFirstGiveUp = false);
 
     size_t sphereCount() const { return spheres_.size(); }
 

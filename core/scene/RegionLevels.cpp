@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace semshade {
 
@@ -86,8 +87,12 @@ uint32_t RegionLevels::instanceRegion(int level, uint32_t instance) const {
 std::vector<uint32_t> resolveRegionFlags(const Scene& scene, const Settings& s,
                                          std::vector<std::string>* unknownPaths) {
     std::vector<RegionFlagOverrides> own(scene.nodes.size());
+    // Paths once, not per entry: a preset may hold 300,000 region entries.
+    std::unordered_map<std::string, int> nodeOf;
+    for (int i = 0; i < int(scene.nodes.size()); ++i) nodeOf.emplace(scene.path(i), i);
     for (const auto& [path, flags] : s.regionFlags) {
-        const int node = scene.findNode(path);
+        const auto it = nodeOf.find(path);
+        const int node = it == nodeOf.end() ? -1 : it->second;
         if (node < 0) {
             if (unknownPaths) unknownPaths->push_back(path);
             continue;

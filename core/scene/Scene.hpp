@@ -59,6 +59,9 @@ class Scene {
     std::vector<HierarchyNode> nodes;
     std::vector<MoleculeTemplate> templates;
     std::vector<Instance> instances;
+    /// What loading it left to tell the user without failing (a recipe packed with ?partial=1
+    /// that placed fewer molecules than it asked for): one line each, for the front-ends to show.
+    std::vector<std::string> warnings;
 
     int addNode(const std::string& nodeName, int parent = -1, PackedColor color = packColor(200, 200, 200));
     /// "virion/capsid" style path of a node.

@@ -306,7 +306,8 @@ void writeCompartments(std::ostringstream& o, const Scene& s, const std::vector<
 } // namespace
 
 /// parseSceneJson without the one-line guard.
-static Scene parseSceneText(const std::string& text, const std::string& label, ProgressSink* progress);
+static Scene parseSceneText(const std::string& text, const std::string& label, ProgressSink* progress,
+                            bool allowPartialRecipe);
 
 bool isSceneFilePath(const std::filesystem::path& path) {
     std::string ext = path.extension().string();
@@ -314,11 +315,13 @@ bool isSceneFilePath(const std::filesystem::path& path) {
     return ext == ".json";
 }
 
-Scene parseSceneJson(const std::string& text, const std::string& label, ProgressSink* progress) {
-    return io::oneLineErrors([&] { return parseSceneText(text, label, progress); });
+Scene parseSceneJson(const std::string& text, const std::string& label, ProgressSink* progress,
+                     bool allowPartialRecipe) {
+    return io::oneLineErrors([&] { return parseSceneText(text, label, progress, allowPartialRecipe); });
 }
 
-Scene parseSceneText(const std::string& text, const std::string& label, ProgressSink* progress) {
+Scene parseSceneText(const std::string& text, const std::string& label, ProgressSink* progress,
+                     bool allowPartialRecipe) {
     const Reader rd(label);
     io::checkJsonDepth(text, label); // before anything recurses over the tree
     ProgressStep reading = startStep(progress, "reading scene file " + io::oneLine(label));
@@ -356,8 +359,11 @@ Scene parseSceneText(const std::string& text, const std::string& label, Progress
         reading.done();
         RecipeOptions recipe;
         recipe.progress = progress;
+        recipe.allowPartial = allowPartialRecipe;
         return packCellpackRecipe(root, label, recipe);
     }
+    if (allowPartialRecipe)
+        throw std::invalid_argument(label + ": partial=1 applies to cellPACK recipes, and this is a scene file");
     rd.checkKeys(root, "", {"version", "name", "compartments", "templates", "instances"});
     if (!root.contains("version")) rd.fail("", "missing required key 'version' (this reader knows version 1)");
     if (!root["version"].is_number_integer() || root["version"].get<int64_t>() != kSceneFileVersion)
@@ -460,10 +466,10 @@ Scene parseSceneText(const std::string& text, const std::string& label, Progress
     return scene;
 }
 
-Scene readSceneFile(const std::filesystem::path& path, ProgressSink* progress) {
+Scene readSceneFile(const std::filesystem::path& path, ProgressSink* progress, bool allowPartialRecipe) {
     const std::string text =
         io::oneLineErrors([&] { return io::readInputFile(path, "scene file", kMaxSceneFileBytes); });
-    return parseSceneJson(text, path.string(), progress);
+    return parseSceneJson(text, path.string(), progress, allowPartialRecipe);
 }
 
 std::string sceneToJson(const Scene& s) {

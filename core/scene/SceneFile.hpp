@@ -78,10 +78,15 @@ bool isSceneFilePath(const std::filesystem::path& path);
 /// `label` names the file in error messages. Throws
 /// std::invalid_argument("label: /json/path: what") or ("label:line:column: ...") for syntax.
 /// `progress` (optional) hears "reading scene file LABEL" and a recipe's packing.
-Scene parseSceneJson(const std::string& text, const std::string& label, ProgressSink* progress = nullptr);
+/// `allowPartialRecipe` (scene spec recipe.json?partial=1): a recipe whose molecules do not all
+/// fit is packed as far as it goes with a warning instead of refused; a scene file with it is
+/// refused (nothing is packed there).
+Scene parseSceneJson(const std::string& text, const std::string& label, ProgressSink* progress = nullptr,
+                     bool allowPartialRecipe = false);
 
 /// Reads and parses a scene file (size limit checked before reading).
-Scene readSceneFile(const std::filesystem::path& path, ProgressSink* progress = nullptr);
+Scene readSceneFile(const std::filesystem::path& path, ProgressSink* progress = nullptr,
+                    bool allowPartialRecipe = false);
 
 /// The scene as scene-file text: templates as explicit sphere lists, numbers in their
 /// shortest exact form, one instance per line. parseSceneJson(sceneToJson(s)) == s.

@@ -1,19 +1,21 @@
 // PDB and mmCIF files read with gemmi and mapped onto a Scene (StructureImport.hpp).
 #include "scene/StructureImport.hpp"
 
+#include "io/InputFile.hpp"
 #include "io/OneLine.hpp"
 #include "io/Progress.hpp"
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <gemmi/elem.hpp>
-#include <gemmi/gz.hpp>
 #include <gemmi/mmread.hpp>
 #include <gemmi/polyheur.hpp>
 #include <map>
 #include <stdexcept>
+#include <string_view>
 
 namespace semshade {
 namespace {
@@ -210,6 +212,41 @@ namespace {
     throw std::invalid_argument(io::oneLine("structure file " + path + ": " + what));
 }
 
+/// gemmi reads PDB coordinates with a fast atof that stops at the first stray character, so
+/// "abc.def" would be 0 and "1.5x" 1.5: every ATOM/HETATM record's x, y, z (columns 31-38,
+/// 39-46, 47-54) must be one whole number.
+void checkPdbCoordinates(const std::string& path, const std::string& text) {
+    size_t lineNo = 0;
+    for (size_t start = 0; start < text.size();) {
+        size_t end = text.find('\n', start);
+        if (end == std::string::npos) end = text.size();
+        ++lineNo;
+        const std::string_view line(text.data() + start, end - start);
+        start = end + 1;
+        if (line.rfind("ATOM  ", 0) != 0 && line.rfind("HETATM", 0) != 0) continue;
+        for (int axis = 0; axis < 3; ++axis) {
+            const size_t from = 30 + size_t(axis) * 8;
+            std::string_view field = from < line.size() ? line.substr(from, 8) : std::string_view();
+            while (!field.empty() && (field.front() == ' ')) field.remove_prefix(1);
+            while (!field.empty() && (field.back() == ' ' || field.back() == '\r')) field.remove_suffix(1);
+            double value = 0.0;
+            const auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), value);
+            if (field.empty() || ec != std::errc() || ptr != field.data() + field.size())
+                failFile(path, "line " + std::to_string(lineNo) + ", columns " + std::to_string(from + 1) + "-" +
+                                   std::to_string(from + 8) + ": " + "xyz"[axis] + " coordinate '" +
+                                   io::quoteForMessage(std::string(field)) + "' is not a number");
+        }
+    }
+}
+
+/// gemmi's make_structure indexes the first block unchecked: an empty file (or one of only
+/// comments) has none.
+gemmi::Structure structureFromCif(const std::string& path, const std::string& text) {
+    gemmi::cif::Document doc = gemmi::cif::read_memory(text.data(), text.size(), path.c_str());
+    if (doc.blocks.empty()) throw std::runtime_error("no atoms (no data block)"); // failParse names the file
+    return gemmi::make_structure(std::move(doc));
+}
+
 void checkOptions(const std::string& path, const StructureImportOptions& options) {
     if (options.model < 1) failFile(path, "model=" + std::to_string(options.model) + " is not a model number (from 1)");
     if (options.assembly < 0) failFile(path, "assembly=" + std::to_string(options.assembly) + " is negative");
@@ -303,15 +340,22 @@ Scene importStructure(const std::string& path, const StructureImportOptions& opt
     const Format format = formatOf(path);
     if (format == Format::None)
         failFile(path, "unknown extension (structure files: .pdb, .ent, .cif, .mmcif, optionally .gz)");
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) failFile(path, "no such file");
-    if (std::filesystem::is_directory(path, ec)) failFile(path, "is a directory, not a structure file");
     checkOptions(path, options);
     ProgressStep step = startStep(options.progress, "reading structure " + path);
+    // Read (and inflate) here rather than in gemmi: a FIFO or /dev/zero is refused, sizes are
+    // capped, a corrupt .gz says so instead of parsing its readable prefix, and the PDB text
+    // gets the column checks gemmi does not make.
+    std::string text;
+    try {
+        text = io::readMaybeGzippedInputFile(path, "structure file", kMaxStructureFileBytes, kMaxStructureTextBytes);
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(oneLine(e.what()));
+    }
+    if (format == Format::Pdb) checkPdbCoordinates(path, text);
     gemmi::Structure st;
     try {
-        st = gemmi::read_structure(gemmi::MaybeGzipped(path),
-                                   format == Format::Pdb ? gemmi::CoorFormat::Pdb : gemmi::CoorFormat::Mmcif);
+        st = format == Format::Pdb ? gemmi::read_pdb_from_memory(text.data(), text.size(), path)
+                                   : structureFromCif(path, text);
     } catch (const std::exception& e) {
         failParse(path, e);
     }
@@ -327,10 +371,10 @@ Scene importStructure(const std::string& path, const StructureImportOptions& opt
 Scene importStructureText(const std::string& text, const std::string& label, bool mmcif,
                           const StructureImportOptions& options) {
     checkOptions(label, options);
+    if (!mmcif) checkPdbCoordinates(label, text);
     gemmi::Structure st;
     try {
-        st = mmcif ? gemmi::make_structure(gemmi::cif::read_memory(text.data(), text.size(), label.c_str()))
-                   : gemmi::read_pdb_from_memory(text.data(), text.size(), label);
+        st = mmcif ? structureFromCif(label, text) : gemmi::read_pdb_from_memory(text.data(), text.size(), label);
     } catch (const std::exception& e) {
         failParse(label, e);
     }

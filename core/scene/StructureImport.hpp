@@ -41,6 +41,11 @@
 #include <vector>
 
 namespace semshade {
+/// Structure files read: at most this many bytes on disk, and this many once inflated (.gz).
+/// The largest PDB entries (ribosomes, ~10^6 atoms) are ~100 MB of mmCIF text.
+constexpr uint64_t kMaxStructureFileBytes = 1ull << 30;
+constexpr uint64_t kMaxStructureTextBytes = 2ull << 30;
+
 
 class ProgressSink;
 
