@@ -105,6 +105,17 @@ run_in "$WORK" render --scene builtin:sphere --width 48 --height 32 --out lin.pn
     --image-background 0.527115126,0.2158605,0.0512694584
 if [ "$rc" -ne 0 ] || ! cmp -s "$WORK/hex.png" "$WORK/lin.png"; then fail "--image-background '#c08040' differs from its linear value"; fi
 
+# A recipe that does not fit: ?partial=1 keeps what fits, exit 0, one warning line naming the count.
+cases=$((cases + 1))
+printf '{"format_version": "2.1", "name": "overfull", "bounding_box": [[0, 0, 0], [300, 300, 300]],
+ "objects": {"ball": {"radius": 14}},
+ "composition": {"space": {"regions": {"interior": [{"object": "ball", "count": 50000}]}}}}' >"$WORK/overfull.json"
+run_in "$WORK" info --quiet --json --scene "$WORK/overfull.json?partial=1"
+if [ "$rc" -ne 0 ] || [ "$(grep -c '^semshade: warning: recipe .*overfull.json: placed [0-9,]* of 50,000 molecules (partial=1); short:' "$WORK/last.err")" -ne 1 ] ||
+    [ "$(wc -l <"$WORK/last.err")" -ne 1 ]; then
+    fail "info of an overfull recipe with ?partial=1: exit $rc: $(head -c 400 "$WORK/last.err")"
+fi
+
 # info and export-scene default to builtin:hiv, as render does.
 cases=$((cases + 1))
 run_in "$WORK" info --json

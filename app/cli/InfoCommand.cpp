@@ -2,7 +2,8 @@
 // scene as an editable scene file.
 //
 // `info --json` prints one object with stable keys, in this order:
-//   scene, load_seconds, compartments, templates, instances, atoms, host_bytes,
+//   scene, load_seconds, warnings [text] (a partial recipe), compartments, templates, instances,
+//   atoms, host_bytes,
 //   bounds {min [x,y,z], max [x,y,z], centre [x,y,z], radius}   (Å),
 //   nodes [ {path, name, depth, parent (path or null), color "#rrggbb",
 //            templates, instances, atoms            (molecules held by this node itself),
@@ -94,6 +95,7 @@ int runInfo(const std::string& spec, bool asJson) {
         nlohmann::ordered_json j;
         j["scene"] = s.name;
         j["load_seconds"] = loaded.seconds;
+        j["warnings"] = s.warnings;
         j["compartments"] = n;
         j["templates"] = s.templates.size();
         j["instances"] = s.instances.size();

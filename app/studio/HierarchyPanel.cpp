@@ -6,6 +6,7 @@
 #include "Panels.hpp"
 #include "StudioApp.hpp"
 
+#include <algorithm>
 #include <imgui.h>
 #include <string>
 
@@ -130,18 +131,37 @@ void drawHierarchyPanel(StudioApp& app) {
         ImGui::EndTable();
     }
     if (!app.unknownRegionPaths().empty()) {
-        ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1.0f), "Flags for paths not in this scene (kept):");
-        const std::vector<std::string> unknown = app.unknownRegionPaths(); // edits below replace the list
-        for (const auto& p : unknown) {
-            ImGui::PushID(p.c_str());
-            ImGui::BulletText("%s", p.c_str());
-            ImGui::SameLine();
-            if (ImGui::SmallButton("remove")) {
-                Settings next = app.settings();
-                next.regionFlags.erase(p);
-                app.applyEdit("remove flags: " + p, next);
+        const std::vector<std::string>& unknown = app.unknownRegionPaths();
+        ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1.0f), "Flags for %zu path%s not in this scene (kept):",
+                           unknown.size(), unknown.size() == 1 ? "" : "s");
+        ImGui::SameLine();
+        if (ImGui::SmallButton("remove all")) {
+            Settings next = app.settings();
+            for (const auto& p : unknown) next.regionFlags.erase(p);
+            app.applyEdit("remove flags of " + std::to_string(unknown.size()) + " paths not in the scene", next);
+            return; // the list is gone
+        }
+        // A preset made for another scene can name tens of thousands of paths: a scrolling
+        // child drawing only its visible rows keeps the panel at frame rate.
+        const float rows = float(std::min<size_t>(unknown.size(), 6));
+        ImGui::BeginChild("##unknown", ImVec2(0, rows * ImGui::GetFrameHeightWithSpacing()));
+        std::string removed;
+        ImGuiListClipper clipper;
+        clipper.Begin(int(unknown.size()));
+        while (clipper.Step())
+            for (int i = clipper.DisplayStart; i < clipper.DisplayEnd; ++i) {
+                const std::string& p = unknown[size_t(i)];
+                ImGui::PushID(i);
+                ImGui::BulletText("%s", p.c_str());
+                ImGui::SameLine();
+                if (ImGui::SmallButton("remove")) removed = p;
+                ImGui::PopID();
             }
-            ImGui::PopID();
+        ImGui::EndChild();
+        if (!removed.empty()) { // after the loop: the edit replaces the list being drawn
+            Settings next = app.settings();
+            next.regionFlags.erase(removed);
+            app.applyEdit("remove flags: " + removed, next);
         }
     }
 }
