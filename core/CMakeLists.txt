@@ -18,6 +18,8 @@ add_library(semshade_core STATIC
   cl/KernelSources.cpp
   cl/ProgramCache.cpp
   io/AtomicFile.cpp
+  io/OutputSet.cpp
+  io/TemporaryFiles.cpp
   io/DidYouMean.cpp
   io/InstallPaths.cpp
   io/Image.cpp

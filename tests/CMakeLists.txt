@@ -10,6 +10,7 @@ add_executable(semshade_tests
   lod_test.cpp
   pipeline_test.cpp
   occlusion_test.cpp
+  output_set_test.cpp
   reference_test.cpp
   runtime_test.cpp
   scene_test.cpp
@@ -38,6 +39,10 @@ set_tests_properties(cli_runs PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}")
 # line naming the culprit, a given exit status, and no file written or changed.
 add_test(NAME bad_inputs COMMAND ${CMAKE_SOURCE_DIR}/tests/bad_inputs/run.sh $<TARGET_FILE:semshade>)
 set_tests_properties(bad_inputs PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}" TIMEOUT 1200)
+# All outputs or none: SIGTERM/SIGINT/SIGKILL during a big render's writes, stale temporaries,
+# a destination turning into a directory, a write failing after the first output.
+add_test(NAME output_kill COMMAND ${CMAKE_SOURCE_DIR}/tests/output_kill_test.sh $<TARGET_FILE:semshade>)
+set_tests_properties(output_kill PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}" TIMEOUT 900)
 # cmake --install into a temporary prefix, then render, list presets and save a user preset
 # from the studio with the source and build trees hidden (a private mount namespace).
 add_test(NAME install COMMAND ${CMAKE_SOURCE_DIR}/tests/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})

@@ -13,6 +13,7 @@
 #include "ZoomStages.hpp"
 #include "cl/Context.hpp"
 #include "io/AtomicFile.hpp"
+#include "io/OutputSet.hpp"
 #include "passes/CompositePass.hpp"
 #include "passes/LabelRegionsPass.hpp"
 #include "passes/OcclusionPass.hpp"
@@ -372,6 +373,7 @@ int runAccuracyBench(AccuracyOptions o) {
     const std::vector<View> views = parseViews(o.views);
     const std::filesystem::path csvPath = o.out + ".csv", jsonPath = o.out + ".json";
     io::checkWritableTarget(csvPath);
+    io::checkWritableTarget(jsonPath);
 
     cl::Context ctx(cl::selectDevice(o.device));
     ctx.setProgress(&progress());
@@ -594,8 +596,11 @@ int runAccuracyBench(AccuracyOptions o) {
     root["configs"] = rows;
     root["summary"] = summary;
     root["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    io::writeFileAtomically(csvPath, csv);
-    io::writeFileAtomically(jsonPath, root.dump(1) + "\n");
+    // Both or neither: a CSV without its JSON (or the old JSON) would describe another run.
+    io::OutputSet staged;
+    staged.stageText(csvPath, csv);
+    staged.stageText(jsonPath, root.dump(1) + "\n");
+    staged.commit();
     std::printf("wrote %s and %s (%.0f s)\n", csvPath.string().c_str(), jsonPath.string().c_str(),
                 root["seconds"].get<double>());
     return 0;

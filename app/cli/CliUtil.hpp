@@ -1,6 +1,7 @@
 // Small helpers shared by the CLI subcommands.
 #pragma once
 
+#include "io/OutputSet.hpp"
 #include "preset/Settings.hpp"
 
 #include <CLI/CLI.hpp>
@@ -9,6 +10,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace semshade::cli {
 
@@ -56,6 +58,11 @@ void addSettingsOptions(CLI::App& cmd, SettingsFlags& flags);
 Settings settingsFrom(const SettingsFlags& flags);
 /// A preset argument is a path, or the name of a shipped preset ("ssao-baseline").
 std::filesystem::path resolvePresetPath(const std::string& arg);
+
+/// Every output of a command is its own file, and none is a file the command reads: throws
+/// UsageError ("out.png: --stats is the same file as --out") before any work is spent. The one
+/// check of render, clutter and the benches (io::collidingOutputs).
+void refuseCollidingOutputs(const std::vector<io::NamedOutput>& outputs, const std::vector<io::NamedOutput>& inputs = {});
 
 /// Peak resident host memory of this process so far, in bytes.
 size_t peakHostBytes();

@@ -6,10 +6,13 @@
 // where color / contrast / orientation are the means of the collapsed component maps (before
 // the weights 1/0.2088, 1/0.0660, 1/0.0269) and seconds is the measurement time.
 // `--map FILE` writes the clutter map (.exr: values; .png: map / max). With several images the
-// image's file stem is appended to FILE's stem (map.png → map_<stem>.png).
+// image's file stem is appended to FILE's stem (map.png → map_<stem>.png). Maps are written all
+// or none: staged while the images are measured, committed after the last (io/OutputSet.hpp).
+#include "CliUtil.hpp"
 #include "Commands.hpp"
 #include "io/AtomicFile.hpp"
 #include "io/Image.hpp"
+#include "io/OutputSet.hpp"
 #include "metrics/FeatureCongestion.hpp"
 
 #include <nlohmann/json.hpp>
@@ -43,10 +46,21 @@ int runClutter(const ClutterOptions& o) {
     // heap (instead of glibc returning each mmap'ed block) halves its time (page faults).
     mallopt(M_MMAP_THRESHOLD, 1 << 30);
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    const bool several = o.images.size() > 1;
     if (!o.map.empty()) {
         if (!io::isSupportedImagePath(o.map)) throw std::runtime_error(o.map + ": --map must end in .png or .exr");
-        io::checkWritableTarget(o.map);
+        // Two images of one file name (a/x.png, b/x.png) would write one map; a map onto an
+        // input would replace the image being measured.
+        std::vector<io::NamedOutput> maps, inputs;
+        for (const std::string& path : o.images) {
+            maps.push_back({"--map of " + path, mapPathFor(o.map, path, several)});
+            inputs.push_back({"input image", path});
+        }
+        refuseCollidingOutputs(maps, inputs);
+        for (const io::NamedOutput& m : maps)
+            io::checkWritableTarget(m.path);
     }
+    io::OutputSet staged;
     nlohmann::ordered_json all = nlohmann::ordered_json::array();
     for (const std::string& path : o.images) {
         const io::Image img = io::readImage(path, /*straightColour=*/true); // alpha ignored, as the reference
@@ -55,7 +69,7 @@ int runClutter(const ClutterOptions& o) {
         const metrics::FeatureCongestion fc =
             metrics::featureCongestion(img.width, img.height, img.channelCount(), img.floats.data());
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        if (!o.map.empty()) metrics::writeClutterMap(mapPathFor(o.map, path, o.images.size() > 1), fc);
+        if (!o.map.empty()) metrics::writeClutterMap(staged, mapPathFor(o.map, path, several), fc);
         if (o.json) {
             nlohmann::ordered_json j;
             j["image"] = path;
@@ -72,6 +86,7 @@ int runClutter(const ClutterOptions& o) {
                         fc.clutter, fc.colorMean, fc.contrastMean, fc.orientationMean, fc.width, fc.height, seconds);
         }
     }
+    staged.commit();
     if (o.json) std::printf("%s\n", all.dump(2).c_str());
     return 0;
 }

@@ -1,7 +1,8 @@
 // semshade experiment clutter-zoom: the paper's Fig. 5. The default scene rendered at the four
 // zoom stages of presets/hiv-zoom-{1..4}.json (their camera bookmarks stage1..4 span the depth
 // thresholds) with four looks — SSAO baseline, semantic SSDO, semantic SSDO + shadows and flat —
-// each measured with Feature Congestion (core/metrics). Writes, all atomically, into --out:
+// each measured with Feature Congestion (core/metrics). Writes into --out, all or none (committed
+// together after the last, io/OutputSet.hpp):
 //   zoomN-CONFIG.png        the 16 renders (the measured pixels: `semshade clutter` on a file
 //                           gives the CSV's number)
 //   clutter-zoom.csv        zoom,distance,config,clutter,color,contrast,orientation,image
@@ -15,6 +16,7 @@
 #include "ZoomStages.hpp"
 #include "cl/Context.hpp"
 #include "io/AtomicFile.hpp"
+#include "io/OutputSet.hpp"
 #include "io/Image.hpp"
 #include "io/InstallPaths.hpp"
 #include "metrics/FeatureCongestion.hpp"
@@ -246,6 +248,8 @@ std::string quoted(const std::string& s) {
     return q + "'";
 }
 
+std::string imageName(int zoom, const Config& c) { return "zoom" + std::to_string(zoom) + "-" + c.key + ".png"; }
+
 int runClutterZoom(const ExperimentOptions& o) {
     mallopt(M_MMAP_THRESHOLD, 1 << 30); // see ClutterCommand: many image-sized planes
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
@@ -259,7 +263,14 @@ int runClutterZoom(const ExperimentOptions& o) {
     fs::create_directories(out, ec);
     if (ec || !fs::is_directory(out))
         throw std::runtime_error("--out " + o.out + ": cannot create the directory");
-    io::checkWritableTarget(out / "clutter-zoom.csv");
+    // Every file the run will write, checked before minutes of rendering.
+    std::vector<fs::path> files = {"clutter-zoom.csv", "clutter-zoom.md", "clutter-zoom-sheet.png"};
+    if (!o.noPlot) files.push_back("clutter-zoom-plot.png");
+    for (int z = 1; z <= kZoomLevels; ++z)
+        for (const Config& c : kConfigs)
+            files.push_back(imageName(z, c));
+    for (const fs::path& f : files)
+        io::checkWritableTarget(out / f);
     const fs::path plotScript = dataDir() / "scripts" / "plot_clutter_zoom.py";
     if (!o.noPlot && !fs::exists(plotScript))
         throw std::runtime_error(plotScript.string() + ": plot script missing");
@@ -272,6 +283,9 @@ int runClutterZoom(const ExperimentOptions& o) {
     ctx.setProgress(&progress());
     Renderer renderer(ctx, scene);
 
+    // Every file of the run, renders included, is staged and committed after the last (the
+    // plot too, drawn from the staged CSV): an interrupted or failed run leaves none of them.
+    io::OutputSet staged;
     std::vector<Measurement> ms;
     const int total = kZoomLevels * int(std::size(kConfigs));
     for (int z = 1; z <= kZoomLevels; ++z) {
@@ -287,8 +301,8 @@ int runClutterZoom(const ExperimentOptions& o) {
             m.distance = *zoom.camera.distance;
             m.config = &c;
             m.pixels = quantised(renderer.readAov("final"));
-            m.image = "zoom" + std::to_string(z) + "-" + c.key + ".png";
-            io::writeImage(out / m.image, m.pixels);
+            m.image = imageName(z, c);
+            io::writeImage(staged, out / m.image, m.pixels);
             const auto t1 = std::chrono::steady_clock::now();
             m.fc = metrics::featureCongestion(m.pixels.width, m.pixels.height, m.pixels.channelCount(),
                                               m.pixels.floats.data());
@@ -305,20 +319,21 @@ int runClutterZoom(const ExperimentOptions& o) {
 
     const fs::path csv = out / "clutter-zoom.csv", md = out / "clutter-zoom.md",
                    sheet = out / "clutter-zoom-sheet.png";
-    io::writeFileAtomically(csv, csvOf(ms));
-    io::writeFileAtomically(md, markdownOf(ms, w, h));
-    io::writeImage(sheet, contactSheet(ms, w, h));
+    staged.stageText(csv, csvOf(ms));
+    staged.stageText(md, markdownOf(ms, w, h));
+    io::writeImage(staged, sheet, contactSheet(ms, w, h));
+    const fs::path plot = out / "clutter-zoom-plot.png";
+    if (!o.noPlot)
+        staged.stage(plot, [&](const fs::path& temp) {
+            const std::string cmd = quoted(SEMSHADE_PYTHON3) + " " + quoted(plotScript.string()) + " " +
+                                    quoted(staged.temporaryOf(csv).string()) + " " + quoted(temp.string());
+            std::fflush(stdout);
+            if (std::system(cmd.c_str()) != 0)
+                throw std::runtime_error("plot failed: " + cmd + " (needs python3-matplotlib; --no-plot skips it)");
+        });
+    staged.commit();
     std::printf("wrote %s\nwrote %s\nwrote %s\n", csv.c_str(), md.c_str(), sheet.c_str());
-    if (!o.noPlot) {
-        const fs::path plot = out / "clutter-zoom-plot.png";
-        const std::string cmd = quoted(SEMSHADE_PYTHON3) + " " + quoted(plotScript.string()) + " " +
-                                quoted(csv.string()) + " " + quoted(plot.string());
-        std::fflush(stdout);
-        if (std::system(cmd.c_str()) != 0)
-            throw std::runtime_error("plot failed: " + cmd +
-                                     " (needs python3-matplotlib; --no-plot skips it)");
-        std::printf("wrote %s\n", plot.c_str());
-    }
+    if (!o.noPlot) std::printf("wrote %s\n", plot.c_str());
     std::printf("%s", markdownOf(ms, w, h).c_str());
     return 0;
 }

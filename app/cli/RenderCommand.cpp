@@ -4,6 +4,8 @@
 #include "Commands.hpp"
 #include "cl/Context.hpp"
 #include "io/AtomicFile.hpp"
+#include "io/Image.hpp"
+#include "io/OutputSet.hpp"
 #include "preset/ParameterTable.hpp"
 #include "preset/Preset.hpp"
 #include "render/Renderer.hpp"
@@ -60,6 +62,20 @@ std::filesystem::path aovPath(const std::filesystem::path& out, const std::strin
     return p;
 }
 
+/// The files a render reads that exist (the preset, a scene file): no output may replace one.
+std::vector<io::NamedOutput> readFiles(const RenderOptions& o) {
+    std::vector<io::NamedOutput> inputs;
+    const std::string sceneFile = o.scene.substr(0, o.scene.find('?'));
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(sceneFile, ec)) inputs.push_back({"--scene", sceneFile});
+    if (!o.shading.preset.empty()) try {
+            inputs.push_back({"--preset", resolvePresetPath(o.shading.preset)});
+        } catch (const std::exception&) {
+            // An unknown preset is reported by settingsFrom(), with its own message.
+        }
+    return inputs;
+}
+
 int runRender(const RenderOptions& o) {
     // Validate everything cheap before touching a device or allocating a frame.
     for (const auto& [flag, value] : {std::pair{"--width", o.width}, std::pair{"--height", o.height}})
@@ -73,8 +89,6 @@ int runRender(const RenderOptions& o) {
     const std::filesystem::path out = o.out;
     if (!io::isSupportedImagePath(out))
         throw UsageError("--out " + o.out + ": the extension must be .png or .exr");
-    io::checkWritableTarget(out);
-    if (!o.stats.empty()) io::checkWritableTarget(o.stats);
     const auto aovs = splitList(o.aovs);
     for (const auto& a : aovs) {
         const auto& known = Renderer::aovNames();
@@ -85,19 +99,15 @@ int runRender(const RenderOptions& o) {
             throw UsageError("--aov: unknown buffer '" + a + "' (known: " + list + ")");
         }
     }
-    // Every output is a distinct file: --stats onto --out would replace the image with JSON.
-    {
-        std::vector<std::pair<std::string, std::filesystem::path>> outputs = {{"--out", out}};
-        for (const auto& a : aovs) outputs.push_back({"--aov " + a, aovPath(out, a)});
-        if (!o.stats.empty()) outputs.push_back({"--stats", o.stats});
-        std::error_code ec;
-        for (size_t i = 0; i < outputs.size(); ++i)
-            for (size_t j = 0; j < i; ++j)
-                if (std::filesystem::weakly_canonical(outputs[i].second, ec) ==
-                    std::filesystem::weakly_canonical(outputs[j].second, ec))
-                    throw UsageError(outputs[i].first + " " + outputs[i].second.string() + ": the same file as " +
-                                     outputs[j].first);
-    }
+    // Every output is a distinct file (--stats onto --out would replace the image with JSON,
+    // --stats onto the preset the preset), and each destination is writable, before any work.
+    std::vector<io::NamedOutput> outputs = {{"--out", out}};
+    for (const auto& a : aovs)
+        outputs.push_back({"--aov " + a, aovPath(out, a)});
+    if (!o.stats.empty()) outputs.push_back({"--stats", o.stats});
+    refuseCollidingOutputs(outputs, readFiles(o));
+    for (const auto& [what, path] : outputs)
+        io::checkWritableTarget(path);
     CameraSpec camSpec;
     camSpec.viewDir = parseVec3("--view-dir", o.viewDir);
     camSpec.up = parseVec3("--up", o.up);
@@ -175,17 +185,14 @@ int runRender(const RenderOptions& o) {
         step.done();
     }
 
+    // Every output is staged, and committed together after the last: a failure on the way
+    // (disk full, a signal) leaves no output and the old files untouched.
+    io::OutputSet staged;
     // PNG gets the display image; EXR the linear HDR composite.
     const bool exr = out.extension() == ".exr" || out.extension() == ".EXR";
-    io::writeImage(out, renderer.readAov(exr ? "composite" : "final"));
-    std::printf("wrote %s (%dx%d, %s, %llu atoms, %zu visible instances)\n", out.c_str(), o.width, o.height,
-                scene.name.c_str(), static_cast<unsigned long long>(scene.atomCount()),
-                stats.gbuffer.visibleInstances);
-    for (const auto& a : aovs) {
-        const auto p = aovPath(out, a);
-        io::writeImage(p, renderer.readAov(a));
-        std::printf("wrote %s\n", p.c_str());
-    }
+    io::writeImage(staged, out, renderer.readAov(exr ? "composite" : "final"));
+    for (const auto& a : aovs)
+        io::writeImage(staged, aovPath(out, a), renderer.readAov(a));
     if (!o.stats.empty()) {
         nlohmann::ordered_json j;
         j["device"] = ctx.device().platformName + " | " + ctx.device().name;
@@ -225,9 +232,15 @@ int runRender(const RenderOptions& o) {
                         {"instances_per_lod_level", stats.gbuffer.instancesAtLevel},
                         {"host_ms", stats.gbuffer.hostMs}};
         j["peak_host_bytes"] = peakHostBytes();
-        io::writeFileAtomically(o.stats, j.dump(2) + "\n");
-        std::printf("wrote %s\n", o.stats.c_str());
+        staged.stageText(o.stats, j.dump(2) + "\n");
     }
+    staged.commit();
+    std::printf("wrote %s (%dx%d, %s, %llu atoms, %zu visible instances)\n", out.c_str(), o.width, o.height,
+                scene.name.c_str(), static_cast<unsigned long long>(scene.atomCount()),
+                stats.gbuffer.visibleInstances);
+    for (const auto& a : aovs)
+        std::printf("wrote %s\n", aovPath(out, a).c_str());
+    if (!o.stats.empty()) std::printf("wrote %s\n", o.stats.c_str());
     return 0;
 }
 

@@ -1,6 +1,6 @@
 // Export the current view: the display image as PNG and/or the linear composite as EXR, plus
-// any chosen buffers as BASE.NAME.exr, rendered by the worker at the chosen size (io::writeImage,
-// atomic like every output).
+// any chosen buffers as BASE.NAME.exr, rendered by the worker at the chosen size and written all
+// or none (RenderWorker::runExport, io/OutputSet.hpp).
 #include "Panels.hpp"
 #include "StudioApp.hpp"
 

@@ -2,6 +2,8 @@
 #include "RenderWorker.hpp"
 
 #include "cl/Device.hpp"
+#include "io/Image.hpp"
+#include "io/OutputSet.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -204,9 +206,12 @@ std::vector<std::string> RenderWorker::runExport(const ExportRequest& e) {
         while (!st.progress.converged);
         if (r.progressive.maxFrames > 1)
             msgs.push_back("export: " + std::to_string(st.progress.frames) + " frames accumulated");
+        // All of the export's files or none (io/OutputSet.hpp): committed after the last.
+        io::OutputSet staged;
+        std::vector<std::string> wrote;
         const auto write = [&](const std::filesystem::path& p, const std::string& aov) {
-            io::writeImage(p, renderer_->readAov(aov));
-            msgs.push_back("wrote " + p.string());
+            io::writeImage(staged, p, renderer_->readAov(aov));
+            wrote.push_back("wrote " + p.string());
         };
         const std::string stem = e.base.filename().string();
         const auto sibling = [&](const std::string& suffix) {
@@ -218,6 +223,8 @@ std::vector<std::string> RenderWorker::runExport(const ExportRequest& e) {
         if (e.exr) write(sibling(".exr"), "composite");
         for (const auto& a : e.aovs)
             write(sibling("." + a + ".exr"), a);
+        staged.commit();
+        msgs.insert(msgs.end(), wrote.begin(), wrote.end());
     } catch (const std::exception& ex) {
         msgs.push_back(std::string("export failed: ") + ex.what());
     }

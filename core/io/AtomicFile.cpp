@@ -1,67 +1,28 @@
-// Atomic file writes (AtomicFile.hpp): temporary file, fsync, rename.
+// Atomic writes of one file (AtomicFile.hpp): an OutputSet of one output.
 #include "io/AtomicFile.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
+#include "io/OutputSet.hpp"
 
-#include <atomic>
 #include <cerrno>
-#include <cstdio>
 #include <cstring>
+#include <fcntl.h>
 #include <stdexcept>
 #include <system_error>
+#include <unistd.h>
 
 namespace semshade::io {
 namespace fs = std::filesystem;
 
-fs::path temporarySibling(const fs::path& target) {
-    static std::atomic<unsigned> counter{0};
-    // Built by append: GCC 12 warns falsely (-Wrestrict) on `"." + std::string` here.
-    std::string name(1, '.');
-    name += target.stem().string();
-    name += ".tmp";
-    name += std::to_string(::getpid());
-    name += '-';
-    name += std::to_string(counter++);
-    name += target.extension().string();
-    fs::path t = target;
-    t.replace_filename(name);
-    return t;
-}
-
-namespace {
-void syncFile(const fs::path& path) {
-    const int fd = ::open(path.c_str(), O_RDONLY);
-    if (fd < 0) throw std::runtime_error(path.string() + ": cannot reopen for fsync");
-    const int rc = ::fsync(fd);
-    ::close(fd);
-    if (rc != 0) throw std::runtime_error(path.string() + ": fsync failed");
-}
-} // namespace
-
 void replaceFileAtomically(const fs::path& target, const std::function<void(const fs::path&)>& writer) {
-    const fs::path temp = temporarySibling(target);
-    try {
-        writer(temp);
-        syncFile(temp);
-        std::error_code ec;
-        fs::rename(temp, target, ec);
-        if (ec) throw std::runtime_error(target.string() + ": cannot replace file: " + ec.message());
-    } catch (...) {
-        std::error_code ignored;
-        fs::remove(temp, ignored);
-        throw;
-    }
+    OutputSet one;
+    one.stage(target, writer);
+    one.commit();
 }
 
 void writeFileAtomically(const fs::path& target, const void* data, size_t bytes) {
-    replaceFileAtomically(target, [&](const fs::path& temp) {
-        FILE* f = std::fopen(temp.c_str(), "wb");
-        if (!f) throw std::runtime_error(target.string() + ": cannot open for writing");
-        const size_t written = bytes ? std::fwrite(data, 1, bytes, f) : 0;
-        const bool ok = std::fclose(f) == 0 && written == bytes;
-        if (!ok) throw std::runtime_error(target.string() + ": write failed (disk full?)");
-    });
+    OutputSet one;
+    one.stageBytes(target, data, bytes);
+    one.commit();
 }
 
 void writeFileAtomically(const fs::path& target, const std::string& text) {
@@ -77,14 +38,17 @@ void checkWritableTarget(const fs::path& target) {
     // Probe by creating (and removing) the temporary sibling the writer will use: access(W_OK)
     // says yes to root on read-only or special filesystems where creating a file still fails.
     const fs::path probe = temporarySibling(target);
+    const int slot = removeOnSignal(probe);
     const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
     if (fd < 0) {
         const int err = errno;
+        releaseOnSignal(slot);
         throw std::runtime_error(target.string() + ": directory " + dir.string() + " is not writable (" +
                                  std::strerror(err) + ")");
     }
     ::close(fd);
     ::unlink(probe.c_str());
+    releaseOnSignal(slot);
 }
 
 } // namespace semshade::io

@@ -1,7 +1,7 @@
 // Reading and writing host images through OpenImageIO (Image.hpp); writes are atomic.
 #include "io/Image.hpp"
 
-#include "io/AtomicFile.hpp"
+#include "io/OutputSet.hpp"
 
 #include <OpenImageIO/imageio.h>
 
@@ -25,11 +25,17 @@ bool isSupportedImagePath(const std::filesystem::path& path) {
 }
 
 void writeImage(const std::filesystem::path& path, const Image& image) {
+    OutputSet one;
+    writeImage(one, path, image);
+    one.commit();
+}
+
+void writeImage(OutputSet& outputs, const std::filesystem::path& path, const Image& image) {
     if (!isSupportedImagePath(path))
         throw std::runtime_error(path.string() + ": unsupported image type (use .png or .exr)");
     const bool png = lowerExtension(path) == ".png";
     if (png && image.isUint) throw std::runtime_error(path.string() + ": id buffers need .exr");
-    replaceFileAtomically(path, [&](const std::filesystem::path& temp) {
+    outputs.stage(path, [&](const std::filesystem::path& temp) {
         auto out = OIIO::ImageOutput::create(temp.string());
         if (!out) throw std::runtime_error(path.string() + ": " + OIIO::geterror());
         const int nc = image.channelCount();

@@ -9,6 +9,8 @@
 
 namespace semshade::io {
 
+class OutputSet;
+
 struct Image {
     int width = 0, height = 0;
     std::vector<std::string> channels; ///< e.g. {"R","G","B"} or {"instance","atom"}
@@ -26,6 +28,8 @@ bool isSupportedImagePath(const std::filesystem::path& path);
 /// Writes an image: EXR keeps floats / uint32 as they are; PNG takes a float image in [0, 1]
 /// (already display-encoded) and quantises to 8 bits. Atomic; throws naming the path.
 void writeImage(const std::filesystem::path& path, const Image& image);
+/// The same, staged in `outputs`: `path` is written when the set commits (OutputSet.hpp).
+void writeImage(OutputSet& outputs, const std::filesystem::path& path, const Image& image);
 
 /// Reads any image OIIO knows, as float channels (tests and tools). OIIO premultiplies colour
 /// by alpha when it reads PNG/TIFF; `straightColour` asks for the colour as stored instead

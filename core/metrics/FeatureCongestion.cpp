@@ -2,6 +2,7 @@
 #include "metrics/FeatureCongestion.hpp"
 
 #include "io/Image.hpp"
+#include "io/OutputSet.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -455,6 +456,12 @@ FeatureCongestion featureCongestion(int width, int height, int channels, const f
 }
 
 void writeClutterMap(const std::filesystem::path& path, const FeatureCongestion& result) {
+    io::OutputSet one;
+    writeClutterMap(one, path, result);
+    one.commit();
+}
+
+void writeClutterMap(io::OutputSet& outputs, const std::filesystem::path& path, const FeatureCongestion& result) {
     io::Image img;
     img.width = result.width;
     img.height = result.height;
@@ -471,7 +478,7 @@ void writeClutterMap(const std::filesystem::path& path, const FeatureCongestion&
         for (size_t i = 0; i < result.map.size(); ++i)
             img.floats[3 * i] = img.floats[3 * i + 1] = img.floats[3 * i + 2] = peak > 0 ? result.map[i] / peak : 0.0f;
     }
-    io::writeImage(path, img);
+    io::writeImage(outputs, path, img);
 }
 
 } // namespace semshade::metrics

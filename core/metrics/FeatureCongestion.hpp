@@ -48,6 +48,10 @@
 #include <filesystem>
 #include <vector>
 
+namespace semshade::io {
+class OutputSet;
+}
+
 namespace semshade::metrics {
 
 /// A single-channel image in double precision, row-major.
@@ -73,6 +77,8 @@ FeatureCongestion featureCongestion(int width, int height, int channels, const f
 /// Writes the clutter map atomically (temporary file + rename, via io::writeImage): EXR keeps
 /// the values (channel "Y"); PNG shows map / max(map) as grey, like the reference's display.
 void writeClutterMap(const std::filesystem::path& path, const FeatureCongestion& result);
+/// The same, staged in `outputs` (written when the set commits; io/OutputSet.hpp).
+void writeClutterMap(io::OutputSet& outputs, const std::filesystem::path& path, const FeatureCongestion& result);
 
 namespace fc {
 
