@@ -4,6 +4,8 @@
 # click a region in the viewport, press Ctrl+S; the saved preset must differ from the
 # baseline in exactly that region's casts_shadow flag. A screenshot of the screen (ImageMagick
 # import) must show a viewport that is neither empty nor uniform. Ctrl+Q then quits with 0.
+# The save is an atomic write (io::OutputSet): it removes a stale temporary of edit.json (dead
+# PID), leaves a live writer's, and leaves none of its own.
 #
 #   tests/studio_e2e.sh build/bin/semshade-studio [SOURCE_DIR]
 set -euo pipefail
@@ -13,7 +15,8 @@ for tool in xvfb-run xdotool import oiiotool python3; do
     command -v "$tool" >/dev/null || { echo "studio_e2e: FAIL: $tool is missing (./setup.sh installs it)" >&2; exit 1; }
 done
 tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+live=
+trap '[ -n "$live" ] && kill "$live" 2>/dev/null; rm -rf "$tmp"' EXIT
 cp "$src/presets/semantic-shadows.json" "$tmp/edit.json"
 export XDG_CONFIG_HOME="$tmp/config"
 
@@ -74,12 +77,25 @@ exit 0
 EOF
 chmod +x "$tmp/drive.sh"
 
+true &
+dead=$!
+wait "$dead"
+: >"$tmp/.edit.tmp$dead-0.json" # left by a killed save
+sleep 900 &
+live=$!
+: >"$tmp/.edit.tmp$live-0.json" # being written by a live process
+
 status=0
 xvfb-run -a -s '-screen 0 1600x1000x24' "$tmp/drive.sh" "$studio" "$tmp" || status=$?
 if [ "$status" -ne 0 ]; then
     sed 's/^/  | /' "$tmp/out.txt" >&2 || true
     exit 1
 fi
+
+[ ! -e "$tmp/.edit.tmp$dead-0.json" ] || { echo "studio_e2e: FAIL: the save left a dead PID's temporary" >&2; exit 1; }
+[ -e "$tmp/.edit.tmp$live-0.json" ] || { echo "studio_e2e: FAIL: the save removed a live writer's temporary" >&2; exit 1; }
+left=$(find "$tmp" -maxdepth 1 -name '.edit.tmp*' ! -name ".edit.tmp$live-0.json" -printf '%f ')
+[ -z "$left" ] || { echo "studio_e2e: FAIL: temporaries left by the studio: $left" >&2; exit 1; }
 
 # Exactly that region's casts_shadow changed (to false), nothing else.
 painted=$(sed -n 's/^studio: edit paint casts shadow off: //p' "$tmp/out.txt" | head -1)

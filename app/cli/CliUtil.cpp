@@ -169,7 +169,8 @@ size_t peakHostBytes() {
     return size_t(usage.ru_maxrss) * 1024;
 }
 
-void refuseCollidingOutputs(const std::vector<io::NamedOutput>& outputs, const std::vector<io::NamedOutput>& inputs) {
+void refuseCollidingOutputs(const std::vector<io::NamedOutput>& outputs,
+                            const std::vector<io::NamedOutput>& inputs) {
     if (const std::string collision = io::collidingOutputs(outputs, inputs); !collision.empty())
         throw UsageError(collision);
 }

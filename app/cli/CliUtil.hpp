@@ -62,7 +62,8 @@ std::filesystem::path resolvePresetPath(const std::string& arg);
 /// Every output of a command is its own file, and none is a file the command reads: throws
 /// UsageError ("out.png: --stats is the same file as --out") before any work is spent. The one
 /// check of render, clutter and the benches (io::collidingOutputs).
-void refuseCollidingOutputs(const std::vector<io::NamedOutput>& outputs, const std::vector<io::NamedOutput>& inputs = {});
+void refuseCollidingOutputs(const std::vector<io::NamedOutput>& outputs,
+                            const std::vector<io::NamedOutput>& inputs = {});
 
 /// Peak resident host memory of this process so far, in bytes.
 size_t peakHostBytes();

@@ -16,9 +16,9 @@
 #include "ZoomStages.hpp"
 #include "cl/Context.hpp"
 #include "io/AtomicFile.hpp"
-#include "io/OutputSet.hpp"
 #include "io/Image.hpp"
 #include "io/InstallPaths.hpp"
+#include "io/OutputSet.hpp"
 #include "metrics/FeatureCongestion.hpp"
 #include "preset/Preset.hpp"
 #include "render/Renderer.hpp"
@@ -248,7 +248,9 @@ std::string quoted(const std::string& s) {
     return q + "'";
 }
 
-std::string imageName(int zoom, const Config& c) { return "zoom" + std::to_string(zoom) + "-" + c.key + ".png"; }
+std::string imageName(int zoom, const Config& c) {
+    return "zoom" + std::to_string(zoom) + "-" + c.key + ".png";
+}
 
 int runClutterZoom(const ExperimentOptions& o) {
     mallopt(M_MMAP_THRESHOLD, 1 << 30); // see ClutterCommand: many image-sized planes
@@ -329,7 +331,8 @@ int runClutterZoom(const ExperimentOptions& o) {
                                     quoted(staged.temporaryOf(csv).string()) + " " + quoted(temp.string());
             std::fflush(stdout);
             if (std::system(cmd.c_str()) != 0)
-                throw std::runtime_error("plot failed: " + cmd + " (needs python3-matplotlib; --no-plot skips it)");
+                throw std::runtime_error("plot failed: " + cmd +
+                                         " (needs python3-matplotlib; --no-plot skips it)");
         });
     staged.commit();
     std::printf("wrote %s\nwrote %s\nwrote %s\n", csv.c_str(), md.c_str(), sheet.c_str());

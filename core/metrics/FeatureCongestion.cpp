@@ -461,7 +461,8 @@ void writeClutterMap(const std::filesystem::path& path, const FeatureCongestion&
     one.commit();
 }
 
-void writeClutterMap(io::OutputSet& outputs, const std::filesystem::path& path, const FeatureCongestion& result) {
+void writeClutterMap(io::OutputSet& outputs, const std::filesystem::path& path,
+                     const FeatureCongestion& result) {
     io::Image img;
     img.width = result.width;
     img.height = result.height;

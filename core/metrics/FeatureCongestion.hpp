@@ -78,7 +78,8 @@ FeatureCongestion featureCongestion(int width, int height, int channels, const f
 /// the values (channel "Y"); PNG shows map / max(map) as grey, like the reference's display.
 void writeClutterMap(const std::filesystem::path& path, const FeatureCongestion& result);
 /// The same, staged in `outputs` (written when the set commits; io/OutputSet.hpp).
-void writeClutterMap(io::OutputSet& outputs, const std::filesystem::path& path, const FeatureCongestion& result);
+void writeClutterMap(io::OutputSet& outputs, const std::filesystem::path& path,
+                     const FeatureCongestion& result);
 
 namespace fc {
 
