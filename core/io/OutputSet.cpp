@@ -114,6 +114,7 @@ void OutputSet::stage(const fs::path& target, const std::function<void(const fs:
             throw std::logic_error(target.string() + ": written twice by one command (same file as " +
                                    s.target.string() + ")");
     removeStaleTemporaries(target);
+    staged_.reserve(staged_.size() + 1); // push_back below must not throw once the file is written
     Staged s{target, where, temporarySibling(target), -1};
     // Armed before the file exists: a signal during the write must find it.
     s.signalSlot = removeOnSignal(s.temp);

@@ -8,7 +8,9 @@
 // fails midway only when something changes the filesystem between that check and the rename
 // (another process replacing a target by a directory, removing a directory, an I/O error).
 // Then the outputs renamed before it stay renamed, the others are removed, and commit() throws
-// naming the one that failed. rename(2) itself never leaves a target half-written.
+// naming the one that failed. A signal that lands inside the rename loop itself (microseconds;
+// another thread may take it, so blocking it here would not help) likewise leaves the outputs
+// renamed so far. rename(2) itself never leaves a target half-written.
 #pragma once
 
 #include <filesystem>
