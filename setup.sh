@@ -5,17 +5,21 @@
 #                       job (build/semshade.png + depth/normal/id EXRs + build/semshade-stats.json)
 #   ./setup.sh --test   install missing packages, build Release into build/, run every test
 #                       (ctest --test-dir build --output-on-failure)
+#   ./setup.sh --fuzz   install missing packages and clang-14 + libclang-rt-14-dev (libFuzzer,
+#                       sanitizers), build the fuzz targets into build-fuzz/ and run each for
+#                       FUZZ_SECONDS (default 60) s; exit status 1 on any finding (tests/fuzz/run.sh --check)
 #
 # Packages come from apt-get (as root, or through sudo otherwise); when every package is
 # already installed apt is not touched at all. Kernel binaries are cached inside build/.
 set -euo pipefail
 
-usage() { sed -n '2,10s/^# \{0,1\}//p' "$0"; }
+usage() { sed -n '2,13s/^# \{0,1\}//p' "$0"; }
 
 mode="run"
 for arg in "$@"; do
     case $arg in
     --test) mode="test" ;;
+    --fuzz) mode="fuzz" ;;
     -h | --help)
         usage
         exit 0
@@ -52,6 +56,11 @@ packages=(
     python3-matplotlib python3-pdbfixer pymol-data freesasa python3-prody-tests
     python3-numpy python3-scipy python3-pil python-matplotlib-data fonts-dejavu-core
 )
+# The fuzz build only: clang 14 and its runtimes (libFuzzer, ASan, UBSan are in
+# libclang-rt-14-dev, which clang-14 only recommends).
+if [ "$mode" = fuzz ]; then
+    packages+=(clang-14 libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -77,6 +86,13 @@ else
 fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
+if [ "$mode" = fuzz ]; then
+    # Only the fuzz targets (tests/fuzz/CMakeLists.txt), each run in turn, $jobs at a time.
+    cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=Debug -DSEMSHADE_FUZZ=ON \
+        -DSEMSHADE_WARM_KERNELS=OFF
+    cmake --build build-fuzz --target semshade_fuzz -j"$jobs"
+    exec tests/fuzz/run.sh --check --jobs "$jobs" build-fuzz "${FUZZ_SECONDS:-60}"
+fi
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$jobs"
 

@@ -17,13 +17,15 @@ add_executable(semshade_tests
   shadow_test.cpp
   structure_test.cpp
   fuzz_replay_test.cpp
+  image_input_test.cpp
   input_limits_test.cpp
   fuzz/LoaderFuzz.cpp
+  fuzz/FrontEndFuzz.cpp
   preset_library_test.cpp
   progress_test.cpp
   progressive_test.cpp
   visibility_test.cpp)
-target_link_libraries(semshade_tests PRIVATE semshade_core GTest::gtest)
+target_link_libraries(semshade_tests PRIVATE semshade_cli GTest::gtest)
 target_compile_definitions(semshade_tests PRIVATE SEMSHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   SEMSHADE_BINARY_DIR="${CMAKE_BINARY_DIR}")
 target_include_directories(semshade_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/support

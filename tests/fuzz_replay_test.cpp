@@ -1,8 +1,9 @@
 // Replays the fuzz corpora kept in tests/data/fuzz/<target>/ (minimised corpus plus every input
 // that once crashed, hung or tripped a sanitizer, named crash-*, timeout-*, leak-* or oom-*)
 // through the same entry points the libFuzzer targets call (tests/fuzz/LoaderFuzz.hpp): each
-// file must load or fail with one std::invalid_argument line naming the input; a crash fails
-// the whole test binary.
+// file must load or fail with one std::invalid_argument line naming the input (a wrong success
+// of the image target, NaN clutter or an ignored decoder error, is a std::logic_error and
+// fails); a crash fails the whole test binary.
 #include "LoaderFuzz.hpp"
 
 #include <algorithm>
@@ -47,9 +48,7 @@ TEST(FuzzReplay, EveryKeptInputLoadsOrFailsWithOneLine) {
                 continue;
             }
             ++refused;
-            EXPECT_FALSE(error->empty());
-            EXPECT_EQ(error->find('\n'), std::string::npos) << *error;
-            EXPECT_NE(error->find(fuzz::labelOf(target)), std::string::npos) << *error;
+            EXPECT_EQ(fuzz::messageProblem(target, *error), "") << *error;
         }
         std::cout << "[ fuzz ] " << name << ": " << files.size() << " inputs, " << loaded << " load, "
                   << refused << " refused with one line\n";

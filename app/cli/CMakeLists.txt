@@ -1,14 +1,21 @@
-# The semshade executable: main.cpp plus one file per subcommand, linked against semshade_core.
-add_executable(semshade main.cpp DevicesCommand.cpp RenderCommand.cpp BenchCommand.cpp BenchPassesCommand.cpp BenchAccuracyCommand.cpp BenchLodCommand.cpp
-  PresetCommand.cpp InfoCommand.cpp ClutterCommand.cpp ExperimentCommand.cpp CliUtil.cpp CliProgress.cpp
-  WarmKernelsCommand.cpp BenchMotionCommand.cpp ZoomStages.cpp ManPage.cpp)
-target_link_libraries(semshade PRIVATE semshade_core CLI11::CLI11)
+# The semshade executable: main.cpp on the library of subcommands (one file each, and the
+# command line they make, CommandLine.hpp), which the tests and the argument-parser fuzz target
+# (tests/fuzz/) link too, linked against semshade_core.
+set(SEMSHADE_CLI_SOURCES CommandLine.cpp DevicesCommand.cpp RenderCommand.cpp BenchCommand.cpp BenchPassesCommand.cpp
+  BenchAccuracyCommand.cpp BenchLodCommand.cpp PresetCommand.cpp InfoCommand.cpp ClutterCommand.cpp ExperimentCommand.cpp
+  CliUtil.cpp CliProgress.cpp WarmKernelsCommand.cpp BenchMotionCommand.cpp ZoomStages.cpp ManPage.cpp)
+list(TRANSFORM SEMSHADE_CLI_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+add_library(semshade_cli STATIC ${SEMSHADE_CLI_SOURCES})
+target_include_directories(semshade_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(semshade_cli PUBLIC semshade_core CLI11::CLI11)
+add_executable(semshade main.cpp)
+target_link_libraries(semshade PRIVATE semshade_cli)
 # experiment clutter-zoom runs app/cli/plot_clutter_zoom.py with Debian's python3 (matplotlib).
 find_program(SEMSHADE_DEBIAN_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT SEMSHADE_DEBIAN_PYTHON3)
   set(SEMSHADE_DEBIAN_PYTHON3 python3)
 endif()
-target_compile_definitions(semshade PRIVATE SEMSHADE_PYTHON3="${SEMSHADE_DEBIAN_PYTHON3}")
+target_compile_definitions(semshade_cli PRIVATE SEMSHADE_PYTHON3="${SEMSHADE_DEBIAN_PYTHON3}")
 install(TARGETS semshade RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # semshade(1), generated from the CLI's own option tree (semshade manpage) whenever it is rebuilt.

@@ -63,8 +63,7 @@ int runClutter(const ClutterOptions& o) {
     io::OutputSet staged;
     nlohmann::ordered_json all = nlohmann::ordered_json::array();
     for (const std::string& path : o.images) {
-        const io::Image img = io::readImage(path, /*straightColour=*/true); // alpha ignored, as the reference
-        if (img.isUint || img.channelCount() < 1) throw std::runtime_error(path + ": not a colour image");
+        const io::Image img = metrics::readClutterImage(path);
         const auto t0 = std::chrono::steady_clock::now();
         const metrics::FeatureCongestion fc =
             metrics::featureCongestion(img.width, img.height, img.channelCount(), img.floats.data());

@@ -1,13 +1,16 @@
 // Reading and writing host images through OpenImageIO (Image.hpp); writes are atomic.
 #include "io/Image.hpp"
 
+#include "io/InputFile.hpp"
 #include "io/OutputSet.hpp"
 
 #include <OpenImageIO/imageio.h>
-
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <fcntl.h>
 #include <stdexcept>
+#include <unistd.h>
 
 namespace semshade::io {
 
@@ -60,27 +63,117 @@ void writeImage(OutputSet& outputs, const std::filesystem::path& path, const Ima
     });
 }
 
-Image readImage(const std::filesystem::path& path, bool straightColour) {
+namespace {
+
+// OIIO 2.4's PNG reader installs an error handler that returns to libpng instead of jumping out,
+// so libpng goes on to its default handler, which prints "libpng error: ..." on stderr; the
+// same text also reaches OIIO's own error message. While an image is decoded, stderr goes to
+// /dev/null so a failure is the one line we throw. (Sanitizer reports of the fuzz build are
+// written to log files instead, tests/fuzz/run.sh.)
+class QuietStderr {
+  public:
+    QuietStderr() {
+        std::fflush(stderr);
+        saved_ = ::dup(STDERR_FILENO);
+        const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+        if (saved_ >= 0 && null >= 0) ::dup2(null, STDERR_FILENO);
+        if (null >= 0) ::close(null);
+    }
+    ~QuietStderr() {
+        std::fflush(stderr);
+        if (saved_ >= 0) {
+            ::dup2(saved_, STDERR_FILENO);
+            ::close(saved_);
+        }
+    }
+    QuietStderr(const QuietStderr&) = delete;
+    QuietStderr& operator=(const QuietStderr&) = delete;
+
+  private:
+    int saved_ = -1;
+};
+
+// OIIO's messages are several lines ("Read error: hit end of file\nPNG read error: IDAT: ...");
+// ours are one, quoted at most ~200 characters.
+std::string decoderMessage(const std::string& text) {
+    std::string joined;
+    size_t start = 0;
+    while (start < text.size()) {
+        size_t end = text.find('\n', start);
+        if (end == std::string::npos) end = text.size();
+        if (end > start) joined += (joined.empty() ? "" : "; ") + text.substr(start, end - start);
+        start = end + 1;
+    }
+    return quoteForMessage(joined.empty() ? std::string("the decoder failed without a message") : joined,
+                           200);
+}
+
+} // namespace
+
+Image readImage(const std::filesystem::path& path, bool straightColour, size_t maxPixels) {
+    const std::string label = "image " + quoteForMessage(path.string(), 200);
+    checkInputFile(path, "image", kMaxImageFileBytes);
     OIIO::ImageSpec config;
     if (straightColour) config.attribute("oiio:UnassociatedAlpha", 1);
+    const QuietStderr quiet;
     auto in = OIIO::ImageInput::open(path.string(), &config);
-    if (!in) throw std::runtime_error(path.string() + ": " + OIIO::geterror());
+    if (!in) throw std::invalid_argument(label + ": " + decoderMessage(OIIO::geterror()));
     const OIIO::ImageSpec& spec = in->spec();
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
+        throw std::invalid_argument(label + ": empty image (" + std::to_string(spec.width) + "x" +
+                                    std::to_string(spec.height) + ", " + std::to_string(spec.nchannels) +
+                                    " channels)");
+    // The header's size is what the file claims, not what it holds: refuse before allocating.
+    const uint64_t pixels = uint64_t(spec.width) * uint64_t(spec.height);
+    if (pixels > maxPixels)
+        throw std::invalid_argument(label + ": " + std::to_string(spec.width) + "x" +
+                                    std::to_string(spec.height) + " pixels, more than the limit of " +
+                                    std::to_string(maxPixels) + " pixels");
+    if (spec.nchannels > kMaxImageChannels)
+        throw std::invalid_argument(label + ": " + std::to_string(spec.nchannels) +
+                                    " channels, more than the limit of " + std::to_string(kMaxImageChannels));
+    if (spec.deep) throw std::invalid_argument(label + ": deep images are not supported");
     Image img;
     img.width = spec.width;
     img.height = spec.height;
-    img.channels = spec.channelnames;
+    img.channels.resize(size_t(spec.nchannels));
+    for (int c = 0; c < spec.nchannels; ++c)
+        img.channels[size_t(c)] = spec.channel_name(c);
+    const size_t samples = size_t(pixels) * size_t(spec.nchannels);
+    bool ok = false;
     if (spec.format == OIIO::TypeDesc::UINT32) {
         img.isUint = true;
-        img.uints.resize(size_t(spec.width) * spec.height * spec.nchannels);
-        if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT32, img.uints.data()))
-            throw std::runtime_error(path.string() + ": " + in->geterror());
+        img.uints.resize(samples);
+        ok = in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT32, img.uints.data());
     } else {
-        img.floats.resize(size_t(spec.width) * spec.height * spec.nchannels);
-        if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.floats.data()))
-            throw std::runtime_error(path.string() + ": " + in->geterror());
+        img.floats.resize(samples);
+        ok = in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.floats.data());
     }
+    // A decoder may return success and leave its complaint pending (libjpeg's "Premature end of
+    // JPEG file" fills the rest with grey): that image is not what the file was meant to hold.
+    if (!ok || in->has_error()) throw std::invalid_argument(label + ": " + decoderMessage(in->geterror()));
+    if (!in->close() || in->has_error())
+        throw std::invalid_argument(label + ": " + decoderMessage(in->geterror()));
     return img;
+}
+
+std::string firstNonFinite(const Image& image) {
+    if (image.isUint) return "";
+    const size_t nc = size_t(std::max(image.channelCount(), 1));
+    for (size_t i = 0; i < image.floats.size(); ++i) {
+        const float v = image.floats[i];
+        if (std::isfinite(v)) continue;
+        const size_t pixel = i / nc, c = i % nc;
+        const std::string channel = c < image.channels.size() && !image.channels[c].empty()
+                                        ? quoteForMessage(image.channels[c], 20)
+                                        : std::to_string(c);
+        return "pixel (" + std::to_string(pixel % size_t(image.width)) + ", " +
+               std::to_string(pixel / size_t(image.width)) + ") channel " + channel + " is " +
+               (std::isnan(v) ? "nan"
+                : v > 0       ? "inf"
+                              : "-inf");
+    }
+    return "";
 }
 
 } // namespace semshade::io

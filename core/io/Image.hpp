@@ -1,5 +1,7 @@
 // Host images for output: tightly packed, interleaved channels, float or uint32 (ids), and
-// writing them through OpenImageIO atomically (temporary file + rename).
+// writing them through OpenImageIO atomically (temporary file + rename). Reading what a user
+// hands us goes through the limits of io/InputFile first (regular files only, size cap), then
+// caps the pixel count the header claims, and treats a decoder that complained as a failure.
 #pragma once
 
 #include <cstdint>
@@ -31,9 +33,24 @@ void writeImage(const std::filesystem::path& path, const Image& image);
 /// The same, staged in `outputs`: `path` is written when the set commits (OutputSet.hpp).
 void writeImage(OutputSet& outputs, const std::filesystem::path& path, const Image& image);
 
-/// Reads any image OIIO knows, as float channels (tests and tools). OIIO premultiplies colour
-/// by alpha when it reads PNG/TIFF; `straightColour` asks for the colour as stored instead
-/// (what image metrics such as Feature Congestion, which ignore alpha, must see).
-Image readImage(const std::filesystem::path& path, bool straightColour = false);
+/// Limits of readImage: the file (1 GiB) and the decoded image (8192 x 8192 pixels, the
+/// largest render; at most kMaxImageChannels channels), checked before anything is allocated.
+constexpr uint64_t kMaxImageFileBytes = uint64_t(1) << 30;
+constexpr size_t kMaxImagePixels = size_t(8192) * 8192;
+constexpr int kMaxImageChannels = 64;
+
+/// Reads any image OIIO knows, as float channels (or uint32 for id buffers). OIIO premultiplies
+/// colour by alpha when it reads PNG/TIFF; `straightColour` asks for the colour as stored
+/// instead (what image metrics such as Feature Congestion, which ignore alpha, must see).
+/// Throws std::invalid_argument("image <path>: ...", one line): not a regular file or too
+/// large (io::checkInputFile, before the decoder opens it), more than `maxPixels` pixels, or
+/// the decoder failed or reported an error (a truncated JPEG decodes "successfully" with a
+/// pending "Premature end of JPEG file").
+Image readImage(const std::filesystem::path& path, bool straightColour = false,
+                size_t maxPixels = kMaxImagePixels);
+
+/// "pixel (x, y) channel C is nan" for the first NaN or infinite float sample in row-major
+/// order, or "" when every sample is finite (or the image holds uint32 ids).
+std::string firstNonFinite(const Image& image);
 
 } // namespace semshade::io

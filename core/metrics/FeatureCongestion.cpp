@@ -2,13 +2,14 @@
 #include "metrics/FeatureCongestion.hpp"
 
 #include "io/Image.hpp"
+#include "io/InputFile.hpp"
 #include "io/OutputSet.hpp"
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <string>
 #include <stdexcept>
+#include <string>
 #include <thread>
 
 namespace semshade::metrics {
@@ -480,6 +481,18 @@ void writeClutterMap(io::OutputSet& outputs, const std::filesystem::path& path,
             img.floats[3 * i] = img.floats[3 * i + 1] = img.floats[3 * i + 2] = peak > 0 ? result.map[i] / peak : 0.0f;
     }
     io::writeImage(outputs, path, img);
+}
+
+io::Image readClutterImage(const std::filesystem::path& path, size_t maxPixels) {
+    io::Image img =
+        io::readImage(path, /*straightColour=*/true, maxPixels); // alpha ignored, as the reference
+    const std::string label = "image " + io::quoteForMessage(path.string(), 200);
+    if (img.isUint) throw std::invalid_argument(label + ": not a colour image (32-bit integer channels)");
+    // std::clamp lets NaN through, and the measure spreads one NaN over the whole map and the
+    // score; an infinity is no display-encoded colour either.
+    if (const std::string bad = io::firstNonFinite(img); !bad.empty())
+        throw std::invalid_argument(label + ": " + bad + " (clutter needs finite colour values)");
+    return img;
 }
 
 } // namespace semshade::metrics

@@ -45,6 +45,8 @@
 //     to float32).
 #pragma once
 
+#include "io/Image.hpp"
+
 #include <filesystem>
 #include <vector>
 
@@ -80,6 +82,11 @@ void writeClutterMap(const std::filesystem::path& path, const FeatureCongestion&
 /// The same, staged in `outputs` (written when the set commits; io/OutputSet.hpp).
 void writeClutterMap(io::OutputSet& outputs, const std::filesystem::path& path,
                      const FeatureCongestion& result);
+
+/// An image file as `semshade clutter` measures it: io::readImage's checks and limits, colour as
+/// stored (alpha ignored), and every sample finite. Throws std::invalid_argument("image <path>:
+/// ...") naming the first NaN/infinite pixel, a uint32 (id) image, or what readImage refused.
+io::Image readClutterImage(const std::filesystem::path& path, size_t maxPixels = io::kMaxImagePixels);
 
 namespace fc {
 

@@ -223,7 +223,8 @@ static Settings parsePresetText(const std::string& text, const std::string& sour
         });
         if (hasRegions) regions = nlohmann::json::parse(text)["regions"];
     } catch (const nlohmann::json::exception& e) { // syntax, and out_of_range for numbers like 1e999
-        throw std::invalid_argument(source + ": invalid JSON: " + e.what());
+        // nlohmann quotes the "last read" text, which may be a whole line: cut it (fuzz_preset).
+        throw std::invalid_argument(source + ": invalid JSON: " + io::quoteForMessage(e.what(), 200));
     }
     if (!j.is_object()) throw std::invalid_argument(source + ": a preset must be a JSON object");
     if (!j.contains("version")) throw std::invalid_argument(source + ": /version: missing (this build writes " +

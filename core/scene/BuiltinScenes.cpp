@@ -147,52 +147,81 @@ const char* const kSceneSpecHelp =
     "builtin:spheres[?atoms=N&seed=N], a scene .json, a cellPACK recipe .json[?partial=1], or a structure file "
     "(.pdb, .ent, .cif, .mmcif, optionally .gz)[?model=N&assembly=N]";
 
-Scene loadScene(const std::string& text, ProgressSink* progress) {
+SceneRequest resolveSceneSpec(const std::string& text) {
     const SceneSpec spec = parseSceneSpec(text);
+    SceneRequest r;
+    r.name = spec.name;
     if (spec.name == "builtin:sphere") {
         rejectUnknown(spec, {"radius"});
-        return makeSphereScene(glm::dvec3(0.0), parseNumber(spec, "radius", 10.0, 1e-3, 1e6));
+        r.kind = SceneRequest::Kind::Sphere;
+        r.radius = parseNumber(spec, "radius", 10.0, 1e-3, 1e6);
+        return r;
     }
     if (spec.name == "builtin:spheres") {
         rejectUnknown(spec, {"atoms", "seed"});
-        const int atoms = parseNumber(spec, "atoms", 3000, 1, 50'000'000);
-        const uint32_t seed = parseNumber<uint32_t>(spec, "seed", 1u, 0u, 0xffffffffu);
-        ProgressStep step = startStep(progress, "building builtin:spheres"); // 50 million atoms take seconds
-        Scene s = makeSpheresScene(atoms, seed);
-        step.done(formatCount(s.atomCount()) + " atoms");
-        return s;
+        r.kind = SceneRequest::Kind::Spheres;
+        r.atoms = parseNumber(spec, "atoms", 3000, 1, 50'000'000);
+        r.seed = parseNumber<uint32_t>(spec, "seed", 1u, 0u, 0xffffffffu);
+        return r;
     }
     if (spec.name == "builtin:hiv") {
         rejectUnknown(spec, {"scale", "seed", "cut", "plasma_atom_volume"});
-        HivParams p;
-        p.scale = parseNumber(spec, "scale", 1.0, 0.2, 2.0);
-        p.seed = parseNumber<uint32_t>(spec, "seed", 1u, 0u, 0xffffffffu);
-        p.cutaway = parseNumber(spec, "cut", 1, 0, 1) == 1;
-        p.plasmaAtomVolume = parseNumber(spec, "plasma_atom_volume", p.plasmaAtomVolume, 10.0, 5000.0);
-        return makeHivScene(p, nullptr, progress);
+        r.kind = SceneRequest::Kind::Hiv;
+        r.hiv.scale = parseNumber(spec, "scale", 1.0, 0.2, 2.0);
+        r.hiv.seed = parseNumber<uint32_t>(spec, "seed", 1u, 0u, 0xffffffffu);
+        r.hiv.cutaway = parseNumber(spec, "cut", 1, 0, 1) == 1;
+        r.hiv.plasmaAtomVolume =
+            parseNumber(spec, "plasma_atom_volume", r.hiv.plasmaAtomVolume, 10.0, 5000.0);
+        return r;
     }
+    const std::string quoted = io::quoteForMessage(spec.name);
     if (spec.name.rfind("builtin:", 0) == 0)
-        throw std::invalid_argument("unknown built-in scene '" + spec.name +
+        throw std::invalid_argument("unknown built-in scene '" + quoted +
                                     "' (available: builtin:sphere, builtin:spheres, builtin:hiv)");
     if (isSceneFilePath(spec.name)) { // recipe.json?partial=1
         rejectUnknown(spec, {"partial"});
-        return readSceneFile(spec.name, progress, parseNumber(spec, "partial", 0, 0, 1) == 1);
+        r.kind = SceneRequest::Kind::SceneFile;
+        r.partial = parseNumber(spec, "partial", 0, 0, 1) == 1;
+        return r;
     }
     if (isStructureFilePath(spec.name)) { // file.cif?model=1&assembly=1
         rejectUnknown(spec, {"model", "assembly"});
-        StructureImportOptions o;
-        o.model = parseNumber(spec, "model", 1, 1, 1'000'000);
-        o.assembly = parseNumber(spec, "assembly", 0, 0, 1'000'000);
-        o.progress = progress;
-        return importStructure(spec.name, o);
+        r.kind = SceneRequest::Kind::Structure;
+        r.structure.model = parseNumber(spec, "model", 1, 1, 1'000'000);
+        r.structure.assembly = parseNumber(spec, "assembly", 0, 0, 1'000'000);
+        return r;
     }
     std::error_code ec;
     if (!std::filesystem::exists(spec.name, ec))
-        throw std::invalid_argument("scene file " + spec.name +
-                                    ": no such file (built-in scenes: builtin:sphere, builtin:spheres, builtin:hiv)");
-    throw std::invalid_argument("scene file " + spec.name +
-                                ": unknown file type (scene files: .json; structure files: .pdb, .ent, .cif, .mmcif, "
-                                "optionally .gz)");
+        throw std::invalid_argument(
+            "scene file " + quoted +
+            ": no such file (built-in scenes: builtin:sphere, builtin:spheres, builtin:hiv)");
+    throw std::invalid_argument(
+        "scene file " + quoted +
+        ": unknown file type (scene files: .json; structure files: .pdb, .ent, .cif, .mmcif, "
+        "optionally .gz)");
+}
+
+Scene loadScene(const std::string& text, ProgressSink* progress) {
+    SceneRequest r = resolveSceneSpec(text);
+    switch (r.kind) {
+    case SceneRequest::Kind::Sphere:
+        return makeSphereScene(glm::dvec3(0.0), r.radius);
+    case SceneRequest::Kind::Spheres: {
+        ProgressStep step = startStep(progress, "building builtin:spheres"); // 50 million atoms take seconds
+        Scene s = makeSpheresScene(r.atoms, r.seed);
+        step.done(formatCount(s.atomCount()) + " atoms");
+        return s;
+    }
+    case SceneRequest::Kind::Hiv:
+        return makeHivScene(r.hiv, nullptr, progress);
+    case SceneRequest::Kind::SceneFile:
+        return readSceneFile(r.name, progress, r.partial);
+    case SceneRequest::Kind::Structure:
+        r.structure.progress = progress;
+        return importStructure(r.name, r.structure);
+    }
+    throw std::logic_error("loadScene: unknown scene kind");
 }
 
 } // namespace semshade

@@ -336,7 +336,7 @@ Scene parseSceneText(const std::string& text, const std::string& label, Progress
         const auto colon = what.find(": ", column == std::string::npos ? 0 : column);
         if (colon != std::string::npos) what = what.substr(colon + 2);
         throw std::invalid_argument(label + ":" + std::to_string(line) + ":" + std::to_string(col) +
-                                    ": not valid JSON (" + what + ")");
+                                    ": not valid JSON (" + io::quoteForMessage(what, 200) + ")");
     } catch (const json::exception& e) {
         // Number overflow (1e999): no position from nlohmann; find the literal it names.
         std::string what = e.what();

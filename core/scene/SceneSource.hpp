@@ -2,7 +2,9 @@
 // embedded scenes, or a scene file, cellPACK recipe or structure file (with ?model=&assembly=).
 #pragma once
 
+#include "scene/HivScene.hpp"
 #include "scene/Scene.hpp"
+#include "scene/StructureImport.hpp"
 
 #include <map>
 #include <string>
@@ -21,6 +23,24 @@ SceneSpec parseSceneSpec(const std::string& text);
 
 /// --help text of every scene spec and its parameters (what loadScene accepts); kept beside it.
 extern const char* const kSceneSpecHelp;
+
+/// What a spec asks for, every parameter parsed and range-checked but nothing built or read
+/// (the scene-spec fuzz target stops here; loadScene goes on).
+struct SceneRequest {
+    enum class Kind { Sphere, Spheres, Hiv, SceneFile, Structure } kind = Kind::Sphere;
+    std::string name;                 ///< the built-in scene's name or the file's path
+    double radius = 10.0;             ///< Sphere
+    int atoms = 3000;                 ///< Spheres
+    uint32_t seed = 1;                ///< Spheres
+    HivParams hiv;                    ///< Hiv
+    StructureImportOptions structure; ///< Structure: model and assembly
+    bool partial = false;             ///< SceneFile: a recipe may place fewer molecules (?partial=1)
+};
+
+/// Resolves a spec; throws std::invalid_argument (one line, the spec quoted at most ~80
+/// characters) for malformed text, unknown scenes or parameters, bad numbers, or a path that
+/// is neither a scene file nor a structure file (only this last case looks at the file system).
+SceneRequest resolveSceneSpec(const std::string& text);
 
 /// Loads a scene; errors name the spec and the offending parameter. Building, packing and
 /// reading report to `progress` (optional).

@@ -3,6 +3,7 @@
 #include "preset/Preset.hpp"
 #include "scene/CellpackRecipe.hpp"
 #include "scene/SceneFile.hpp"
+#include "scene/SceneSource.hpp"
 #include "scene/StructureImport.hpp"
 
 #include <nlohmann/json.hpp>
@@ -11,11 +12,11 @@
 namespace semshade::fuzz {
 
 const std::vector<std::pair<Target, std::string>>& targets() {
-    static const std::vector<std::pair<Target, std::string>> list = {{Target::Preset, "preset"},
-                                                                     {Target::Scene, "scene"},
-                                                                     {Target::Recipe, "recipe"},
-                                                                     {Target::Pdb, "pdb"},
-                                                                     {Target::Mmcif, "mmcif"}};
+    static const std::vector<std::pair<Target, std::string>> list = {
+        {Target::Preset, "preset"},       {Target::Scene, "scene"},
+        {Target::Recipe, "recipe"},       {Target::Pdb, "pdb"},
+        {Target::Mmcif, "mmcif"},         {Target::Image, "image"},
+        {Target::SceneSpec, "scenespec"}, {Target::Cli, "cli"}};
     return list;
 }
 
@@ -31,11 +32,29 @@ std::string labelOf(Target target) {
         return "fuzz.pdb";
     case Target::Mmcif:
         return "fuzz.cif";
+    case Target::Image:
+        return "fuzz-image";
+    case Target::SceneSpec:
+        return "scene";
+    case Target::Cli:
+        return "semshade: error: ";
     }
     return "fuzz";
 }
 
+std::string messageProblem(Target target, const std::string& m) {
+    if (m.empty()) return "empty message";
+    if (m.size() > 400) return "longer than 400 bytes";
+    for (const char c : m)
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return "a control character or line break";
+    if (m.find(labelOf(target)) == std::string::npos)
+        return "does not name the input '" + labelOf(target) + "'";
+    return "";
+}
+
 std::optional<std::string> load(Target target, const uint8_t* data, size_t size) {
+    if (target == Target::Image) return loadImage(data, size);
+    if (target == Target::Cli) return parseArguments(data, size);
     const std::string text(reinterpret_cast<const char*>(data), size);
     const std::string label = labelOf(target);
     try {
@@ -66,6 +85,12 @@ std::optional<std::string> load(Target target, const uint8_t* data, size_t size)
             break;
         case Target::Mmcif:
             importStructureText(text, label, true);
+            break;
+        case Target::SceneSpec:
+            resolveSceneSpec(text);
+            break;
+        case Target::Image:
+        case Target::Cli:
             break;
         }
     } catch (const std::invalid_argument& e) {
