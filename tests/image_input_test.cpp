@@ -164,7 +164,7 @@ TEST(SceneSpecInput, ResolvesWithoutBuildingOrReading) {
         resolveSceneSpec("builtin:spheres?atoms=1000000000000");
         ADD_FAILURE() << "accepted";
     } catch (const std::invalid_argument& e) {
-        EXPECT_NE(std::string(e.what()).find("atoms=1000000000000 is outside [1, 50000000]"),
+        EXPECT_NE(std::string(e.what()).find("atoms='1000000000000' is outside [1, 50000000]"),
                   std::string::npos)
             << e.what();
     }

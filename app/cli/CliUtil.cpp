@@ -2,6 +2,7 @@
 #include "CliUtil.hpp"
 
 #include "io/DidYouMean.hpp"
+#include "io/InputFile.hpp"
 #include "preset/ParameterTable.hpp"
 #include "preset/Preset.hpp"
 #include "preset/PresetLibrary.hpp"
@@ -18,7 +19,9 @@ std::string usageMessage(const CLI::App& cmd, const CLI::ParseError& error) {
     // CLI11 leaves what it could not place in the remaining() of the subcommand it was in.
     std::vector<std::string> extras = cmd.remaining();
     for (const CLI::App* p = cmd.get_parent(); extras.empty() && p; p = p->get_parent()) extras = p->remaining();
-    if (extras.empty()) return error.what();
+    // CLI11's messages and the words quoted here hold what the user typed: escaped and cut, so
+    // the error stays one line (fuzz_cli found a control character echoed raw).
+    if (extras.empty()) return io::quoteForMessage(error.what(), 300);
     const std::string& first = extras.front();
     std::vector<std::string> names;
     std::string listed;
@@ -29,15 +32,15 @@ std::string usageMessage(const CLI::App& cmd, const CLI::ParseError& error) {
             for (const auto& n : o->get_snames()) names.push_back("-" + n);
         }
         const std::string near = io::closestName(flag, names);
-        return "unknown option '" + flag + "'" + (near.empty() ? "" : " (did you mean " + near + "?)");
+        return "unknown option '" + io::quoteForMessage(flag) + "'" + (near.empty() ? "" : " (did you mean " + near + "?)");
     }
     for (const CLI::App* sub : cmd.get_subcommands({})) {
         names.push_back(sub->get_name());
         listed += (listed.empty() ? "" : ", ") + sub->get_name();
     }
-    if (names.empty()) return "unexpected argument '" + first + "'";
+    if (names.empty()) return "unexpected argument '" + io::quoteForMessage(first) + "'";
     const std::string near = io::closestName(first, names);
-    return "unknown command '" + first + "'" + (near.empty() ? "" : " (did you mean " + near + "?)") +
+    return "unknown command '" + io::quoteForMessage(first) + "'" + (near.empty() ? "" : " (did you mean " + near + "?)") +
            " (commands: " + listed + ")";
 }
 

@@ -145,6 +145,17 @@ Image readImage(const std::filesystem::path& path, bool straightColour, size_t m
         img.isUint = true;
         img.uints.resize(samples);
         ok = in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT32, img.uints.data());
+    } else if (spec.channelformats.empty() && spec.format != OIIO::TypeDesc::FLOAT) {
+        // Read in the file's own format and convert here: OIIO 2.4's read_image allocates a 64 MB
+        // conversion buffer per call however small the image (a 16x12 PNG under ASan: 250 ms).
+        img.floats.resize(samples);
+        std::vector<unsigned char> native(samples * spec.format.size());
+        ok = in->read_image(0, 0, 0, spec.nchannels, spec.format, native.data());
+        for (size_t at = 0; ok && at < samples; at += size_t(1) << 24) { // convert takes an int count
+            const size_t n = std::min(samples - at, size_t(1) << 24);
+            ok = OIIO::convert_pixel_values(spec.format, native.data() + at * spec.format.size(), OIIO::TypeDesc::FLOAT,
+                                            img.floats.data() + at, int(n));
+        }
     } else {
         img.floats.resize(samples);
         ok = in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.floats.data());

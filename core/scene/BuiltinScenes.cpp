@@ -28,8 +28,8 @@ template <typename T> T parseNumber(const SceneSpec& spec, const std::string& ke
     if (it == spec.params.end()) return fallback;
     T value{};
     const std::string& s = it->second;
-    const std::string named = "scene " + io::quoteForMessage(spec.name, 200) + ": parameter " + key + "='" +
-                              io::quoteForMessage(s) + "'";
+    const std::string named = "scene " + io::quoteForMessage(spec.name, 200) + ": parameter " +
+                              io::quoteForMessage(key, 40) + "='" + io::quoteForMessage(s) + "'";
     const std::string range = "[" + limitText(lo) + ", " + limitText(hi) + "]";
     const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
     if (ec == std::errc::result_out_of_range && ptr == s.data() + s.size())
@@ -48,8 +48,9 @@ void rejectUnknown(const SceneSpec& spec, std::initializer_list<const char*> kno
         if (!ok) {
             std::string list;
             for (const char* k : known) list += std::string(list.empty() ? "" : ", ") + k;
-            throw std::invalid_argument("scene " + spec.name + ": unknown parameter '" + key + "' (known: " +
-                                        (list.empty() ? "none" : list) + ")");
+            throw std::invalid_argument("scene " + io::quoteForMessage(spec.name) + ": unknown parameter '" +
+                                        io::quoteForMessage(key, 40) +
+                                        "' (known: " + (list.empty() ? "none" : list) + ")");
         }
     }
 }
@@ -61,7 +62,8 @@ SceneSpec parseSceneSpec(const std::string& text) {
     const auto q = text.find('?');
     spec.name = text.substr(0, q);
     if (spec.name.empty())
-        throw std::invalid_argument("scene '" + text + "': empty scene name (use builtin:sphere, builtin:spheres "
+        throw std::invalid_argument("scene '" + io::quoteForMessage(text) +
+                                    "': empty scene name (use builtin:sphere, builtin:spheres "
                                     "or a file path)");
     if (q == std::string::npos) return spec;
     std::string rest = text.substr(q + 1);
@@ -71,7 +73,8 @@ SceneSpec parseSceneSpec(const std::string& text) {
         const std::string pair = rest.substr(start, amp == std::string::npos ? std::string::npos : amp - start);
         const auto eq = pair.find('=');
         if (pair.empty() || eq == std::string::npos || eq == 0)
-            throw std::invalid_argument("scene " + text + ": expected key=value, got '" + pair + "'");
+            throw std::invalid_argument("scene " + io::quoteForMessage(text) + ": expected key=value, got '" +
+                                        io::quoteForMessage(pair, 40) + "'");
         spec.params[pair.substr(0, eq)] = pair.substr(eq + 1);
         if (amp == std::string::npos) break;
         start = amp + 1;

@@ -6,6 +6,7 @@
 
 #include <OpenImageIO/imageio.h>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -16,15 +17,38 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The decoders read files, so the bytes become one: a folder per process (replays and fuzzers
-// may run side by side), a file named without an extension so OIIO picks the format by content.
-const fs::path& imageScratchFile() {
-    static const fs::path file = [] {
-        const fs::path dir = fs::temp_directory_path() / ("semshade-fuzz-" + std::to_string(::getpid()));
-        fs::create_directories(dir);
-        return dir / labelOf(Target::Image);
-    }();
-    return file;
+// The extension a user would give a file with these first bytes. OIIO tries the plugin the
+// extension names first and every other one after; without an extension it starts with DICOM,
+// whose dictionary loading made each run ~10x slower than the decoding itself.
+std::string extensionFor(const uint8_t* data, size_t size) {
+    const auto starts = [&](const char* magic, size_t n) {
+        return size >= n && std::memcmp(data, magic, n) == 0;
+    };
+    if (starts("\x89PNG", 4)) return ".png";
+    if (starts("\xff\xd8", 2)) return ".jpg";
+    if (starts("\x76\x2f\x31\x01", 4)) return ".exr";
+    if (starts("II*", 3) || starts("MM\0*", 4)) return ".tif";
+    if (starts("BM", 2)) return ".bmp";
+    if (starts("GIF8", 4)) return ".gif";
+    if (starts("#?", 2)) return ".hdr";
+    if (size >= 2 && data[0] == 'P' && data[1] >= '1' && data[1] <= '7') return ".ppm";
+    return ".tga"; // no magic number: the last guess of OIIO's own search too
+}
+
+// The decoders read files, so the bytes become one, in a folder per process (replays and
+// fuzzers may run side by side), removed when the process ends normally.
+struct ScratchFolder {
+    fs::path path = fs::temp_directory_path() / ("semshade-fuzz-" + std::to_string(::getpid()));
+    ScratchFolder() { fs::create_directories(path); }
+    ~ScratchFolder() {
+        std::error_code ec;
+        fs::remove_all(path, ec);
+    }
+};
+
+fs::path imageScratchFile(const uint8_t* data, size_t size) {
+    static const ScratchFolder folder;
+    return folder.path / (labelOf(Target::Image) + extensionFor(data, size));
 }
 
 // The oracle for "the decoder complained but the reader said yes": decode the file again with
@@ -36,8 +60,9 @@ std::string decoderComplaint(const fs::path& path) {
     auto in = OIIO::ImageInput::open(path.string(), &config);
     if (!in) return "open failed: " + OIIO::geterror();
     const OIIO::ImageSpec& spec = in->spec();
-    std::vector<float> pixels(size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels));
-    const bool ok = in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data());
+    // In the file's own formats (TypeUnknown): no conversion, so no 64 MB buffer (io/Image.cpp).
+    std::vector<unsigned char> pixels(size_t(spec.image_bytes(true)));
+    const bool ok = in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeUnknown, pixels.data());
     if (!ok || in->has_error()) return in->geterror();
     if (!in->close()) return in->geterror();
     return "";
@@ -52,7 +77,7 @@ void requireFinite(const char* what, double value) {
 } // namespace
 
 std::optional<std::string> loadImage(const uint8_t* data, size_t size) {
-    const fs::path& path = imageScratchFile();
+    const fs::path path = imageScratchFile(data, size);
     {
         std::ofstream out(path, std::ios::binary | std::ios::trunc);
         out.write(reinterpret_cast<const char*>(data), std::streamsize(size));

@@ -45,12 +45,14 @@ echo "fuzz: ${#TARGETS[@]} target(s), ${SECONDS_EACH}s each, $jobs at a time, wo
 sanitizer_options() {
     local t=$1
     echo "ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:log_path=$WORK/$t/sanitizer}" \
-        "UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1:suppressions=$SRC/tests/fuzz/ubsan.supp:log_path=$WORK/$t/sanitizer}"
+        "UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1:suppressions=$SRC/tests/fuzz/ubsan.supp:log_path=$WORK/$t/sanitizer}" \
+        "LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$SRC/tests/fuzz/lsan.supp}"
 }
 
-# CPU seconds of this shell's finished children, from `times` ("0m1.5s 0m0.2s" per line).
-child_cpu_seconds() {
-    times | tail -n 1 | awk '{ s = 0; for (i = 1; i <= 2; ++i) { split($i, a, /[ms]/); s += a[1] * 60 + a[2] } printf "%.1f", s }'
+# Seconds in a `times` report: its second line ("0m1.5s 0m0.2s") is the user and system time of
+# the shell's finished children. `times` must run in that shell itself, not in a pipe or $(...).
+cpu_seconds_of() {
+    tail -n 1 "$1" | awk '{ s = 0; for (i = 1; i <= 2; ++i) { split($i, a, /[ms]/); s += a[1] * 60 + a[2] } printf "%.1f", s }'
 }
 
 # fuzz_one TARGET: runs in its own subshell; leaves WORK/T/result = "EXECS CPU STATUS".
@@ -69,7 +71,10 @@ fuzz_one() {
         -artifact_prefix=artifacts/ -print_final_stats=1) >"$WORK/$t/log" 2>&1 || status=$?
     local execs
     execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$WORK/$t/log" | tail -n 1)
-    echo "${execs:-0} $(child_cpu_seconds) $status" >"$WORK/$t/result"
+    times >"$WORK/$t/times"
+    local cpu
+    cpu=$(cpu_seconds_of "$WORK/$t/times")
+    echo "${execs:-0} $cpu $status" >"$WORK/$t/result"
 }
 
 running=0
@@ -104,8 +109,10 @@ for t in "${TARGETS[@]}"; do
     if [ "$result" != clean ]; then
         findings=$((findings + 1))
         # What it said: libFuzzer's summary lines and any sanitizer report.
-        grep -E "^(==|SUMMARY|ERROR|fuzz:|artifact|Test unit|INFO: Running|.*runtime error)" "$WORK/$t/log" | head -n 40 | sed "s/^/  $t: /" || true
-        cat "$WORK/$t"/sanitizer.* 2>/dev/null | head -n 40 | sed "s/^/  $t: /" || true
+        grep -E "^(==[0-9]+==ERROR|SUMMARY|fuzz:|artifact|.*runtime error)" "$WORK/$t/log" | head -n 10 |
+            cut -c 1-400 | sed "s/^/  $t: /" || true
+        cat "$WORK/$t"/sanitizer.* 2>/dev/null | grep -v '^ *#[0-9]* 0x[0-9a-f]* in \(fuzzer::\|__\|std::\|_start\|main \)' |
+            head -n 30 | cut -c 1-300 | sed "s/^/  $t: /" || true
     fi
 done
 echo "fuzz: ${#TARGETS[@]} target(s), $total_execs executions, $total_cpu CPU seconds, $findings with findings or failures"
