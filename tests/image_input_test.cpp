@@ -119,6 +119,13 @@ TEST_F(ImageInput, HeaderSizeIsCappedBeforeAllocating) {
                   io::readImage(small, false, 11);
               }).find("4x3 pixels, more than the limit of 11 pixels"),
               std::string::npos);
+    // Channels count too: 3x2 pixels of 9 channels are 54 samples, over 4 x 6.
+    const fs::path wide = write("wide.exr", 3, 2, 9, std::vector<float>(3 * 2 * 9, 0.5f));
+    EXPECT_EQ(io::readImage(wide, false, 14).channelCount(), 9); // 54 <= 4 x 14
+    EXPECT_NE(errorOf([&] {
+                  io::readImage(wide, false, 13);
+              }).find("3x2 pixels of 9 channels, more than the limit"),
+              std::string::npos);
     // IHDR claims 100000 x 100000 (10^10 pixels, 120 GB as float RGB); its CRC recomputed.
     std::string bytes = bytesOf(small);
     ASSERT_EQ(bytes.substr(12, 4), "IHDR");

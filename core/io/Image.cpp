@@ -132,6 +132,12 @@ Image readImage(const std::filesystem::path& path, bool straightColour, size_t m
     if (spec.nchannels > kMaxImageChannels)
         throw std::invalid_argument(label + ": " + std::to_string(spec.nchannels) +
                                     " channels, more than the limit of " + std::to_string(kMaxImageChannels));
+    // Many channels at the full size would still be tens of GB (a tiny EXR can claim them).
+    if (pixels * uint64_t(spec.nchannels) > uint64_t(maxPixels) * 4)
+        throw std::invalid_argument(label + ": " + std::to_string(spec.width) + "x" +
+                                    std::to_string(spec.height) + " pixels of " +
+                                    std::to_string(spec.nchannels) + " channels, more than the limit of " +
+                                    std::to_string(maxPixels) + " pixels of 4 channels");
     if (spec.deep) throw std::invalid_argument(label + ": deep images are not supported");
     Image img;
     img.width = spec.width;

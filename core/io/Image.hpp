@@ -34,7 +34,8 @@ void writeImage(const std::filesystem::path& path, const Image& image);
 void writeImage(OutputSet& outputs, const std::filesystem::path& path, const Image& image);
 
 /// Limits of readImage: the file (1 GiB) and the decoded image (8192 x 8192 pixels, the
-/// largest render; at most kMaxImageChannels channels), checked before anything is allocated.
+/// largest render; at most kMaxImageChannels channels, and at most 4 x the pixel limit samples,
+/// so 1 GiB of floats), checked before anything is allocated.
 constexpr uint64_t kMaxImageFileBytes = uint64_t(1) << 30;
 constexpr size_t kMaxImagePixels = size_t(8192) * 8192;
 constexpr int kMaxImageChannels = 64;

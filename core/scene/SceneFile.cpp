@@ -29,7 +29,9 @@ class Reader {
     explicit Reader(std::string label) : label_(std::move(label)) {}
 
     [[noreturn]] void fail(const std::string& ptr, const std::string& what) const {
-        throw std::invalid_argument(label_ + ": " + (ptr.empty() ? std::string("/") : ptr) + ": " + what);
+        // The pointer holds the file's keys, any length (fuzz_scene: a 400-byte key): cut it.
+        throw std::invalid_argument(label_ + ": " + (ptr.empty() ? std::string("/") : io::quoteForMessage(ptr, 120)) +
+                                    ": " + what);
     }
 
     static std::string typeName(const json& j) {

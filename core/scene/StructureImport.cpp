@@ -262,7 +262,8 @@ void checkOptions(const std::string& path, const StructureImportOptions& options
     int used = 0;
     if (std::sscanf(msg.c_str(), "%zu:%zu:%n", &line, &column, &used) >= 2 && used > 0)
         msg = "line " + std::to_string(line) + ", column " + std::to_string(column) + ":" + msg.substr(size_t(used));
-    failFile(path, msg.empty() ? std::string("unreadable") : msg);
+    // gemmi quotes the offending text whole (fuzz_mmcif: a 300-byte "Not a single character"): cut it.
+    failFile(path, msg.empty() ? std::string("unreadable") : io::quoteForMessage(msg, 200));
 }
 
 Scene buildScene(const std::string& path, gemmi::Structure& st, const StructureImportOptions& options) {

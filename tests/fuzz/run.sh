@@ -6,7 +6,7 @@
 #   SECONDS    per target, default 120
 #   --jobs N   run N targets at a time (default 1); each target is one process
 #   --check    CI mode: a fresh work folder, and exit status 1 when any target finds something
-#              (an artifact: crash-*, timeout-*, leak-*, oom-*, slow-unit-*) or does not start
+#              (an artifact: crash-*, timeout-*, leak-*, oom-*; slow-unit-* only reported) or does not start
 #              or finish cleanly
 # Prints per target the executions and CPU seconds, then the totals.
 # Work folders go to ${FUZZ_WORK:-/tmp/semshade-fuzz}/<target>/{corpus,artifacts} (--check: a
@@ -94,7 +94,10 @@ total_cpu=0
 printf '%-10s %12s %8s  %s\n' target executions cpu_s result
 for t in "${TARGETS[@]}"; do
     read -r execs cpu status <"$WORK/$t/result"
-    artifacts=$(ls -A "$WORK/$t/artifacts" 2>/dev/null | tr '\n' ' ')
+    # slow-unit-* (an input over 10 s, -report_slow_units) is reported, not a finding: on a loaded
+    # machine a sanitized decode can take that long; -timeout=20 decides what is a hang.
+    slow=$(ls -A "$WORK/$t/artifacts" 2>/dev/null | grep -c '^slow-unit-' || true)
+    artifacts=$(ls -A "$WORK/$t/artifacts" 2>/dev/null | grep -v '^slow-unit-' | tr '\n' ' ' || true)
     result=clean
     if [ -n "$artifacts" ]; then
         result="FOUND: $artifacts"
@@ -103,10 +106,11 @@ for t in "${TARGETS[@]}"; do
     elif [ "$execs" = 0 ]; then
         result="FAILED (no executions reported)"
     fi
+    [ "$slow" -gt 0 ] && result="$result ($slow slow unit(s) kept)"
     printf '%-10s %12s %8s  %s\n' "$t" "$execs" "$cpu" "$result"
     total_execs=$((total_execs + execs))
     total_cpu=$(awk -v a="$total_cpu" -v b="$cpu" 'BEGIN { printf "%.1f", a + b }')
-    if [ "$result" != clean ]; then
+    if [ "${result%% (*}" != clean ]; then
         findings=$((findings + 1))
         # What it said: libFuzzer's summary lines and any sanitizer report.
         grep -E "^(==[0-9]+==ERROR|SUMMARY|fuzz:|artifact|.*runtime error)" "$WORK/$t/log" | head -n 10 |
