@@ -136,6 +136,11 @@ TEST_F(ImageInput, HeaderSizeIsCappedBeforeAllocating) {
     be32(16, 100000);
     be32(20, 100000);
     be32(29, uint32_t(crc32(0, reinterpret_cast<const Bytef*>(bytes.data() + 12), 17)));
+    // A GIF's logical screen is checked before OIIO opens it (its reader allocates it then).
+    const fs::path gif = dir_ / "huge.gif";
+    put(gif, std::string("GIF89a\x60\xea\x60\xea\x80\0\0\0\0\0\xff\xff\xff;", 19));
+    EXPECT_NE(errorOf([&] { io::readImage(gif); }).find("a GIF screen of 60000x60000 pixels"),
+              std::string::npos);
     const fs::path huge = dir_ / "huge.png";
     put(huge, bytes);
     EXPECT_NE(errorOf([&] {

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fcntl.h>
 #include <stdexcept>
 #include <unistd.h>
@@ -108,11 +109,29 @@ std::string decoderMessage(const std::string& text) {
                            200);
 }
 
+// OIIO 2.4's GIF reader decodes onto a canvas of the logical screen size while it opens the
+// file, before a header size can be checked (an 851-byte GIF claiming 60395 x 60395 took 2 GB
+// and 20 s in fuzz_image): read that size from the file's first 10 bytes and cap it first.
+void checkGifScreen(const std::filesystem::path& path, const std::string& label, size_t maxPixels) {
+    unsigned char head[10] = {};
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return; // OIIO reports why it cannot open it
+    const size_t got = std::fread(head, 1, sizeof head, f);
+    std::fclose(f);
+    if (got < sizeof head || std::memcmp(head, "GIF", 3) != 0) return;
+    const uint64_t w = head[6] | (head[7] << 8), h = head[8] | (head[9] << 8);
+    if (w * h > maxPixels)
+        throw std::invalid_argument(label + ": a GIF screen of " + std::to_string(w) + "x" +
+                                    std::to_string(h) + " pixels, more than the limit of " +
+                                    std::to_string(maxPixels) + " pixels");
+}
+
 } // namespace
 
 Image readImage(const std::filesystem::path& path, bool straightColour, size_t maxPixels) {
     const std::string label = "image " + quoteForMessage(path.string(), 200);
     checkInputFile(path, "image", kMaxImageFileBytes);
+    checkGifScreen(path, label, maxPixels);
     OIIO::ImageSpec config;
     if (straightColour) config.attribute("oiio:UnassociatedAlpha", 1);
     const QuietStderr quiet;

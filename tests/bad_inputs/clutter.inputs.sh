@@ -31,3 +31,5 @@ mkdir "$IN/clutter/dir.png"
 head -c 1000 /dev/urandom >"$IN/clutter/random.png"
 : >"$IN/clutter/empty.jpg"
 unset clutter_exr_bytes
+# A GIF whose logical screen is 60000 x 60000 (OIIO's GIF reader would allocate it while opening).
+printf 'GIF89a\x60\xea\x60\xea\x80\x00\x00\x00\x00\x00\xff\xff\xff;' >"$IN/clutter/huge.gif"

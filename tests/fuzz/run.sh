@@ -65,8 +65,10 @@ fuzz_one() {
         echo "0 0 missing" >"$WORK/$t/result"
         return
     fi
+    local dict=()
+    [ -f "$SRC/tests/fuzz/$t.dict" ] && dict=(-dict="$SRC/tests/fuzz/$t.dict")
     # Scene files name structure files relative to themselves: run where no such files are.
-    (cd "$WORK/$t" && env $(sanitizer_options "$t") "$bin" corpus "$SRC/tests/data/fuzz/$t" \
+    (cd "$WORK/$t" && env $(sanitizer_options "$t") "$bin" corpus "$SRC/tests/data/fuzz/$t" "${dict[@]}" \
         -max_total_time="$SECONDS_EACH" -rss_limit_mb=2048 -timeout=20 -max_len=65536 \
         -artifact_prefix=artifacts/ -print_final_stats=1) >"$WORK/$t/log" 2>&1 || status=$?
     local execs
