@@ -271,10 +271,16 @@ TEST_F(OutputSetTest, ATemporaryOlderThanTheLimitIsStaleWhoeverWroteIt) {
 }
 
 TEST_F(OutputSetTest, SigtermRemovesRegisteredTemporariesAndStillKills) {
+    // Under nohup or a shell that ignores SIGTERM the handler stays out (by design): this test
+    // asks for the default disposition first, so it tests the handler wherever it runs.
     struct sigaction current {};
     ::sigaction(SIGTERM, nullptr, &current);
-    if (current.sa_handler == SIG_IGN)
-        GTEST_SKIP() << "SIGTERM is ignored here (nohup?): kill would not end the child";
+    if (current.sa_handler == SIG_IGN) {
+        struct sigaction dfl {};
+        dfl.sa_handler = SIG_DFL;
+        ::sigemptyset(&dfl.sa_mask);
+        ::sigaction(SIGTERM, &dfl, nullptr);
+    }
     const fs::path temp = dir / ".out.tmp1-0.png";
     write(temp, "half written");
     const int slot = io::removeOnSignal(temp); // the child inherits the table and the handler
