@@ -182,8 +182,8 @@ class RecipeBuilder {
         return packer.pack(requests, rng, progress, !options_.allowPartial);
     }
 
-    /// The ingredients that did not all fit, in recipe order, as "'name' placed N of M (path)";
-    /// throws for the first unless the options allow a partial pack.
+    /// The ingredients that did not all fit, as "'name' in NODE N of M (path)": those that gave up
+    /// first, then the rest in recipe order. Throws for the first unless a partial pack is allowed.
     std::vector<std::string> shortfalls(const std::vector<PackOutcome>& out) const {
         std::vector<std::string> lines;
         // The pack stops at the first ingredient that gives up, so the others may be short only
