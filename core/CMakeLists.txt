@@ -26,7 +26,7 @@ add_library(semshade_core STATIC
   io/InputFile.cpp
   io/Progress.cpp
   metrics/FeatureCongestion.cpp
-  graph/PassGraph.cpp
+  graph/FrameGraph.cpp
   passes/BilateralBlurPass.cpp
   passes/BouncePass.cpp
   passes/CompositePass.cpp
@@ -42,6 +42,8 @@ add_library(semshade_core STATIC
   preset/PresetLibrary.cpp
   render/Camera.cpp
   render/Roofline.cpp
+  render/Aovs.cpp
+  render/FrameNodes.cpp
   render/Renderer.cpp
   scene/BuiltinScenes.cpp
   scene/CellpackRecipe.cpp

@@ -6,6 +6,7 @@ add_executable(semshade_tests
   cache_location_test.cpp
   clutter_test.cpp
   gbuffer_test.cpp
+  frame_graph_test.cpp
   levels_test.cpp
   lod_test.cpp
   pipeline_test.cpp

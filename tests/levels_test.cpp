@@ -1,6 +1,5 @@
 // Semantic levels, region labelling, per-region flags, the parameter table and presets.
 #include "TestDevice.hpp"
-#include "graph/PassGraph.hpp"
 #include "preset/ParameterTable.hpp"
 #include "preset/Preset.hpp"
 #include "render/Renderer.hpp"
@@ -237,28 +236,6 @@ TEST(Presets, ShippedPresetsLoad) {
         ++count;
     }
     EXPECT_GE(count, 3);
-}
-
-TEST(PassGraph, CullsPassesNothingRequestedReads) {
-    PassGraph g;
-    std::vector<std::string> ran;
-    const auto pass = [&](std::string name, std::vector<std::string> reads, std::vector<std::string> writes,
-                          std::string why = "") {
-        g.add({name, reads, writes, [&ran, name] { ran.push_back(name); }, why});
-    };
-    pass("a", {}, {"A"});
-    pass("b", {"A"}, {"B"}, "effect off");
-    pass("c", {"A"}, {"C"});
-    pass("d", {"A", "C"}, {"D"});
-    const auto r = g.execute({"D"});
-    EXPECT_EQ(ran, (std::vector<std::string>{"a", "c", "d"}));
-    ASSERT_EQ(r.culled.size(), 1u);
-    EXPECT_EQ(r.culled[0].pass, "b");
-    EXPECT_EQ(r.culled[0].reason, "effect off");
-    ran.clear();
-    g.execute({"B"});
-    EXPECT_EQ(ran, (std::vector<std::string>{"a", "b"}));
-    EXPECT_THROW(g.execute({"nothing"}), std::logic_error);
 }
 
 } // namespace

@@ -14,10 +14,6 @@
 #include "cl/Context.hpp"
 #include "io/AtomicFile.hpp"
 #include "io/OutputSet.hpp"
-#include "passes/CompositePass.hpp"
-#include "passes/LabelRegionsPass.hpp"
-#include "passes/OcclusionPass.hpp"
-#include "passes/ShadowMarchPass.hpp"
 #include "preset/Preset.hpp"
 #include "reference/ReferenceTracer.hpp"
 #include "render/Renderer.hpp"
@@ -181,98 +177,41 @@ std::vector<float> resample(const std::vector<float>& src, int sw, int sh, int c
     return out;
 }
 
-// Padded planar device buffer from an interleaved W×H image.
-std::vector<float> toPlanes(const std::vector<float>& img, int channels, const FrameSize& fs) {
-    std::vector<float> out(fs.plane() * channels, 0.0f);
-    for (int y = 0; y < fs.height; ++y)
-        for (int x = 0; x < fs.width; ++x)
-            for (int c = 0; c < channels; ++c)
-                out[c * fs.plane() + size_t(y) * fs.pitch + x] =
-                    img[(size_t(y) * fs.width + x) * channels + c];
-    return out;
+// The display image (RGB in [0, 1]) of the view composited with the given occlusion (RGBV
+// interleaved) and shadow images in place of the renderer's own effects, unblurred.
+std::vector<float> compositeDisplay(Renderer& r, const Camera& cam, const FrameSize& fs, const Settings& s,
+                                    const std::vector<float>& occlusionRgbv, const std::vector<float>& shadow) {
+    const auto image = [&](std::vector<std::string> channels, const std::vector<float>& floats) {
+        io::Image img;
+        img.width = fs.width;
+        img.height = fs.height;
+        img.channels = std::move(channels);
+        img.floats = floats;
+        return img;
+    };
+    r.setSettings(s);
+    r.render(cam, fs, {"final"}, 0,
+             {{"occlusion", image({"R", "G", "B", "visibility"}, occlusionRgbv)}, {"shadow", image({"Y"}, shadow)}});
+    return r.readAov("final").floats;
 }
 
-// Composite of given occlusion (RGBV interleaved) and shadow images over the renderer's
-// current G-buffer, read back as display RGB in [0, 1].
-std::vector<float> compositeDisplay(cl::Context& ctx, const GBuffer& g, const Settings& s,
-                                    const std::vector<float>& occlusionRgbv,
-                                    const std::vector<float>& shadow) {
-    const FrameSize& fs = g.size;
-    cl::Buffer occ = ctx.createBuffer(4 * fs.plane() * sizeof(float)),
-               sh = ctx.createBuffer(fs.plane() * sizeof(float));
-    ctx.write(occ, toPlanes(occlusionRgbv, 4, fs));
-    ctx.write(sh, toPlanes(shadow, 1, fs));
-    CompositePass pass(ctx);
-    cl::Buffer composite, display;
-    CompositeInputs ci;
-    ci.occlusion = &occ;
-    ci.shadow = &sh;
-    pass.run(g, s, ci, composite, display);
-    ctx.finish();
-    const auto packed = ctx.read<uint32_t>(display, fs.plane());
-    std::vector<float> rgb(size_t(fs.width) * fs.height * 3);
-    for (int y = 0; y < fs.height; ++y)
-        for (int x = 0; x < fs.width; ++x)
-            for (int c = 0; c < 3; ++c)
-                rgb[(size_t(y) * fs.width + x) * 3 + c] =
-                    float(packed[size_t(y) * fs.pitch + x] >> (8 * c) & 255u) / 255.0f;
-    return rgb;
-}
-
-// Interleaved W×H images from padded planes.
-std::vector<float> fromPlanes(const std::vector<float>& planes, int channels, const FrameSize& fs) {
-    std::vector<float> out(size_t(fs.width) * fs.height * channels);
-    for (int y = 0; y < fs.height; ++y)
-        for (int x = 0; x < fs.width; ++x)
-            for (int c = 0; c < channels; ++c)
-                out[(size_t(y) * fs.width + x) * channels + c] =
-                    planes[c * fs.plane() + size_t(y) * fs.pitch + x];
-    return out;
-}
-
-// The screen-space estimate with its sampling noise averaged away: `frames` sample sets of 64
-// points per radius (consecutive Halton runs, frameIndex 0..frames−1), shadow jitter averaged
-// over as many frames of 256 steps, no blur. Returns RGBV and shadow, interleaved.
-void convergedScreenSpace(cl::Context& ctx, Renderer& r, const Scene& scene, const Camera& cam,
-                          const Settings& base, int frames, std::vector<float>& rgbv,
-                          std::vector<float>& shadow) {
-    const GBuffer& g = r.gbuffer();
-    const FrameSize fs = g.size;
-    const LevelSelection sel = r.levels().select(cam.distance);
-    LabelRegionsPass label(ctx);
-    RegionBuffers rb;
-    label.run(scene, r.levels(), sel, resolveRegionFlags(scene, base), g, rb);
-    FrameInputs in{g, rb};
-    in.view = shaderView(cam, fs);
-    in.semantic = base.mode == ShadingMode::Semantic;
-    in.twoLevels = in.semantic && sel.twoLevels();
-    in.t = in.twoLevels ? sel.t : 0.0f;
+// The screen-space estimate with its sampling noise averaged away: `frames` refined frames
+// of 64 samples per radius (consecutive Halton runs, frameIndex 0..frames−1) and 256 shadow
+// steps, no blur. Returns RGBV and shadow, interleaved.
+void convergedScreenSpace(Renderer& r, const Camera& cam, const FrameSize& fs, const Settings& base, int frames,
+                          std::vector<float>& rgbv, std::vector<float>& shadow) {
     Settings s = base;
     s.samples = 64;
     s.shadowSteps = 256;
-    OcclusionPass occ(ctx);
-    ShadowMarchPass march(ctx);
-    cl::Buffer occBuf, shBuf;
-    std::vector<double> sumOcc(4 * fs.plane(), 0.0), sumSh(fs.plane(), 0.0);
-    for (int f = 0; f < frames; ++f) {
-        in.frameIndex = uint32_t(f);
-        occ.run(in, s, occBuf);
-        march.run(in, s, shBuf);
-        ctx.finish();
-        const auto o = ctx.read<float>(occBuf, 4 * fs.plane());
-        const auto h = ctx.read<float>(shBuf, fs.plane());
-        for (size_t i = 0; i < o.size(); ++i)
-            sumOcc[i] += o[i];
-        for (size_t i = 0; i < h.size(); ++i)
-            sumSh[i] += h[i];
-    }
-    std::vector<float> o(sumOcc.size()), h(sumSh.size());
-    for (size_t i = 0; i < o.size(); ++i)
-        o[i] = float(sumOcc[i] / frames);
-    for (size_t i = 0; i < h.size(); ++i)
-        h[i] = float(sumSh[i] / frames);
-    rgbv = fromPlanes(o, 4, fs);
-    shadow = fromPlanes(h, 1, fs);
+    s.occlusionBlurRadius = s.bounceBlurRadius = s.shadowBlurRadius = 0;
+    r.setSettings(s);
+    ProgressiveOptions until;
+    until.maxFrames = until.minFrames = frames;
+    until.tolerance = -1.0; // never stop before `frames`
+    for (int f = 0; f < frames; ++f)
+        r.refine(cam, fs, {"occlusion", "shadow"}, until);
+    rgbv = r.readAov("occlusion").floats;
+    shadow = r.readAov("shadow").floats;
 }
 
 // Everything the reference depends on: the sample counts, blur radii and march steps of the
@@ -464,17 +403,17 @@ int runAccuracyBench(AccuracyOptions o) {
                 refRgbv[4 * i + c] = ref.occlusionRgb[3 * i + c];
             refRgbv[4 * i + 3] = ref.visibility[i];
         }
-        refT.rgb = compositeDisplay(ctx, renderer.gbuffer(), base, refRgbv, ref.shadow);
+        refT.rgb = compositeDisplay(renderer, cam, full, base, refRgbv, ref.shadow);
 
         // Converged screen space.
         ProgressStep converging = progress().step(tag + " converged screen space");
         std::vector<float> convRgbv, convShadow;
-        convergedScreenSpace(ctx, renderer, scene, cam, base, o.convergedFrames, convRgbv, convShadow);
+        convergedScreenSpace(renderer, cam, full, base, o.convergedFrames, convRgbv, convShadow);
         Target convT;
         convT.vis.resize(n);
         for (size_t i = 0; i < n; ++i)
             convT.vis[i] = convRgbv[4 * i + 3];
-        convT.rgb = compositeDisplay(ctx, renderer.gbuffer(), base, convRgbv, convShadow);
+        convT.rgb = compositeDisplay(renderer, cam, full, base, convRgbv, convShadow);
         const Errors convVsRef = compare(convT, refT, mask);
         converging.done();
         std::printf("%s: reference %.1f s (mean standard error %.4f, max %.4f, %zu pixels); converged screen "

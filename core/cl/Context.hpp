@@ -20,6 +20,12 @@ struct Buffer {
     MemHandle mem;
     size_t bytes = 0;
     cl_mem get() const { return mem.get(); }
+    /// A second owning handle of the same memory object (one more OpenCL reference): structs
+    /// that own their buffers (GBuffer, RegionBuffers) can view buffers the frame graph owns.
+    Buffer share() const {
+        if (mem) SEMSHADE_CL(clRetainMemObject(mem.get()));
+        return Buffer{MemHandle(mem.get()), bytes};
+    }
 };
 
 struct LaunchRecord {

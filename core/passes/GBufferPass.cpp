@@ -1,5 +1,6 @@
 // GBufferPass: host culling, LOD choice, chunking, and the transform, bin and shade launches of gbuffer.cl.
 #include "passes/GBufferPass.hpp"
+#include "passes/FrameInputs.hpp"
 
 #include "scene/MortonOrder.hpp"
 #include "shared/gbuffer_types.h"
@@ -22,18 +23,15 @@ FrameSize FrameSize::of(int width, int height) {
 }
 
 void GBuffer::allocate(cl::Context& ctx, const FrameSize& s) {
-    if (position.get() && size.pitch == s.pitch && size.paddedHeight == s.paddedHeight) {
-        size = s;
-        return;
-    }
+    // Buffers of the right size are kept, whoever allocated them (the frame graph does).
     size = s;
     const size_t n = s.plane() * 4;
-    position = ctx.createBuffer(3 * n);
-    normal = ctx.createBuffer(3 * n);
-    depth = ctx.createBuffer(n);
-    instanceId = ctx.createBuffer(n);
-    atomId = ctx.createBuffer(n);
-    albedo = ctx.createBuffer(n);
+    ensureBuffer(ctx, position, 3 * n);
+    ensureBuffer(ctx, normal, 3 * n);
+    ensureBuffer(ctx, depth, n);
+    ensureBuffer(ctx, instanceId, n);
+    ensureBuffer(ctx, atomId, n);
+    ensureBuffer(ctx, albedo, n);
 }
 
 size_t GBuffer::deviceBytes() const {

@@ -1,15 +1,17 @@
-// Renders a scene through the pass graph and reads any buffer back as an image. The CLI, the
-// studio and the tests all go through this one API; the UI holds no shading logic.
+// Renders a scene: each frame declares its passes to a FrameGraph (render/FrameNodes.hpp),
+// which culls what the settings and the requested buffers do not need and owns every
+// frame-sized buffer; refine() drives progressive refinement; readAov() reads any buffer back
+// as an image. The CLI, the studio, the benches and the tests all go through this one API.
 #pragma once
 
-#include "graph/PassGraph.hpp"
+#include "graph/FrameGraph.hpp"
 #include "io/Image.hpp"
-#include "passes/CompositePass.hpp"
 #include "passes/GBufferPass.hpp"
-#include "passes/LabelRegionsPass.hpp"
 #include "preset/Settings.hpp"
 #include "scene/RegionLevels.hpp"
+#include "shared/view.h"
 
+#include <map>
 #include <memory>
 #include <string>
 #include <utility>
@@ -17,7 +19,7 @@
 
 namespace semshade {
 
-class ShadingPasses; // the screen-space effect passes, see Renderer.cpp
+class FrameNodes;
 
 struct PassTiming {
     std::string pass;
@@ -45,7 +47,8 @@ struct Progress {
 struct FrameStats {
     Progress progress;
     std::vector<PassTiming> passes; ///< passes that ran, in order
-    std::vector<PassGraph::Culled> culled;
+    std::vector<FrameGraph::Culled> culled;
+    FrameGraph::Memory memory; ///< the frame graph's device memory after this frame
     GBufferStats gbuffer;
     LevelSelection levels;
     double cameraDistance = 0.0;
@@ -66,8 +69,10 @@ class Renderer {
 
     /// Renders what `aovs` (names from aovNames()) and the final image need; culls the rest.
     /// `frameIndex` picks the frame's sample rotation (kernels/shared/sampling.h).
+    /// `uploads` replace the named effects (occlusion, bounce, shadow) by the given unpadded
+    /// images of the frame's size, composited unblurred (benches composite a reference's).
     FrameStats render(const Camera& camera, const FrameSize& size, const std::vector<std::string>& aovs = {},
-                      uint32_t frameIndex = 0);
+                      uint32_t frameIndex = 0, const std::map<std::string, io::Image>& uploads = {});
 
     /// Progressive refinement: renders frame n (frameIndex n) of the running estimate for this
     /// camera, size and settings and folds its raw occlusion, bounce and shadow into their
@@ -91,18 +96,18 @@ class Renderer {
     /// [0, 1]); "composite" the linear HDR result; ids and regions are uint32.
     io::Image readAov(const std::string& name);
 
-    const GBuffer& gbuffer() const { return gbuffer_; }
-    GBufferPass& gbufferPass() { return gbufferPass_; }
+    GBufferPass& gbufferPass();
     /// Tests and benchmarks: every instance drawn at this LOD level (-1: chosen per instance).
     /// The atom level still draws atoms only.
     void setLodForceLevel(int level) { lodForceLevel_ = level; }
     cl::Context& context() { return ctx_; }
+    /// Device bytes the frame graph holds now (culled passes hold none).
+    size_t deviceBytes() const { return graph_.heldBytes(); }
 
   private:
-    const cl::Buffer* bufferOf(const std::string& aov, int& planes, bool& isUint);
     /// accumulate: frame `frameIndex` of the running estimate (see refine()).
     FrameStats renderFrame(const Camera& camera, const FrameSize& size, const std::vector<std::string>& aovs,
-                           uint32_t frameIndex, bool accumulate);
+                           uint32_t frameIndex, bool accumulate, const std::map<std::string, io::Image>& uploads);
     /// Raw and blurred error estimates (see refine()) after `frames` frames.
     std::pair<double, double> accumulatedError(int frames, bool occlusionRan, bool shadowRan);
 
@@ -113,16 +118,8 @@ class Renderer {
     std::vector<uint32_t> nodeFlags_;
     std::vector<std::string> unknownPaths_;
     int lodForceLevel_ = -1;
-
-    GBufferPass gbufferPass_;
-    LabelRegionsPass regionsPass_;
-    CompositePass compositePass_;
-    std::unique_ptr<ShadingPasses> shading_;
-
-    GBuffer gbuffer_;
-    RegionBuffers regions_;
-    cl::Buffer composite_, display_;
-    std::vector<std::string> producedLastFrame_;
+    std::unique_ptr<FrameNodes> nodes_;
+    FrameGraph graph_;
 
     // The running estimate refine() extends; valid = its buffers hold frames 0..frames-1.
     struct Accumulation {
