@@ -8,6 +8,7 @@
 // is the screen-space approximation itself. Writes CSV + JSON (atomically); the Pareto plot is
 // drawn from the JSON by tests/bench/pareto_plot.py.
 #include "CliProgress.hpp"
+#include "AccuracyReference.hpp"
 #include "CliUtil.hpp"
 #include "Commands.hpp"
 #include "ZoomStages.hpp"
@@ -25,10 +26,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <fstream>
 #include <functional>
-#include <iterator>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -123,60 +121,6 @@ std::vector<Config> sweep(bool quick) {
     return c;
 }
 
-// A W×H target image: visibility and display RGB (sRGB-encoded values in [0, 1]).
-struct Target {
-    std::vector<float> vis, rgb;
-};
-
-struct Errors {
-    double visRmse = 0, visMae = 0, imgRmse = 0, imgMae = 0;
-};
-
-Errors compare(const Target& a, const Target& b, const std::vector<uint8_t>& mask) {
-    Errors e;
-    double n = 0;
-    for (size_t i = 0; i < mask.size(); ++i) {
-        if (!mask[i]) continue;
-        const double dv = double(a.vis[i]) - b.vis[i];
-        e.visRmse += dv * dv;
-        e.visMae += std::abs(dv);
-        for (int c = 0; c < 3; ++c) {
-            const double d = double(a.rgb[3 * i + c]) - b.rgb[3 * i + c];
-            e.imgRmse += d * d / 3;
-            e.imgMae += std::abs(d) / 3;
-        }
-        n += 1;
-    }
-    if (n > 0) {
-        e.visRmse = std::sqrt(e.visRmse / n), e.visMae /= n;
-        e.imgRmse = std::sqrt(e.imgRmse / n), e.imgMae /= n;
-    }
-    return e;
-}
-
-// Bilinear resampling of an interleaved image (pixel centres aligned) to W×H.
-std::vector<float> resample(const std::vector<float>& src, int sw, int sh, int channels, int W, int H) {
-    if (sw == W && sh == H) return src;
-    std::vector<float> out(size_t(W) * H * channels);
-    for (int y = 0; y < H; ++y)
-        for (int x = 0; x < W; ++x) {
-            const double fx = std::clamp((x + 0.5) * sw / W - 0.5, 0.0, sw - 1.0);
-            const double fy = std::clamp((y + 0.5) * sh / H - 0.5, 0.0, sh - 1.0);
-            const int x0 = int(fx), y0 = int(fy), x1 = std::min(x0 + 1, sw - 1),
-                      y1 = std::min(y0 + 1, sh - 1);
-            const double ax = fx - x0, ay = fy - y0;
-            for (int c = 0; c < channels; ++c) {
-                const auto at = [&](int xx, int yy) {
-                    return double(src[(size_t(yy) * sw + xx) * channels + c]);
-                };
-                out[(size_t(y) * W + x) * channels + c] =
-                    float((1 - ay) * ((1 - ax) * at(x0, y0) + ax * at(x1, y0)) +
-                          ay * ((1 - ax) * at(x0, y1) + ax * at(x1, y1)));
-            }
-        }
-    return out;
-}
-
 // The display image (RGB in [0, 1]) of the view composited with the given occlusion (RGBV
 // interleaved) and shadow images in place of the renderer's own effects, unblurred.
 std::vector<float> compositeDisplay(Renderer& r, const Camera& cam, const FrameSize& fs, const Settings& s,
@@ -214,86 +158,168 @@ void convergedScreenSpace(Renderer& r, const Camera& cam, const FrameSize& fs, c
     shadow = r.readAov("shadow").floats;
 }
 
-// Everything the reference depends on: the sample counts, blur radii and march steps of the
-// screen-space passes are reset first, so retuning them keeps the cache valid.
-std::string referenceKey(const AccuracyOptions& o, ReferenceMode mode, const View& v, const Settings& base) {
+
+// What one run shares across its views: inputs, the tracer and renderer, and the growing tables.
+struct BenchRun {
+    const AccuracyOptions& o;
+    ReferenceMode mode;
+    const Scene& scene;
+    ReferenceTracer& tracer;
+    Renderer& renderer;
+    const std::vector<Config>& configs;
+    nlohmann::json views = nlohmann::json::array(), rows = nlohmann::json::array();
+    std::string csv;
+};
+
+// A view's two targets: the reference, and the converged screen-space frame; the pixels both cover.
+struct ViewTargets {
+    Target ref, conv;
+    std::vector<uint8_t> mask;
+};
+
+ViewTargets measureTargets(BenchRun& b, const View& view, const Settings& base, const std::string& tag) {
+    const AccuracyOptions& o = b.o;
+    const Camera cam = makeCamera(b.scene, view.camera, o.width, o.height);
+    const FrameSize full = FrameSize::of(o.width, o.height);
+    ReferenceRequest request{o.scene, view.name, view.camera, o.width, o.height, o.referenceRays, o.threads,
+                             b.mode, o.referenceCache, tag};
+    const ReferenceFrame ref = referenceFor(b.tracer, cam, base, request);
+
+    ViewTargets t;
+    b.renderer.setSettings(base);
+    b.renderer.render(cam, full, {"id"});
+    const io::Image ids = b.renderer.readAov("id");
+    t.mask.resize(ref.surface.size());
+    size_t maskCount = 0;
+    for (size_t i = 0; i < t.mask.size(); ++i) {
+        t.mask[i] = ref.surface[i] && ids.uints[2 * i] != SEMSHADE_BACKGROUND;
+        maskCount += t.mask[i];
+    }
+    const size_t n = ref.surface.size();
+    std::vector<float> refRgbv(4 * n);
+    for (size_t i = 0; i < n; ++i) {
+        for (int c = 0; c < 3; ++c)
+            refRgbv[4 * i + c] = ref.occlusionRgb[3 * i + c];
+        refRgbv[4 * i + 3] = ref.visibility[i];
+    }
+    t.ref = {ref.visibility, compositeDisplay(b.renderer, cam, full, base, refRgbv, ref.shadow)};
+
+    ProgressStep converging = progress().step(tag + " converged screen space");
+    std::vector<float> convRgbv, convShadow;
+    convergedScreenSpace(b.renderer, cam, full, base, o.convergedFrames, convRgbv, convShadow);
+    t.conv.vis.resize(n);
+    for (size_t i = 0; i < n; ++i)
+        t.conv.vis[i] = convRgbv[4 * i + 3];
+    t.conv.rgb = compositeDisplay(b.renderer, cam, full, base, convRgbv, convShadow);
+    const Errors convVsRef = compare(t.conv, t.ref, t.mask);
+    converging.done();
+    std::printf("%s: reference %.1f s (mean standard error %.4f, max %.4f, %zu pixels); converged screen "
+                "space vs reference: visibility RMSE %.4f, image RMSE %.4f\n",
+                view.name.c_str(), ref.seconds, ref.meanError(), ref.maxError(), maskCount, convVsRef.visRmse,
+                convVsRef.imgRmse);
+    b.views.push_back({{"view", view.name},
+                       {"preset", view.preset},
+                       {"distance", cam.distance},
+                       {"reference_seconds", ref.seconds},
+                       {"reference_mean_standard_error", ref.meanError()},
+                       {"reference_max_standard_error", ref.maxError()},
+                       {"pixels", maskCount},
+                       {"converged_vs_reference", errorsJson(convVsRef)}});
+    return t;
+}
+
+// One configuration at one view: median device ms per pass over o.runs frames (after a
+// warm-up frame that compiles kernels for new options), and its errors against both targets.
+void measureConfig(BenchRun& b, const View& view, const Settings& base, const ViewTargets& t, const Config& c) {
+    const AccuracyOptions& o = b.o;
     Settings s = base;
-    const Settings defaults;
-    s.samples = defaults.samples;
-    s.bounceSamples = defaults.bounceSamples;
-    s.shadowSteps = defaults.shadowSteps;
-    s.occlusionBlurRadius = defaults.occlusionBlurRadius;
-    s.bounceBlurRadius = defaults.bounceBlurRadius;
-    s.shadowBlurRadius = defaults.shadowBlurRadius;
-    char cam[256];
-    std::snprintf(cam, sizeof cam, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g",
-                  v.camera.distance.value_or(-1.0), v.camera.viewDir.x, v.camera.viewDir.y,
-                  v.camera.viewDir.z, v.camera.up.x, v.camera.up.y, v.camera.up.z);
-    return "semshade reference 1\n" + o.scene + "\n" + v.name + " " + cam + "\n" + std::to_string(o.width) +
-           "x" + std::to_string(o.height) + " " + std::to_string(o.referenceRays) + " " + toString(mode) +
-           "\n" + presetToJson(s);
+    c.apply(s);
+    b.renderer.setSettings(s);
+    const int sw = std::max(1, int(std::lround(o.width * c.scale)));
+    const int sh = std::max(1, int(std::lround(o.height * c.scale)));
+    const Camera camS = makeCamera(b.scene, view.camera, sw, sh);
+    const FrameSize fs = FrameSize::of(sw, sh);
+    std::map<std::string, std::vector<double>> ms;
+    for (int run = 0; run <= o.runs; ++run) {
+        const FrameStats st = b.renderer.render(
+            camS, fs, run == o.runs ? std::vector<std::string>{"occlusion-blurred", "final"} : std::vector<std::string>{});
+        if (run == 0) continue;
+        double total = 0;
+        for (const auto& p : st.passes)
+            ms[p.pass].push_back(p.deviceMs), total += p.deviceMs;
+        ms["(total)"].push_back(total);
+    }
+    const io::Image occImg = b.renderer.readAov("occlusion-blurred"), fin = b.renderer.readAov("final");
+    std::vector<float> vis(size_t(sw) * sh);
+    for (size_t i = 0; i < vis.size(); ++i)
+        vis[i] = occImg.floats[4 * i + 3];
+    const Target got{resample(vis, sw, sh, 1, o.width, o.height), resample(fin.floats, sw, sh, 3, o.width, o.height)};
+    const Errors er = compare(got, t.ref, t.mask), ec = compare(got, t.conv, t.mask);
+    nlohmann::json passMs;
+    for (auto& [p, v] : ms)
+        passMs[p] = median(v);
+    const auto passOr0 = [&](const char* p) { return passMs.contains(p) ? passMs[p].get<double>() : 0.0; };
+    b.rows.push_back({{"view", view.name},
+                      {"family", c.family},
+                      {"config", c.name},
+                      {"quality", c.quality},
+                      {"samples", s.samples},
+                      {"halton", s.halton},
+                      {"rotation", s.pixelRotation},
+                      {"blur", s.occlusionBlurRadius},
+                      {"shadow_steps", s.shadowSteps},
+                      {"scale", c.scale},
+                      {"ms_total", passOr0("(total)")},
+                      {"ms_passes", passMs},
+                      {"vs_reference", errorsJson(er)},
+                      {"vs_converged", errorsJson(ec)}});
+    char line[1024];
+    std::snprintf(line, sizeof line,
+                  "%s,%s,%s,%s,%d,%d,%d,%d,%d,%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.5f,%.5f,%.5f,%.5f,"
+                  "%.5f,%.5f,%.5f,%.5f\n",
+                  view.name.c_str(), c.family.c_str(), c.name.c_str(), c.quality.c_str(), s.samples, int(s.halton),
+                  int(s.pixelRotation), s.occlusionBlurRadius, s.shadowSteps, c.scale, passOr0("(total)"),
+                  passOr0("gbuffer"), passOr0("occlusion"), passOr0("blur-occlusion"), passOr0("shadow"),
+                  passOr0("blur-shadow"), passOr0("composite"), er.visRmse, er.visMae, er.imgRmse, er.imgMae,
+                  ec.visRmse, ec.visMae, ec.imgRmse, ec.imgMae);
+    b.csv += line;
 }
 
-template <class T> void appendVector(std::string& out, const std::vector<T>& v) {
-    out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
-}
-template <class T> bool readVector(const std::string& in, size_t& at, std::vector<T>& v, size_t n) {
-    if (in.size() < at + n * sizeof(T)) return false;
-    v.resize(n);
-    std::memcpy(v.data(), in.data() + at, n * sizeof(T));
-    at += n * sizeof(T);
-    return true;
-}
-
-// Cache file: the key (length-prefixed), then the frame's arrays; a different key is a miss.
-void saveReference(const std::filesystem::path& path, const std::string& key, const ReferenceFrame& f) {
-    std::filesystem::create_directories(path.parent_path());
-    std::string out;
-    const uint64_t header[4] = {key.size(), uint64_t(f.width), uint64_t(f.height), uint64_t(f.rays)};
-    out.append(reinterpret_cast<const char*>(header), sizeof header);
-    out += key;
-    const double seconds = f.seconds;
-    out.append(reinterpret_cast<const char*>(&seconds), sizeof seconds);
-    appendVector(out, f.surface);
-    appendVector(out, f.instance);
-    appendVector(out, f.atom);
-    appendVector(out, f.depth);
-    appendVector(out, f.visibility);
-    appendVector(out, f.visibilityError);
-    appendVector(out, f.shadow);
-    appendVector(out, f.occlusionRgb);
-    io::writeFileAtomically(path, out);
-}
-
-bool loadReference(const std::filesystem::path& path, const std::string& key, ReferenceFrame& f) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return false;
-    const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    uint64_t header[4];
-    if (data.size() < sizeof header) return false;
-    std::memcpy(header, data.data(), sizeof header);
-    size_t at = sizeof header;
-    if (header[0] != key.size() || data.compare(at, key.size(), key) != 0) return false;
-    at += key.size();
-    if (data.size() < at + sizeof(double)) return false;
-    std::memcpy(&f.seconds, data.data() + at, sizeof(double));
-    at += sizeof(double);
-    f.width = int(header[1]);
-    f.height = int(header[2]);
-    f.rays = int(header[3]);
-    const size_t n = size_t(f.width) * f.height;
-    return readVector(data, at, f.surface, n) && readVector(data, at, f.instance, n) &&
-           readVector(data, at, f.atom, n) && readVector(data, at, f.depth, n) &&
-           readVector(data, at, f.visibility, n) && readVector(data, at, f.visibilityError, n) &&
-           readVector(data, at, f.shadow, n) && readVector(data, at, f.occlusionRgb, 3 * n) &&
-           at == data.size();
-}
-
-nlohmann::json errorsJson(const Errors& e) {
-    return {{"visibility_rmse", e.visRmse},
-            {"visibility_mae", e.visMae},
-            {"image_rmse", e.imgRmse},
-            {"image_mae", e.imgMae}};
+// Mean ms and mean errors per configuration over the views, in sweep order (printed and returned).
+nlohmann::json summarize(const BenchRun& b, size_t viewCount) {
+    std::printf("\nmean over %zu views (ms: median device ms of %d frames; errors vs the reference | vs converged "
+                "screen space):\n",
+                viewCount, b.o.runs);
+    std::printf("  %-22s %9s %9s %9s %9s | %9s %9s\n", "config", "ms", "vis rmse", "vis mae", "img rmse",
+                "vis rmse", "img rmse");
+    nlohmann::json summary = nlohmann::json::array();
+    for (const Config& c : b.configs) {
+        double msSum = 0, e[6] = {0, 0, 0, 0, 0, 0};
+        int k = 0;
+        for (const auto& r : b.rows)
+            if (r["config"] == c.name) {
+                msSum += r["ms_total"].get<double>();
+                e[0] += r["vs_reference"]["visibility_rmse"].get<double>();
+                e[1] += r["vs_reference"]["visibility_mae"].get<double>();
+                e[2] += r["vs_reference"]["image_rmse"].get<double>();
+                e[3] += r["vs_reference"]["image_mae"].get<double>();
+                e[4] += r["vs_converged"]["visibility_rmse"].get<double>();
+                e[5] += r["vs_converged"]["image_rmse"].get<double>();
+                ++k;
+            }
+        for (double& x : e)
+            x /= k;
+        std::printf("  %-22s %9.2f %9.4f %9.4f %9.4f | %9.4f %9.4f\n", c.name.c_str(), msSum / k, e[0], e[1], e[2],
+                    e[4], e[5]);
+        summary.push_back({{"config", c.name},
+                           {"family", c.family},
+                           {"quality", c.quality},
+                           {"ms_total", msSum / k},
+                           {"vs_reference",
+                            {{"visibility_rmse", e[0]}, {"visibility_mae", e[1]}, {"image_rmse", e[2]}, {"image_mae", e[3]}}},
+                           {"vs_converged", {{"visibility_rmse", e[4]}, {"image_rmse", e[5]}}}});
+    }
+    return summary;
 }
 
 int runAccuracyBench(AccuracyOptions o) {
@@ -341,12 +367,11 @@ int runAccuracyBench(AccuracyOptions o) {
     root["reference"] = {{"mode", toString(refMode)}, {"rays", o.referenceRays}};
     root["converged_frames"] = o.convergedFrames;
     root["note"] = "bounce strength 0 in every configuration and reference (the reference traces no bounce)";
-    nlohmann::json viewsJson = nlohmann::json::array(), rows = nlohmann::json::array();
-    std::string csv =
-        "view,family,config,quality,samples,halton,rotation,blur,shadow_steps,scale,ms_total,"
+    BenchRun b{o, refMode, scene, tracer, renderer, configs, nlohmann::json::array(), nlohmann::json::array(),
+               "view,family,config,quality,samples,halton,rotation,blur,shadow_steps,scale,ms_total,"
         "ms_gbuffer,ms_occlusion,ms_blur_occlusion,ms_shadow,ms_blur_shadow,ms_composite,"
         "ref_vis_rmse,ref_vis_mae,ref_img_rmse,ref_img_mae,conv_vis_rmse,conv_vis_mae,conv_img_rmse,"
-        "conv_img_mae\n";
+        "conv_img_mae\n"};
 
     for (size_t vi = 0; vi < views.size(); ++vi) {
         const View& view = views[vi];
@@ -356,188 +381,21 @@ int runAccuracyBench(AccuracyOptions o) {
         // are the screen-space approximation's, not level of detail's (bench lod, lod_test).
         base.lodEnabled = false;
         applyQuality(base, Quality::Medium);
-        const Camera cam = makeCamera(scene, view.camera, o.width, o.height);
-        const FrameSize full = FrameSize::of(o.width, o.height);
-        const std::string tag =
-            "[" + std::to_string(vi + 1) + "/" + std::to_string(views.size()) + "] " + view.name;
-
-        // Ground truth, or the cached one traced with the same inputs.
-        const std::string key = referenceKey(o, refMode, view, base);
-        const std::filesystem::path cached =
-            o.referenceCache.empty() ? std::filesystem::path()
-                                     : std::filesystem::path(o.referenceCache) /
-                                           ("reference-" + view.name + "-" +
-                                            std::to_string(std::hash<std::string>{}(key)) + ".bin");
-        ReferenceFrame ref;
-        if (cached.empty() || !loadReference(cached, key, ref)) {
-            tracer.setView(cam, base);
-            ReferenceOptions ro;
-            ro.mode = refMode;
-            ro.rays = o.referenceRays;
-            ro.threads = o.threads;
-            ro.progress = &progress();
-            ro.progressName = tag + " reference";
-            ref = tracer.render(o.width, o.height, ro);
-            if (!cached.empty()) saveReference(cached, key, ref);
-        } else {
-            ref.mode = refMode;
-            if (!quiet())
-                std::fprintf(stderr, "semshade: %s reference read from %s\n", tag.c_str(),
-                             cached.string().c_str());
-        }
-
-        renderer.setSettings(base);
-        renderer.render(cam, full, {"id"});
-        const io::Image ids = renderer.readAov("id");
-        std::vector<uint8_t> mask(ref.surface.size());
-        size_t maskCount = 0;
-        for (size_t i = 0; i < mask.size(); ++i) {
-            mask[i] = ref.surface[i] && ids.uints[2 * i] != SEMSHADE_BACKGROUND;
-            maskCount += mask[i];
-        }
-        const size_t n = ref.surface.size();
-        std::vector<float> refRgbv(4 * n);
-        Target refT{ref.visibility, {}};
-        for (size_t i = 0; i < n; ++i) {
-            for (int c = 0; c < 3; ++c)
-                refRgbv[4 * i + c] = ref.occlusionRgb[3 * i + c];
-            refRgbv[4 * i + 3] = ref.visibility[i];
-        }
-        refT.rgb = compositeDisplay(renderer, cam, full, base, refRgbv, ref.shadow);
-
-        // Converged screen space.
-        ProgressStep converging = progress().step(tag + " converged screen space");
-        std::vector<float> convRgbv, convShadow;
-        convergedScreenSpace(renderer, cam, full, base, o.convergedFrames, convRgbv, convShadow);
-        Target convT;
-        convT.vis.resize(n);
-        for (size_t i = 0; i < n; ++i)
-            convT.vis[i] = convRgbv[4 * i + 3];
-        convT.rgb = compositeDisplay(renderer, cam, full, base, convRgbv, convShadow);
-        const Errors convVsRef = compare(convT, refT, mask);
-        converging.done();
-        std::printf("%s: reference %.1f s (mean standard error %.4f, max %.4f, %zu pixels); converged screen "
-                    "space vs reference: visibility RMSE %.4f, image RMSE %.4f\n",
-                    view.name.c_str(), ref.seconds, ref.meanError(), ref.maxError(), maskCount,
-                    convVsRef.visRmse, convVsRef.imgRmse);
-        viewsJson.push_back({{"view", view.name},
-                             {"preset", view.preset},
-                             {"distance", cam.distance},
-                             {"reference_seconds", ref.seconds},
-                             {"reference_mean_standard_error", ref.meanError()},
-                             {"reference_max_standard_error", ref.maxError()},
-                             {"pixels", maskCount},
-                             {"converged_vs_reference", errorsJson(convVsRef)}});
-
+        const std::string tag = "[" + std::to_string(vi + 1) + "/" + std::to_string(views.size()) + "] " + view.name;
+        const ViewTargets targets = measureTargets(b, view, base, tag);
         ProgressStep sweeping = progress().step(tag + " configurations", configs.size(), "configurations");
-        for (size_t ci = 0; ci < configs.size(); ++ci, sweeping.advance()) {
-            const Config& c = configs[ci];
-            Settings s = base;
-            c.apply(s);
-            renderer.setSettings(s);
-            const int sw = std::max(1, int(std::lround(o.width * c.scale)));
-            const int sh = std::max(1, int(std::lround(o.height * c.scale)));
-            const Camera camS = makeCamera(scene, view.camera, sw, sh);
-            const FrameSize fs = FrameSize::of(sw, sh);
-            std::map<std::string, std::vector<double>> ms;
-            for (int run = 0; run <= o.runs; ++run) {
-                const FrameStats st =
-                    renderer.render(camS, fs,
-                                    run == o.runs ? std::vector<std::string>{"occlusion-blurred", "final"}
-                                                  : std::vector<std::string>{});
-                if (run == 0) continue; // warm-up: kernels compile for new options
-                double total = 0;
-                for (const auto& p : st.passes)
-                    ms[p.pass].push_back(p.deviceMs), total += p.deviceMs;
-                ms["(total)"].push_back(total);
-            }
-            const io::Image occImg = renderer.readAov("occlusion-blurred"), fin = renderer.readAov("final");
-            std::vector<float> vis(size_t(sw) * sh);
-            for (size_t i = 0; i < vis.size(); ++i)
-                vis[i] = occImg.floats[4 * i + 3];
-            const Target got{resample(vis, sw, sh, 1, o.width, o.height),
-                             resample(fin.floats, sw, sh, 3, o.width, o.height)};
-            const Errors er = compare(got, refT, mask), ec = compare(got, convT, mask);
-            nlohmann::json passMs;
-            for (auto& [p, v] : ms)
-                passMs[p] = median(v);
-            const auto passOr0 = [&](const char* p) {
-                return passMs.contains(p) ? passMs[p].get<double>() : 0.0;
-            };
-            nlohmann::json row = {{"view", view.name},
-                                  {"family", c.family},
-                                  {"config", c.name},
-                                  {"quality", c.quality},
-                                  {"samples", s.samples},
-                                  {"halton", s.halton},
-                                  {"rotation", s.pixelRotation},
-                                  {"blur", s.occlusionBlurRadius},
-                                  {"shadow_steps", s.shadowSteps},
-                                  {"scale", c.scale},
-                                  {"ms_total", passOr0("(total)")},
-                                  {"ms_passes", passMs},
-                                  {"vs_reference", errorsJson(er)},
-                                  {"vs_converged", errorsJson(ec)}};
-            rows.push_back(row);
-            char line[1024];
-            std::snprintf(
-                line, sizeof line,
-                "%s,%s,%s,%s,%d,%d,%d,%d,%d,%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.5f,%.5f,%.5f,%.5f,"
-                "%.5f,%.5f,%.5f,%.5f\n",
-                view.name.c_str(), c.family.c_str(), c.name.c_str(), c.quality.c_str(), s.samples,
-                int(s.halton), int(s.pixelRotation), s.occlusionBlurRadius, s.shadowSteps, c.scale,
-                passOr0("(total)"), passOr0("gbuffer"), passOr0("occlusion"), passOr0("blur-occlusion"),
-                passOr0("shadow"), passOr0("blur-shadow"), passOr0("composite"), er.visRmse, er.visMae,
-                er.imgRmse, er.imgMae, ec.visRmse, ec.visMae, ec.imgRmse, ec.imgMae);
-            csv += line;
-        }
+        for (size_t ci = 0; ci < configs.size(); ++ci, sweeping.advance())
+            measureConfig(b, view, base, targets, configs[ci]);
         sweeping.done();
     }
-
-    // Summary over views: mean ms and mean errors per configuration, in sweep order.
-    std::printf(
-        "\nmean over %zu views (ms: median device ms of %d frames; errors vs the reference | vs converged "
-        "screen space):\n",
-        views.size(), o.runs);
-    std::printf("  %-22s %9s %9s %9s %9s | %9s %9s\n", "config", "ms", "vis rmse", "vis mae", "img rmse",
-                "vis rmse", "img rmse");
-    nlohmann::json summary = nlohmann::json::array();
-    for (const Config& c : configs) {
-        double msSum = 0, e[6] = {0, 0, 0, 0, 0, 0};
-        int k = 0;
-        for (const auto& r : rows)
-            if (r["config"] == c.name) {
-                msSum += r["ms_total"].get<double>();
-                e[0] += r["vs_reference"]["visibility_rmse"].get<double>();
-                e[1] += r["vs_reference"]["visibility_mae"].get<double>();
-                e[2] += r["vs_reference"]["image_rmse"].get<double>();
-                e[3] += r["vs_reference"]["image_mae"].get<double>();
-                e[4] += r["vs_converged"]["visibility_rmse"].get<double>();
-                e[5] += r["vs_converged"]["image_rmse"].get<double>();
-                ++k;
-            }
-        for (double& x : e)
-            x /= k;
-        std::printf("  %-22s %9.2f %9.4f %9.4f %9.4f | %9.4f %9.4f\n", c.name.c_str(), msSum / k, e[0], e[1],
-                    e[2], e[4], e[5]);
-        summary.push_back({{"config", c.name},
-                           {"family", c.family},
-                           {"quality", c.quality},
-                           {"ms_total", msSum / k},
-                           {"vs_reference",
-                            {{"visibility_rmse", e[0]},
-                             {"visibility_mae", e[1]},
-                             {"image_rmse", e[2]},
-                             {"image_mae", e[3]}}},
-                           {"vs_converged", {{"visibility_rmse", e[4]}, {"image_rmse", e[5]}}}});
-    }
-    root["views"] = viewsJson;
-    root["configs"] = rows;
+    const nlohmann::json summary = summarize(b, views.size());
+    root["views"] = b.views;
+    root["configs"] = b.rows;
     root["summary"] = summary;
     root["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // Both or neither: a CSV without its JSON (or the old JSON) would describe another run.
     io::OutputSet staged;
-    staged.stageText(csvPath, csv);
+    staged.stageText(csvPath, b.csv);
     staged.stageText(jsonPath, root.dump(1) + "\n");
     staged.commit();
     std::printf("wrote %s and %s (%.0f s)\n", csvPath.string().c_str(), jsonPath.string().c_str(),

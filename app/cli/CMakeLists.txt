@@ -2,7 +2,7 @@
 # command line they make, CommandLine.hpp), which the tests and the argument-parser fuzz target
 # (tests/fuzz/) link too, linked against semshade_core.
 set(SEMSHADE_CLI_SOURCES CommandLine.cpp DevicesCommand.cpp RenderCommand.cpp BenchCommand.cpp BenchPassesCommand.cpp
-  BenchAccuracyCommand.cpp BenchLodCommand.cpp PresetCommand.cpp InfoCommand.cpp ClutterCommand.cpp ExperimentCommand.cpp
+  BenchAccuracyCommand.cpp AccuracyReference.cpp BenchLodCommand.cpp PresetCommand.cpp InfoCommand.cpp ClutterCommand.cpp ExperimentCommand.cpp
   CliUtil.cpp CliProgress.cpp WarmKernelsCommand.cpp BenchMotionCommand.cpp ZoomStages.cpp ManPage.cpp)
 list(TRANSFORM SEMSHADE_CLI_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 add_library(semshade_cli STATIC ${SEMSHADE_CLI_SOURCES})
