@@ -322,14 +322,11 @@ Scene parseSceneJson(const std::string& text, const std::string& label, Progress
     return io::oneLineErrors([&] { return parseSceneText(text, label, progress, allowPartialRecipe); });
 }
 
-Scene parseSceneText(const std::string& text, const std::string& label, ProgressSink* progress,
-                     bool allowPartialRecipe) {
-    const Reader rd(label);
-    io::checkJsonDepth(text, label); // before anything recurses over the tree
-    ProgressStep reading = startStep(progress, "reading scene file " + io::oneLine(label));
-    json root;
+// The document, or a one-line error with line and column (nlohmann's own position, or the
+// literal of an out-of-range number).
+static json parseJsonReporting(const std::string& text, const std::string& label) {
     try {
-        root = json::parse(text);
+        return json::parse(text);
     } catch (const json::parse_error& e) {
         const auto [line, col] = lineColumn(text, e.byte > 0 ? e.byte - 1 : 0);
         // nlohmann: "[json.exception.parse_error.101] parse error at line L, column C: <what>".
@@ -356,28 +353,11 @@ Scene parseSceneText(const std::string& text, const std::string& label, Progress
                                     (close == std::string::npos ? what : what.substr(close + 2)) +
                                     "; numbers must be finite)");
     }
-    rd.expectObject(root, "");
-    if (isCellpackRecipe(root)) {
-        reading.done();
-        RecipeOptions recipe;
-        recipe.progress = progress;
-        recipe.allowPartial = allowPartialRecipe;
-        return packCellpackRecipe(root, label, recipe);
-    }
-    if (allowPartialRecipe)
-        throw std::invalid_argument(label + ": partial=1 applies to cellPACK recipes, and this is a scene file");
-    rd.checkKeys(root, "", {"version", "name", "compartments", "templates", "instances"});
-    if (!root.contains("version")) rd.fail("", "missing required key 'version' (this reader knows version 1)");
-    if (!root["version"].is_number_integer() || root["version"].get<int64_t>() != kSceneFileVersion)
-        rd.fail("/version", "unsupported version " + io::quoteForMessage(root["version"].dump()) + " (this reader knows version 1)");
+}
 
-    Scene scene;
-    scene.name = root.contains("name") ? rd.string(root["name"], "/name") : label;
-    parseCompartments(rd, scene, rd.requireArray(root, "compartments", ""), "/compartments", -1, 0);
-    if (scene.nodes.empty()) rd.fail("/compartments", "a scene needs at least one compartment");
-    std::unordered_map<std::string, uint32_t> nodeByPath;
-    for (size_t i = 0; i < scene.nodes.size(); ++i) nodeByPath[scene.path(int(i))] = uint32_t(i);
-
+// /templates: each from exactly one source, the whole set within the sphere limit.
+static std::unordered_map<std::string, uint32_t> parseTemplates(const Reader& rd, const json& root,
+                                                                const std::string& label, Scene& scene) {
     const json& templates = rd.requireArray(root, "templates", "");
     if (templates.size() > kMaxSceneTemplates)
         rd.fail("/templates", std::to_string(templates.size()) + " templates, more than the limit of " +
@@ -419,6 +399,13 @@ Scene parseSceneText(const std::string& text, const std::string& label, Progress
         scene.templates.push_back(std::move(m));
     }
 
+    return templateByName;
+}
+
+// /instances: template and compartment by name, position within ±1e9 Å, unit quaternion.
+static void parseInstances(const Reader& rd, const json& root, Scene& scene,
+                           const std::unordered_map<std::string, uint32_t>& templateByName,
+                           const std::unordered_map<std::string, uint32_t>& nodeByPath) {
     const json& instances = rd.requireArray(root, "instances", "");
     if (instances.size() > kMaxSceneInstances)
         rd.fail("/instances", std::to_string(instances.size()) + " instances, more than the limit of " +
@@ -461,6 +448,38 @@ Scene parseSceneText(const std::string& text, const std::string& label, Progress
             rd.fail(p, "the instances hold more than the limit of " + std::to_string(kMaxSceneAtoms) + " atoms");
         scene.instances.push_back(inst);
     }
+}
+
+Scene parseSceneText(const std::string& text, const std::string& label, ProgressSink* progress,
+                     bool allowPartialRecipe) {
+    const Reader rd(label);
+    io::checkJsonDepth(text, label); // before anything recurses over the tree
+    ProgressStep reading = startStep(progress, "reading scene file " + io::oneLine(label));
+    const json root = parseJsonReporting(text, label);
+    rd.expectObject(root, "");
+    if (isCellpackRecipe(root)) {
+        reading.done();
+        RecipeOptions recipe;
+        recipe.progress = progress;
+        recipe.allowPartial = allowPartialRecipe;
+        return packCellpackRecipe(root, label, recipe);
+    }
+    if (allowPartialRecipe)
+        throw std::invalid_argument(label + ": partial=1 applies to cellPACK recipes, and this is a scene file");
+    rd.checkKeys(root, "", {"version", "name", "compartments", "templates", "instances"});
+    if (!root.contains("version")) rd.fail("", "missing required key 'version' (this reader knows version 1)");
+    if (!root["version"].is_number_integer() || root["version"].get<int64_t>() != kSceneFileVersion)
+        rd.fail("/version", "unsupported version " + io::quoteForMessage(root["version"].dump()) + " (this reader knows version 1)");
+
+    Scene scene;
+    scene.name = root.contains("name") ? rd.string(root["name"], "/name") : label;
+    parseCompartments(rd, scene, rd.requireArray(root, "compartments", ""), "/compartments", -1, 0);
+    if (scene.nodes.empty()) rd.fail("/compartments", "a scene needs at least one compartment");
+    std::unordered_map<std::string, uint32_t> nodeByPath;
+    for (size_t i = 0; i < scene.nodes.size(); ++i) nodeByPath[scene.path(int(i))] = uint32_t(i);
+
+    const auto templateByName = parseTemplates(rd, root, label, scene);
+    parseInstances(rd, root, scene, templateByName, nodeByPath);
     scene.finalize();
     scene.validate();
     reading.done(formatCount(scene.instances.size()) + " molecules, " + formatCount(scene.atomCount()) +
