@@ -54,6 +54,14 @@ add_library(semshade_core STATIC
   scene/Scene.cpp
   scene/SceneFile.cpp
   scene/StructureImport.cpp
+  workspace/Autosave.cpp
+  workspace/EditHistory.cpp
+  workspace/FrameOutput.cpp
+  workspace/PresetSearchPath.cpp
+  workspace/PreviewPolicy.cpp
+  workspace/SettingsDocument.cpp
+  workspace/SettingsValidation.cpp
+  workspace/Workspace.cpp
   ${SEMSHADE_EMBEDDED_KERNELS})
 target_include_directories(semshade_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}

@@ -24,7 +24,8 @@ add_executable(semshade_tests
   preset_library_test.cpp
   progress_test.cpp
   progressive_test.cpp
-  visibility_test.cpp)
+  visibility_test.cpp
+  workspace_test.cpp)
 target_link_libraries(semshade_tests PRIVATE semshade_cli GTest::gtest)
 target_compile_definitions(semshade_tests PRIVATE SEMSHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   SEMSHADE_BINARY_DIR="${CMAKE_BINARY_DIR}")

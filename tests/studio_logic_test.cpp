@@ -3,7 +3,7 @@
 #include "AovDisplay.hpp"
 #include "Bookmarks.hpp"
 #include "CameraController.hpp"
-#include "EditHistory.hpp"
+#include "workspace/EditHistory.hpp"
 #include "RegionFlags.hpp"
 #include "preset/Preset.hpp"
 #include "scene/RegionLevels.hpp"

@@ -8,10 +8,10 @@
 #include "preset/PresetLibrary.hpp"
 #include "scene/SceneSource.hpp"
 #include "scene/StructureImport.hpp"
+#include "workspace/FrameOutput.hpp"
 
 #include <charconv>
 #include <stdexcept>
-#include <sys/resource.h>
 
 namespace semshade::cli {
 
@@ -120,11 +120,11 @@ std::string withStructureFlags(const std::string& scene, const StructureFlags& f
     return out;
 }
 
-std::filesystem::path resolvePresetPath(const std::string& arg) {
+std::filesystem::path resolvePresetPath(const std::string& arg, const std::string& prefix) {
     try {
         return resolvePreset(arg);
     } catch (const std::invalid_argument& e) {
-        throw UsageError("--preset " + arg + ": " + e.what());
+        throw UsageError(prefix + arg + ": " + e.what());
     }
 }
 
@@ -167,9 +167,7 @@ Settings settingsFrom(const SettingsFlags& flags) {
 }
 
 size_t peakHostBytes() {
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    return size_t(usage.ru_maxrss) * 1024;
+    return semshade::peakHostBytes();
 }
 
 void refuseCollidingOutputs(const std::vector<io::NamedOutput>& outputs,

@@ -56,8 +56,9 @@ void addSettingsOptions(CLI::App& cmd, SettingsFlags& flags);
 /// Defaults → preset → quality level → individual parameter flags; throws
 /// std::invalid_argument naming the flag.
 Settings settingsFrom(const SettingsFlags& flags);
-/// A preset argument is a path, or the name of a shipped preset ("ssao-baseline").
-std::filesystem::path resolvePresetPath(const std::string& arg);
+/// A preset argument is a path, or the name of a preset on the standard search path
+/// ("ssao-baseline"); an unknown one is a UsageError "PREFIXARG: no such file or preset ...".
+std::filesystem::path resolvePresetPath(const std::string& arg, const std::string& prefix = "--preset ");
 
 /// Every output of a command is its own file, and none is a file the command reads: throws
 /// UsageError ("out.png: --stats is the same file as --out") before any work is spent. The one

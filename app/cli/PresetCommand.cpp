@@ -16,12 +16,9 @@
 namespace semshade::cli {
 namespace {
 
+// A name that is no preset: usage, as for --preset.
 std::filesystem::path resolvePresetArg(const std::string& arg) {
-    try {
-        return resolvePreset(arg);
-    } catch (const std::invalid_argument& e) {
-        throw UsageError(arg + ": " + e.what()); // a name that is no preset: usage, as for --preset
-    }
+    return resolvePresetPath(arg, "");
 }
 
 std::string flagText(const std::optional<bool>& v) { return v ? (*v ? "true" : "false") : "inherit"; }

@@ -1,4 +1,5 @@
 // semshade render: one still image (or a progressively refined one), any buffer as EXR, and --stats JSON.
+// A front-end: flags are checked here, the frame is rendered and written by workspace/FrameOutput.
 #include "CliProgress.hpp"
 #include "CliUtil.hpp"
 #include "Commands.hpp"
@@ -10,13 +11,12 @@
 #include "preset/Preset.hpp"
 #include "render/Renderer.hpp"
 #include "scene/SceneSource.hpp"
+#include "workspace/FrameOutput.hpp"
 
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <map>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -56,12 +56,6 @@ std::vector<std::string> splitList(const std::string& text) {
     return items;
 }
 
-std::filesystem::path aovPath(const std::filesystem::path& out, const std::string& name) {
-    std::filesystem::path p = out;
-    p.replace_filename(out.stem().string() + "." + name + ".exr");
-    return p;
-}
-
 /// The files a render reads that exist (the preset, a scene file): no output may replace one.
 std::vector<io::NamedOutput> readFiles(const RenderOptions& o) {
     std::vector<io::NamedOutput> inputs;
@@ -76,8 +70,8 @@ std::vector<io::NamedOutput> readFiles(const RenderOptions& o) {
     return inputs;
 }
 
-int runRender(const RenderOptions& o) {
-    // Validate everything cheap before touching a device or allocating a frame.
+/// Size, --out, --aov and every output's destination, checked before any work; returns the buffers.
+std::vector<std::string> checkOutputs(const RenderOptions& o) {
     for (const auto& [flag, value] : {std::pair{"--width", o.width}, std::pair{"--height", o.height}})
         if (value < 1 || value > kMaxSide)
             throw UsageError(std::string(flag) + " " + std::to_string(value) + ": must be 1.." +
@@ -103,21 +97,27 @@ int runRender(const RenderOptions& o) {
     // --stats onto the preset the preset), and each destination is writable, before any work.
     std::vector<io::NamedOutput> outputs = {{"--out", out}};
     for (const auto& a : aovs)
-        outputs.push_back({"--aov " + a, aovPath(out, a)});
+        outputs.push_back({"--aov " + a, aovOutputPath(outputBase(out), a)});
     if (!o.stats.empty()) outputs.push_back({"--stats", o.stats});
     refuseCollidingOutputs(outputs, readFiles(o));
     for (const auto& [what, path] : outputs)
         io::checkWritableTarget(path);
+    return aovs;
+}
+
+CameraSpec cameraSpecFrom(const RenderOptions& o) {
     CameraSpec camSpec;
     camSpec.viewDir = parseVec3("--view-dir", o.viewDir);
     camSpec.up = parseVec3("--up", o.up);
     camSpec.fovYDegrees = o.fov;
     if (o.distanceOpt->count()) camSpec.distance = o.distance;
     if (o.orthoOpt->count()) camSpec.orthoHeight = o.ortho;
+    return camSpec;
+}
 
-    const Settings settings = settingsFrom(o.shading);
+/// The preset's --bookmark view under the camera flags (explicit flags still win).
+void applyBookmark(const RenderOptions& o, const Settings& settings, CameraSpec& camSpec) {
     if (!o.bookmark.empty()) {
-        // The preset's named view; explicit camera flags still win.
         const auto it = std::find_if(settings.bookmarks.begin(), settings.bookmarks.end(),
                                      [&](const CameraBookmark& b) { return b.name == o.bookmark; });
         if (it == settings.bookmarks.end()) {
@@ -141,6 +141,15 @@ int runRender(const RenderOptions& o) {
                                                    : "--up " + o.up + ": parallel to the view direction of --bookmark " +
                                                          o.bookmark + " (give --view-dir too)");
     }
+}
+
+int runRender(const RenderOptions& o) {
+    // Validate everything cheap before touching a device or allocating a frame.
+    const auto aovs = checkOutputs(o);
+    const std::filesystem::path out = o.out;
+    CameraSpec camSpec = cameraSpecFrom(o);
+    const Settings settings = settingsFrom(o.shading);
+    applyBookmark(o, settings, camSpec);
 
     // Camera flags and the device fail here, before seconds of scene building (and its
     // progress lines) come ahead of the one-line error. makeCamera's checks need no scene.
@@ -162,85 +171,35 @@ int runRender(const RenderOptions& o) {
     for (const auto& path : renderer.unknownRegionPaths())
         std::fprintf(stderr, "semshade: warning: region flags for '%s' name no node of %s (kept)\n",
                      path.c_str(), scene.name.c_str());
-    FrameStats stats;
-    if (o.refine > 1) {
-        ProgressiveOptions po;
-        po.maxFrames = o.refine;
-        // The total is the most frames; convergence usually stops it sooner.
-        ProgressStep step = progress().step("refining", uint64_t(o.refine), "frames");
-        do {
-            stats = renderer.refine(camera, FrameSize::of(o.width, o.height), aovs, po);
-            step.set(uint64_t(stats.progress.frames));
-        } while (!stats.progress.converged);
-        char summary[96];
-        std::snprintf(summary, sizeof summary, "%d frames, estimated error %.5f", stats.progress.frames,
-                      stats.progress.blurredError);
-        step.done(summary);
-        std::printf("refined %d frames (estimated error %.5f raw, %.5f blurred)\n", stats.progress.frames,
-                    stats.progress.standardError, stats.progress.blurredError);
-    } else {
-        ProgressStep step =
-            progress().step("rendering " + std::to_string(o.width) + "x" + std::to_string(o.height));
-        stats = renderer.render(camera, FrameSize::of(o.width, o.height), aovs);
-        step.done();
-    }
 
-    // Every output is staged, and committed together after the last: a failure on the way
-    // (disk full, a signal) leaves no output and the old files untouched.
-    io::OutputSet staged;
-    // PNG gets the display image; EXR the linear HDR composite.
-    const bool exr = out.extension() == ".exr" || out.extension() == ".EXR";
-    io::writeImage(staged, out, renderer.readAov(exr ? "composite" : "final"));
-    for (const auto& a : aovs)
-        io::writeImage(staged, aovPath(out, a), renderer.readAov(a));
-    if (!o.stats.empty()) {
-        nlohmann::ordered_json j;
-        j["device"] = ctx.device().platformName + " | " + ctx.device().name;
-        j["width"] = o.width;
-        j["height"] = o.height;
-        j["scene"] = {{"name", scene.name},
-                      {"atoms", scene.atomCount()},
-                      {"instances", scene.instances.size()},
-                      {"templates", scene.templates.size()}};
-        j["camera"] = {{"distance", camera.distance},
-                       {"orthographic", camera.orthographic},
-                       {"position", {camera.position.x, camera.position.y, camera.position.z}}};
-        auto passes = nlohmann::ordered_json::array();
-        double total = 0.0;
-        for (const auto& p : stats.passes) {
-            passes.push_back({{"name", p.pass}, {"launches", p.launches}, {"device_ms", p.deviceMs}});
-            total += p.deviceMs;
-        }
-        j["passes_run"] = passes;
-        auto culled = nlohmann::ordered_json::array();
-        for (const auto& c : stats.culled)
-            culled.push_back({{"name", c.pass}, {"reason", c.reason}});
-        j["passes_culled"] = culled;
-        const auto& lv = renderer.levels();
-        j["levels"] = {{"k", lv.levelName(stats.levels.levelK)},
-                       {"k_plus_1", lv.levelName(stats.levels.levelK1)},
-                       {"t", stats.levels.t},
-                       {"thresholds", lv.thresholds()}};
-        j["shading"] = toString(settings.mode);
-        j["device_ms_total"] = total;
-        j["wall_ms"] = stats.wallMs;
-        j["gbuffer"] = {{"visible_instances", stats.gbuffer.visibleInstances},
-                        {"visible_atoms", stats.gbuffer.visibleAtoms},
-                        {"bin_entries", stats.gbuffer.binEntries},
-                        {"device_bytes", stats.gbuffer.deviceBytes},
-                        {"lod_enabled", renderer.gbufferPass().lod().enabled},
-                        {"instances_per_lod_level", stats.gbuffer.instancesAtLevel},
-                        {"host_ms", stats.gbuffer.hostMs}};
-        j["peak_host_bytes"] = peakHostBytes();
-        staged.stageText(o.stats, j.dump(2) + "\n");
-    }
-    staged.commit();
+    FrameJob job;
+    job.camera = camera;
+    job.size = FrameSize::of(o.width, o.height);
+    job.aovs = aovs;
+    job.progressive.maxFrames = o.refine;
+    job.files = framePlanForImage(out, aovs);
+    job.statsPath = o.stats;
+    job.statsContext = {ctx.device().platformName + " | " + ctx.device().name, &scene, camera, job.size};
+    // The total is the most frames; convergence usually stops it sooner.
+    ProgressStep step = o.refine > 1 ? progress().step("refining", uint64_t(o.refine), "frames")
+                                     : progress().step("rendering " + std::to_string(o.width) + "x" +
+                                                       std::to_string(o.height));
+    const FrameJobResult result = renderFrameToFiles(renderer, job, [&](const FrameStats& st) {
+        if (o.refine <= 1) return step.done();
+        step.set(uint64_t(st.progress.frames));
+        if (!st.progress.converged) return;
+        char summary[96];
+        std::snprintf(summary, sizeof summary, "%d frames, estimated error %.5f", st.progress.frames,
+                      st.progress.blurredError);
+        step.done(summary);
+        std::printf("refined %d frames (estimated error %.5f raw, %.5f blurred)\n", st.progress.frames,
+                    st.progress.standardError, st.progress.blurredError);
+    });
     std::printf("wrote %s (%dx%d, %s, %llu atoms, %zu visible instances)\n", out.c_str(), o.width, o.height,
                 scene.name.c_str(), static_cast<unsigned long long>(scene.atomCount()),
-                stats.gbuffer.visibleInstances);
-    for (const auto& a : aovs)
-        std::printf("wrote %s\n", aovPath(out, a).c_str());
-    if (!o.stats.empty()) std::printf("wrote %s\n", o.stats.c_str());
+                result.stats.gbuffer.visibleInstances);
+    for (size_t i = 1; i < result.written.size(); ++i)
+        std::printf("wrote %s\n", result.written[i].c_str());
     return 0;
 }
 

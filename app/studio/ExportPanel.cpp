@@ -52,13 +52,13 @@ void drawExportPanel(StudioApp& app) {
         column = (column + 1) % 7;
     }
     const bool any = state.png || state.exr || std::any_of(state.aovs.begin(), state.aovs.end(), [](auto& p) { return p.second; });
-    ImGui::BeginDisabled(!any || state.base.empty() || app.viewportWidth <= 0);
+    ImGui::BeginDisabled(!any || state.base.empty() || app.viewportWidth() <= 0);
     if (ImGui::Button("Export")) {
         ExportRequest e;
-        e.view.settings = app.settings();
-        e.view.width = state.viewportSize ? std::max(1, int(app.viewportWidth * app.renderScale)) : state.width;
-        e.view.height = state.viewportSize ? std::max(1, int(app.viewportHeight * app.renderScale)) : state.height;
-        e.view.device = app.deviceSpec;
+        e.view.settings = app.ws().settings();
+        e.view.width = state.viewportSize ? std::max(1, int(app.viewportWidth() * app.ws().view().renderScale)) : state.width;
+        e.view.height = state.viewportSize ? std::max(1, int(app.viewportHeight() * app.ws().view().renderScale)) : state.height;
+        e.view.device = app.ws().view().device;
         try {
             e.view.camera = app.camera().camera(e.view.width, e.view.height);
             e.base = state.base;
@@ -67,14 +67,14 @@ void drawExportPanel(StudioApp& app) {
             for (const auto& [n, on] : state.aovs)
                 if (on) e.aovs.push_back(n);
             app.worker().submitExport(std::move(e));
-            app.addMessage("exporting " + state.base + " ...");
+            app.ws().journal().note("exporting " + state.base + " ...");
         } catch (const std::exception& ex) {
-            app.error = ex.what();
+            app.ws().journal().fail(ex.what());
         }
     }
     ImGui::EndDisabled();
     ImGui::SameLine();
-    if (!app.messages.empty()) ImGui::TextDisabled("%s", app.messages.back().c_str());
+    if (!app.ws().journal().notes().empty()) ImGui::TextDisabled("%s", app.ws().journal().notes().back().c_str());
 }
 
 } // namespace semshade::studio

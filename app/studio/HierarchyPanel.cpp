@@ -30,16 +30,16 @@ const char* shortFlag(RegionFlag f) {
 }
 
 void setFlag(StudioApp& app, int node, RegionFlag f, std::optional<bool> value) {
-    Settings next = app.settings();
-    const std::string path = app.scene().path(node);
+    Settings next = app.ws().settings();
+    const std::string path = app.ws().scene().path(node);
     if (!setOwnFlag(next, path, f, value)) return;
     const std::string what = value ? (*value ? "on" : "off") : "inherit";
-    app.applyEdit(std::string(flagLabel(f)) + " " + what + ": " + path, next);
+    app.ws().applyEdit(std::string(flagLabel(f)) + " " + what + ": " + path, next);
 }
 
 void flagCell(StudioApp& app, const ResolvedFlags& resolved, int node, RegionFlag f) {
-    const std::string path = app.scene().path(node);
-    const std::optional<bool> own = ownFlag(app.settings(), path, f);
+    const std::string path = app.ws().scene().path(node);
+    const std::optional<bool> own = ownFlag(app.ws().settings(), path, f);
     bool value = resolved.get(node, f);
     ImGui::PushID(int(f));
     // Set here: full strength with an amber frame; inherited: dim, no frame.
@@ -68,7 +68,7 @@ void flagCell(StudioApp& app, const ResolvedFlags& resolved, int node, RegionFla
 }
 
 void nodeRow(StudioApp& app, const ResolvedFlags& resolved, const std::vector<size_t>& counts, int node) {
-    const Scene& scene = app.scene();
+    const Scene& scene = app.ws().scene();
     const HierarchyNode& n = scene.nodes[size_t(node)];
     ImGui::TableNextRow();
     ImGui::TableNextColumn();
@@ -76,10 +76,10 @@ void nodeRow(StudioApp& app, const ResolvedFlags& resolved, const std::vector<si
     ImGuiTreeNodeFlags tf =
         ImGuiTreeNodeFlags_DefaultOpen | ImGuiTreeNodeFlags_SpanFullWidth | ImGuiTreeNodeFlags_OpenOnArrow;
     if (n.children.empty()) tf |= ImGuiTreeNodeFlags_Leaf;
-    if (app.selectedNode == node) tf |= ImGuiTreeNodeFlags_Selected;
+    if (app.tools.selectedNode == node) tf |= ImGuiTreeNodeFlags_Selected;
     const bool open = ImGui::TreeNodeEx("##node", tf, "%s", n.name.c_str());
     if (ImGui::IsItemClicked() && !ImGui::IsItemToggledOpen())
-        app.selectedNode = app.selectedNode == node ? -1 : node;
+        app.tools.selectedNode = app.tools.selectedNode == node ? -1 : node;
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s (depth %d)", scene.path(node).c_str(), n.depth);
     ImGui::TableNextColumn();
     ImGui::Text("%zu", counts[size_t(node)]);
@@ -88,12 +88,12 @@ void nodeRow(StudioApp& app, const ResolvedFlags& resolved, const std::vector<si
         flagCell(app, resolved, node, f);
     }
     ImGui::TableNextColumn();
-    const auto it = app.settings().regionFlags.find(scene.path(node));
-    if (it != app.settings().regionFlags.end()) {
+    const auto it = app.ws().settings().regionFlags.find(scene.path(node));
+    if (it != app.ws().settings().regionFlags.end()) {
         if (ImGui::SmallButton("x")) {
-            Settings next = app.settings();
+            Settings next = app.ws().settings();
             next.regionFlags.erase(scene.path(node));
-            app.applyEdit("reset flags: " + scene.path(node), next);
+            app.ws().applyEdit("reset flags: " + scene.path(node), next);
         }
         if (ImGui::IsItemHovered())
             ImGui::SetTooltip("reset every flag of %s to inherit", scene.path(node).c_str());
@@ -109,15 +109,15 @@ void nodeRow(StudioApp& app, const ResolvedFlags& resolved, const std::vector<si
 } // namespace
 
 void drawHierarchyPanel(StudioApp& app) {
-    const Scene& scene = app.scene();
+    const Scene& scene = app.ws().scene();
     ImGui::TextDisabled("%s: %zu compartments, %zu instances", scene.name.c_str(), scene.nodes.size(),
                         scene.instances.size());
     ImGui::TextDisabled("bright: set here, dim: inherited; right-click a box");
-    const ResolvedFlags resolved = resolveFlags(scene, app.settings());
+    const ResolvedFlags resolved = resolveFlags(scene, app.ws().settings());
     const std::vector<size_t> counts = instancesPerNode(scene, true);
     const ImGuiTableFlags tf = ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV |
                                ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingFixedFit;
-    const float h = ImGui::GetContentRegionAvail().y - (app.unknownRegionPaths().empty() ? 0.0f : 80.0f);
+    const float h = ImGui::GetContentRegionAvail().y - (app.ws().unknownRegionPaths().empty() ? 0.0f : 80.0f);
     if (ImGui::BeginTable("##hierarchy", 8, tf, ImVec2(0, std::max(h, 60.0f)))) {
         ImGui::TableSetupScrollFreeze(0, 1);
         ImGui::TableSetupColumn("compartment", ImGuiTableColumnFlags_WidthStretch);
@@ -130,15 +130,15 @@ void drawHierarchyPanel(StudioApp& app) {
             if (scene.nodes[i].parent < 0) nodeRow(app, resolved, counts, int(i));
         ImGui::EndTable();
     }
-    if (!app.unknownRegionPaths().empty()) {
-        const std::vector<std::string>& unknown = app.unknownRegionPaths();
+    if (!app.ws().unknownRegionPaths().empty()) {
+        const std::vector<std::string>& unknown = app.ws().unknownRegionPaths();
         ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1.0f), "Flags for %zu path%s not in this scene (kept):",
                            unknown.size(), unknown.size() == 1 ? "" : "s");
         ImGui::SameLine();
         if (ImGui::SmallButton("remove all")) {
-            Settings next = app.settings();
+            Settings next = app.ws().settings();
             for (const auto& p : unknown) next.regionFlags.erase(p);
-            app.applyEdit("remove flags of " + std::to_string(unknown.size()) + " paths not in the scene", next);
+            app.ws().applyEdit("remove flags of " + std::to_string(unknown.size()) + " paths not in the scene", next);
             return; // the list is gone
         }
         // A preset made for another scene can name tens of thousands of paths: a scrolling
@@ -159,9 +159,9 @@ void drawHierarchyPanel(StudioApp& app) {
             }
         ImGui::EndChild();
         if (!removed.empty()) { // after the loop: the edit replaces the list being drawn
-            Settings next = app.settings();
+            Settings next = app.ws().settings();
             next.regionFlags.erase(removed);
-            app.applyEdit("remove flags: " + removed, next);
+            app.ws().applyEdit("remove flags: " + removed, next);
         }
     }
 }

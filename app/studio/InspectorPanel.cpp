@@ -12,7 +12,7 @@
 namespace semshade::studio {
 
 void drawThumbnailsPanel(StudioApp& app) {
-    app.thumbnailsWanted = true; // the worker renders and shrinks every buffer while this is shown
+    app.requestThumbnails(); // the worker renders and shrinks every buffer while this is shown
     const auto& thumbs = app.thumbnails();
     if (thumbs.empty()) {
         ImGui::TextDisabled("rendering every buffer...");
@@ -40,7 +40,7 @@ void drawThumbnailsPanel(StudioApp& app) {
             else
                 h = w / aspect;
         }
-        const bool current = app.viewAov == t.name;
+        const bool current = app.ws().view().aov == t.name;
         ImGui::PushStyleColor(ImGuiCol_Button,
                               current ? ImVec4(1.0f, 0.7f, 0.25f, 1.0f) : ImVec4(0, 0, 0, 0));
         bool clicked = false;
@@ -49,7 +49,7 @@ void drawThumbnailsPanel(StudioApp& app) {
         else
             clicked = ImGui::Button("n/a", ImVec2(w, h));
         ImGui::PopStyleColor();
-        if (clicked) app.viewAov = t.name;
+        if (clicked) app.ws().setViewAov(t.name);
         if (ImGui::IsItemHovered())
             ImGui::SetTooltip("%s%s%s\nclick: show in the viewport", t.name.c_str(),
                               t.note.empty() ? "" : ": ", t.note.c_str());
@@ -66,7 +66,7 @@ void drawInspectorPanel(StudioApp& app) {
     int column = 0;
     for (const auto& n : names) {
         if (column > 0) ImGui::SameLine();
-        if (ImGui::RadioButton(n.c_str(), app.viewAov == n)) app.viewAov = n;
+        if (ImGui::RadioButton(n.c_str(), app.ws().view().aov == n)) app.ws().setViewAov(n);
         column = (column + 1) % 8;
     }
     ImGui::Separator();
@@ -75,7 +75,7 @@ void drawInspectorPanel(StudioApp& app) {
         ImGui::TextDisabled("no frame yet");
         return;
     }
-    const int x = app.probeX, y = app.probeY;
+    const int x = app.tools.probeX, y = app.tools.probeY;
     if (x < 0 || y < 0 || x >= f->view.width || y >= f->view.height) {
         ImGui::TextDisabled("hover the viewport to probe pixel values");
         return;
@@ -86,13 +86,13 @@ void drawInspectorPanel(StudioApp& app) {
     ImGui::SameLine();
     ImGui::Text("%s: %s", f->viewAov.c_str(), probeText(f->view, x, y).c_str());
     if (const auto inst = instanceAt(f->ids, x, y)) {
-        const Scene& scene = app.scene();
+        const Scene& scene = app.ws().scene();
         const int node = int(scene.instances[*inst].node);
         const auto region =
             f->region.uints.empty() ? 0u : f->region.uints[size_t(y) * size_t(f->region.width) + size_t(x)];
         ImGui::Text("%s   region(k) %u   compartment %s", probeText(f->ids, x, y).c_str(), region,
                     scene.path(node).c_str());
-        const ResolvedFlags flags = resolveFlags(scene, app.settings());
+        const ResolvedFlags flags = resolveFlags(scene, app.ws().settings());
         std::string line;
         for (RegionFlag fl : kRegionFlags)
             line += std::string(flagLabel(fl)) + (flags.get(node, fl) ? " on   " : " off   ");

@@ -101,7 +101,7 @@ bool widget(const ParamDef& def, Settings& next, const std::string& label, Studi
             def.set(next, e.text);
             return true;
         } catch (const std::invalid_argument& e) {
-            app.error = e.what();
+            app.ws().journal().fail(e.what());
             return false;
         }
     }
@@ -122,18 +122,18 @@ void tooltip(const ParamDef& def) {
 }
 
 void parameterRow(const ParamDef& def, StudioApp& app, size_t prefixLen) {
-    Settings next = app.settings();
+    Settings next = app.ws().settings();
     const std::string name(def.name);
     const std::string label = name.substr(prefixLen) + "##" + name;
     const bool changed = widget(def, next, label, app);
     tooltip(def);
-    if (changed) app.applyEdit(name + " = " + def.get(next), next, name);
-    if (ImGui::IsItemDeactivatedAfterEdit()) app.endGesture();
+    if (changed) app.ws().applyEdit(name + " = " + def.get(next), next, name);
+    if (ImGui::IsItemDeactivatedAfterEdit()) app.ws().endGesture();
     if (ImGui::BeginPopupContextItem(("##reset" + name).c_str())) {
         if (ImGui::MenuItem("Reset to default")) {
-            Settings reset = app.settings();
+            Settings reset = app.ws().settings();
             def.set(reset, def.get(Settings{}));
-            app.applyEdit(name + " = default", reset);
+            app.ws().applyEdit(name + " = default", reset);
         }
         ImGui::EndPopup();
     }
@@ -148,37 +148,40 @@ void qualityAndDevice(StudioApp& app) {
     for (const auto& [name, q] : levels) {
         ImGui::SameLine();
         if (ImGui::SmallButton(name)) {
-            Settings next = app.settings();
+            Settings next = app.ws().settings();
             applyQuality(next, q);
-            app.applyEdit(std::string("quality ") + name, next);
+            app.ws().applyEdit(std::string("quality ") + name, next);
         }
         if (ImGui::IsItemHovered())
             ImGui::SetTooltip("Sample counts, march steps and blur radii of the %s level", name);
     }
-    float scale = float(app.renderScale);
+    float scale = float(app.ws().view().renderScale);
     if (ImGui::SliderFloat("render scale", &scale, 0.25f, 1.5f, "%.2f x viewport"))
-        app.renderScale = double(scale);
+        app.ws().setRenderScale(double(scale));
     if (ImGui::IsItemHovered())
         ImGui::SetTooltip("Frame size relative to the viewport (not part of the preset)");
-    ImGui::SliderInt("refine frames", &app.progressive.maxFrames, 1, 256);
+    ProgressiveOptions progressive = app.ws().view().progressive;
+    if (ImGui::SliderInt("refine frames", &progressive.maxFrames, 1, 256)) app.ws().setProgressive(progressive);
     if (ImGui::IsItemHovered())
         ImGui::SetTooltip(
             "Progressive refinement: at most this many frames (each with new sample rotations)\n"
             "are averaged while the camera rests; 1 turns it off (not part of the preset)");
-    float tol = float(app.progressive.tolerance);
-    if (ImGui::SliderFloat("refine error", &tol, 0.0005f, 0.02f, "%.4f", ImGuiSliderFlags_Logarithmic))
-        app.progressive.tolerance = double(tol);
+    float tol = float(progressive.tolerance);
+    if (ImGui::SliderFloat("refine error", &tol, 0.0005f, 0.02f, "%.4f", ImGuiSliderFlags_Logarithmic)) {
+        progressive.tolerance = double(tol);
+        app.ws().setProgressive(progressive);
+    }
     if (ImGui::IsItemHovered())
         ImGui::SetTooltip("Stop refining once the estimated RMS standard error of visibility and shadow\n"
                           "(over covered pixels) is at most this (0.002: half an 8-bit step)");
     const auto devices = app.worker().devices();
     const std::string current = app.worker().deviceName().empty() ? "(default)" : app.worker().deviceName();
     if (ImGui::BeginCombo("device", current.c_str())) {
-        if (ImGui::Selectable("(default: first GPU, else CPU)", app.deviceSpec.empty()))
-            app.deviceSpec.clear();
+        if (ImGui::Selectable("(default: first GPU, else CPU)", app.ws().view().device.empty()))
+            app.ws().setDevice({});
         for (const auto& d : devices) {
             const std::string index = d.substr(0, d.find(':'));
-            if (ImGui::Selectable(d.c_str(), app.deviceSpec == index)) app.deviceSpec = index;
+            if (ImGui::Selectable(d.c_str(), app.ws().view().device == index)) app.ws().setDevice(index);
         }
         ImGui::EndCombo();
     }

@@ -3,7 +3,7 @@
 
 #include "cl/Device.hpp"
 #include "io/Image.hpp"
-#include "io/OutputSet.hpp"
+#include "workspace/FrameOutput.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -199,32 +199,19 @@ std::vector<std::string> RenderWorker::runExport(const ExportRequest& e) {
     try {
         const RenderRequest& r = e.view;
         renderer_->setSettings(r.settings);
-        // Exports are the converged estimate (or a single frame when refinement is off).
-        FrameStats st;
-        do
-            st = renderer_->refine(r.camera, FrameSize::of(r.width, r.height), e.aovs, r.progressive);
-        while (!st.progress.converged);
+        // Exports are the converged estimate (or a single frame when refinement is off), all
+        // of the export's files or none (workspace/FrameOutput.hpp).
+        FrameJob job;
+        job.camera = r.camera;
+        job.size = FrameSize::of(r.width, r.height);
+        job.aovs = e.aovs;
+        job.progressive = r.progressive;
+        job.files = framePlanForBase(e.base, e.png, e.exr, e.aovs);
+        const FrameJobResult result = renderFrameToFiles(*renderer_, job);
         if (r.progressive.maxFrames > 1)
-            msgs.push_back("export: " + std::to_string(st.progress.frames) + " frames accumulated");
-        // All of the export's files or none (io/OutputSet.hpp): committed after the last.
-        io::OutputSet staged;
-        std::vector<std::string> wrote;
-        const auto write = [&](const std::filesystem::path& p, const std::string& aov) {
-            io::writeImage(staged, p, renderer_->readAov(aov));
-            wrote.push_back("wrote " + p.string());
-        };
-        const std::string stem = e.base.filename().string();
-        const auto sibling = [&](const std::string& suffix) {
-            std::filesystem::path p = e.base;
-            p.replace_filename(stem + suffix);
-            return p;
-        };
-        if (e.png) write(sibling(".png"), "final");
-        if (e.exr) write(sibling(".exr"), "composite");
-        for (const auto& a : e.aovs)
-            write(sibling("." + a + ".exr"), a);
-        staged.commit();
-        msgs.insert(msgs.end(), wrote.begin(), wrote.end());
+            msgs.push_back("export: " + std::to_string(result.stats.progress.frames) + " frames accumulated");
+        for (const auto& p : result.written)
+            msgs.push_back("wrote " + p.string());
     } catch (const std::exception& ex) {
         msgs.push_back(std::string("export failed: ") + ex.what());
     }

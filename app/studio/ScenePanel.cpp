@@ -12,8 +12,8 @@
 namespace semshade::studio {
 
 void drawScenePanel(StudioApp& app) {
-    const Scene& scene = app.scene();
-    ImGui::Text("current: %s", app.sceneSpec().c_str());
+    const Scene& scene = app.ws().scene();
+    ImGui::Text("current: %s", app.ws().sceneSpec().c_str());
     ImGui::SameLine();
     ImGui::TextDisabled("(%s: %zu compartments, %zu instances)", scene.name.c_str(), scene.nodes.size(),
                         scene.instances.size());
@@ -25,9 +25,9 @@ void drawScenePanel(StudioApp& app) {
     // Enter while typing opens it (also a press and release within one UI frame).
     const bool enter = typedEnter || (ImGui::IsItemActive() && app.enterPressed());
     ImGui::SameLine();
-    const bool loading = !app.loadingScene().empty();
+    const bool loading = !app.ws().loadingScene().empty();
     ImGui::BeginDisabled(loading);
-    if (ImGui::Button("Open") || (enter && !loading)) app.openScene(path);
+    if (ImGui::Button("Open") || (enter && !loading)) app.ws().openScene(path);
     ImGui::EndDisabled();
     ImGui::TextDisabled("built-in:");
     static const char* builtins[] = {"builtin:sphere", "builtin:spheres", "builtin:hiv?scale=0.3",
@@ -37,15 +37,15 @@ void drawScenePanel(StudioApp& app) {
         ImGui::BeginDisabled(loading);
         if (ImGui::SmallButton(b)) {
             std::snprintf(path, sizeof path, "%s", b);
-            app.openScene(b);
+            app.ws().openScene(b);
         }
         ImGui::EndDisabled();
     }
     if (loading)
-        ImGui::TextColored(ImVec4(0.6f, 0.8f, 1.0f, 1.0f), "loading %s ...", app.loadingScene().c_str());
-    if (!app.error.empty() && app.error.rfind("scene", 0) == 0) {
+        ImGui::TextColored(ImVec4(0.6f, 0.8f, 1.0f, 1.0f), "loading %s ...", app.ws().loadingScene().c_str());
+    if (!app.ws().journal().error().empty() && app.ws().journal().error().rfind("scene", 0) == 0) {
         ImGui::PushTextWrapPos(0.0f);
-        ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", app.error.c_str());
+        ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", app.ws().journal().error().c_str());
         ImGui::PopTextWrapPos();
     }
 }

@@ -28,7 +28,7 @@ std::string shortName(const RegionLevels& lv, int level) {
 } // namespace
 
 void drawThresholdBar(StudioApp& app) {
-    const RegionLevels& lv = app.levels();
+    const RegionLevels& lv = app.ws().levels();
     const std::vector<float>& th = lv.thresholds();
     if (th.empty()) return;
     const double d = app.camera().sceneDistance();
@@ -79,7 +79,7 @@ void drawThresholdBar(StudioApp& app) {
 
     if (ImGui::IsItemActivated() && hoverMarker >= 0) drag = {hoverMarker, lo, hi};
     if (active && drag.marker >= 0 && io.MouseDelta.x != 0.0f) {
-        Settings next = app.settings();
+        Settings next = app.ws().settings();
         next.thresholds = th; // derived ones become explicit once edited
         const size_t i = size_t(drag.marker);
         double v = valueOf(io.MousePos.x);
@@ -88,17 +88,17 @@ void drawThresholdBar(StudioApp& app) {
         if (i + 1 < th.size()) v = std::max(v, double(th[i + 1]) * 1.005);
         v = std::clamp(v, 0.01, 1e9);
         next.thresholds[i] = float(v);
-        app.applyEdit("threshold " + std::to_string(i), next, "threshold " + std::to_string(i));
+        app.ws().applyEdit("threshold " + std::to_string(i), next, "threshold " + std::to_string(i));
     }
     if (!active && drag.marker >= 0) {
         drag.marker = -1;
-        app.endGesture();
+        app.ws().endGesture();
     }
     if (ImGui::BeginPopupContextItem("##thresholdsMenu")) {
-        if (ImGui::MenuItem("Derive thresholds from the scene radius", nullptr, false, !app.settings().thresholds.empty())) {
-            Settings next = app.settings();
+        if (ImGui::MenuItem("Derive thresholds from the scene radius", nullptr, false, !app.ws().settings().thresholds.empty())) {
+            Settings next = app.ws().settings();
             next.thresholds.clear();
-            app.applyEdit("derive thresholds", next);
+            app.ws().applyEdit("derive thresholds", next);
         }
         ImGui::EndPopup();
     }

@@ -8,7 +8,7 @@
 namespace semshade::studio {
 
 void drawTimingPanel(StudioApp& app) {
-    ImGui::Text("UI %.0f frames/s (%.0f while rendering)", app.uiFps, app.uiFpsWhileRendering());
+    ImGui::Text("UI %.0f frames/s (%.0f while rendering)", app.uiFps(), app.uiFpsWhileRendering());
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("The UI paces itself to ~60 frames/s while busy, ~10 while idle");
     ImGui::SameLine();
     ImGui::TextDisabled("| %s", app.worker().deviceName().empty() ? app.worker().deviceStatus().c_str()
@@ -49,7 +49,7 @@ void drawTimingPanel(StudioApp& app) {
         ImGui::EndTable();
     }
     ImGui::Text("device %.1f ms   frame %.1f ms   with readback %.1f ms", total, s.wallMs, f->renderMs);
-    const RegionLevels& lv = app.levels();
+    const RegionLevels& lv = app.ws().levels();
     ImGui::TextDisabled("levels at %.1f Å: %s -> %s, t = %.3f", s.cameraDistance, lv.levelName(s.levels.levelK).c_str(),
                         lv.levelName(s.levels.levelK1).c_str(), double(s.levels.t));
     ImGui::TextDisabled("%zu visible instances, %llu atoms, %.1f MB device", s.gbuffer.visibleInstances,

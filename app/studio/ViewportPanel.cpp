@@ -26,7 +26,7 @@ const char* paintValueName(PaintValue v) {
 }
 
 void drawToolbar(StudioApp& app) {
-    int m = app.mode == ViewportMode::Paint ? 1 : 0;
+    int m = app.tools.mode == ViewportMode::Paint ? 1 : 0;
     ImGui::RadioButton("Navigate", &m, 0);
     if (ImGui::IsItemHovered())
         ImGui::SetTooltip(
@@ -37,26 +37,26 @@ void drawToolbar(StudioApp& app) {
         ImGui::SetTooltip(
             "Left click/drag: set the flag on the compartment under the brush at the active level;\n"
             "right drag: orbit; middle drag: pan; Ctrl+Z / Ctrl+Shift+Z: undo / redo");
-    app.mode = m == 1 ? ViewportMode::Paint : ViewportMode::Navigate;
-    if (app.mode == ViewportMode::Paint) {
+    app.tools.mode = m == 1 ? ViewportMode::Paint : ViewportMode::Navigate;
+    if (app.tools.mode == ViewportMode::Paint) {
         ImGui::SameLine();
         ImGui::SetNextItemWidth(150);
-        if (ImGui::BeginCombo("##flag", flagLabel(app.paintFlag))) {
+        if (ImGui::BeginCombo("##flag", flagLabel(app.tools.paintFlag))) {
             for (RegionFlag f : kRegionFlags)
-                if (ImGui::Selectable(flagLabel(f), f == app.paintFlag)) app.paintFlag = f;
+                if (ImGui::Selectable(flagLabel(f), f == app.tools.paintFlag)) app.tools.paintFlag = f;
             ImGui::EndCombo();
         }
         ImGui::SameLine();
-        int v = int(app.paintValue);
+        int v = int(app.tools.paintValue);
         ImGui::RadioButton("off", &v, int(PaintValue::Off));
         ImGui::SameLine();
         ImGui::RadioButton("on", &v, int(PaintValue::On));
         ImGui::SameLine();
         ImGui::RadioButton("inherit", &v, int(PaintValue::Inherit));
-        app.paintValue = PaintValue(v);
+        app.tools.paintValue = PaintValue(v);
         ImGui::SameLine();
         ImGui::SetNextItemWidth(90);
-        ImGui::SliderInt("brush px", &app.brushRadius, 0, 60);
+        ImGui::SliderInt("brush px", &app.tools.brushRadius, 0, 60);
     }
     ImGui::SameLine();
     const float progressW = 250.0f;
@@ -93,7 +93,7 @@ void drawToolbar(StudioApp& app) {
             "Progressive refinement: while the camera rests, frames with new sample rotations are\n"
             "averaged until the estimated error of visibility and shadow is below %.4f or %d\n"
             "frames are in; any change restarts. The Parameters panel sets both.",
-            app.progressive.tolerance, app.progressive.maxFrames);
+            app.ws().view().progressive.tolerance, app.ws().view().progressive.maxFrames);
 }
 
 // Window pixel → frame pixel (nullopt outside the image).
@@ -107,23 +107,23 @@ bool toFramePixel(const RenderResult& f, ImVec2 areaMin, ImVec2 areaSize, ImVec2
 }
 
 void paintAt(StudioApp& app, const RenderResult& f, int x, int y, float framePerWindowPixel) {
-    const Scene& scene = app.scene();
-    const int radius = int(std::lround(app.brushRadius * framePerWindowPixel));
+    const Scene& scene = app.ws().scene();
+    const int radius = int(std::lround(app.tools.brushRadius * framePerWindowPixel));
     const auto nodes = nodesUnderBrush(scene, f.ids, app.paintLevel(), x, y, radius);
     if (nodes.empty()) return;
-    Settings next = app.settings();
-    const std::optional<bool> value = app.paintValue == PaintValue::Inherit
+    Settings next = app.ws().settings();
+    const std::optional<bool> value = app.tools.paintValue == PaintValue::Inherit
                                           ? std::nullopt
-                                          : std::optional<bool>(app.paintValue == PaintValue::On);
+                                          : std::optional<bool>(app.tools.paintValue == PaintValue::On);
     bool changed = false;
     for (int n : nodes)
-        changed |= setOwnFlag(next, scene.path(n), app.paintFlag, value);
+        changed |= setOwnFlag(next, scene.path(n), app.tools.paintFlag, value);
     if (!changed) return;
     std::string label =
-        std::string("paint ") + flagLabel(app.paintFlag) + " " + paintValueName(app.paintValue) + ": ";
+        std::string("paint ") + flagLabel(app.tools.paintFlag) + " " + paintValueName(app.tools.paintValue) + ": ";
     for (size_t i = 0; i < nodes.size(); ++i)
         label += (i ? ", " : "") + scene.path(nodes[i]);
-    app.applyEdit(label, next, "paint");
+    app.ws().applyEdit(label, next, "paint");
 }
 
 void drawStatus(StudioApp& app, ImVec2 areaMin, ImVec2 areaSize) {
@@ -159,7 +159,7 @@ void drawStatus(StudioApp& app, ImVec2 areaMin, ImVec2 areaSize) {
 void drawReadout(StudioApp& app) {
     CameraController& cam = app.camera();
     const double d = cam.sceneDistance();
-    const RegionLevels& lv = app.levels();
+    const RegionLevels& lv = app.ws().levels();
     const LevelSelection s = lv.select(d);
     ImGui::Text("distance %.1f Å", d);
     ImGui::SameLine();
@@ -170,7 +170,7 @@ void drawReadout(StudioApp& app) {
     ImGui::Text("k+1: %s", lv.levelName(s.levelK1).c_str());
     ImGui::SameLine();
     ImGui::Text("t = %.3f", double(s.t));
-    if (app.mode == ViewportMode::Paint) {
+    if (app.tools.mode == ViewportMode::Paint) {
         ImGui::SameLine();
         ImGui::TextDisabled("|");
         ImGui::SameLine();
@@ -188,10 +188,9 @@ void drawViewportPanel(StudioApp& app) {
     const ImVec2 avail = ImGui::GetContentRegionAvail();
     const ImVec2 areaSize(std::max(avail.x, 0.0f), std::max(avail.y - readoutH, 0.0f));
     const ImVec2 areaMin = ImGui::GetCursorScreenPos();
-    app.viewportWidth = int(areaSize.x);
-    app.viewportHeight = int(areaSize.y);
+    app.setViewportSize(int(areaSize.x), int(areaSize.y));
     if (areaSize.x < 8 || areaSize.y < 8) { // window too small: no viewport, no crash
-        app.viewportWidth = app.viewportHeight = 0;
+        app.setViewportSize(0, 0);
         ImGui::TextDisabled("(window too small)");
         return;
     }
@@ -213,7 +212,7 @@ void drawViewportPanel(StudioApp& app) {
     CameraController& cam = app.camera();
     if (hovered && io.MouseWheel != 0.0f) cam.zoom(io.MouseWheel);
     const ImVec2 md = io.MouseDelta;
-    const bool paint = app.mode == ViewportMode::Paint;
+    const bool paint = app.tools.mode == ViewportMode::Paint;
     if (active && (md.x != 0.0f || md.y != 0.0f)) {
         const bool left = ImGui::IsMouseDown(ImGuiMouseButton_Left),
                    right = ImGui::IsMouseDown(ImGuiMouseButton_Right),
@@ -231,31 +230,31 @@ void drawViewportPanel(StudioApp& app) {
     const bool onImage = frame && frame->ok && toFramePixel(*frame, areaMin, areaSize, io.MousePos, px, py);
     int hoverNode = -1;
     if (onImage && hovered) {
-        app.probeX = px;
-        app.probeY = py;
+        app.tools.probeX = px;
+        app.tools.probeY = py;
         if (const auto inst = instanceAt(frame->ids, px, py))
-            hoverNode = paintNode(app.scene(), *inst, app.paintLevel());
+            hoverNode = paintNode(app.ws().scene(), *inst, app.paintLevel());
     }
     if (paint) {
         if (hovered)
             app.setHighlight(hoverNode, false);
         else
-            app.setHighlight(app.selectedNode, true);
+            app.setHighlight(app.tools.selectedNode, true);
         if (onImage && active && ImGui::IsMouseDown(ImGuiMouseButton_Left) && !io.KeyShift)
             paintAt(app, *frame, px, py, float(frame->display.width) / areaSize.x);
-        if (ImGui::IsMouseReleased(ImGuiMouseButton_Left)) app.endGesture();
-        if (hovered && app.brushRadius > 0)
-            dl->AddCircle(io.MousePos, float(app.brushRadius), IM_COL32(255, 210, 60, 220), 48, 1.5f);
+        if (ImGui::IsMouseReleased(ImGuiMouseButton_Left)) app.ws().endGesture();
+        if (hovered && app.tools.brushRadius > 0)
+            dl->AddCircle(io.MousePos, float(app.tools.brushRadius), IM_COL32(255, 210, 60, 220), 48, 1.5f);
         if (hovered && hoverNode >= 0) {
-            const std::string path = app.scene().path(hoverNode);
-            const auto own = ownFlag(app.settings(), path, app.paintFlag);
-            const bool eff = resolveFlags(app.scene(), app.settings()).get(hoverNode, app.paintFlag);
-            ImGui::SetTooltip("%s\n%s: %s (%s)\nclick: %s", path.c_str(), flagLabel(app.paintFlag),
+            const std::string path = app.ws().scene().path(hoverNode);
+            const auto own = ownFlag(app.ws().settings(), path, app.tools.paintFlag);
+            const bool eff = resolveFlags(app.ws().scene(), app.ws().settings()).get(hoverNode, app.tools.paintFlag);
+            ImGui::SetTooltip("%s\n%s: %s (%s)\nclick: %s", path.c_str(), flagLabel(app.tools.paintFlag),
                               eff ? "on" : "off", own ? "set here" : "inherited",
-                              paintValueName(app.paintValue));
+                              paintValueName(app.tools.paintValue));
         }
     } else {
-        app.setHighlight(app.selectedNode, true);
+        app.setHighlight(app.tools.selectedNode, true);
     }
 
     // Readout and threshold bar under the image.

@@ -17,15 +17,15 @@ void drawViewsPanel(StudioApp& app) {
     ImGui::InputText("##newview", newName, sizeof newName);
     ImGui::SameLine();
     if (ImGui::Button("Add current view")) {
-        Settings next = app.settings();
+        Settings next = app.ws().settings();
         const size_t i = addBookmark(next, app.camera(), newName);
-        app.applyEdit("add view: " + next.bookmarks[i].name, next);
+        app.ws().applyEdit("add view: " + next.bookmarks[i].name, next);
     }
     if (glm::length(app.camera().pan()) > 0.0) {
         ImGui::SameLine();
         ImGui::TextDisabled("(the pan is not stored: views look at the scene centre)");
     }
-    const std::vector<CameraBookmark>& marks = app.settings().bookmarks;
+    const std::vector<CameraBookmark>& marks = app.ws().settings().bookmarks;
     if (marks.empty()) {
         ImGui::TextDisabled("no views in this preset yet");
         return;
@@ -56,20 +56,20 @@ void drawViewsPanel(StudioApp& app) {
             std::snprintf(editBuf, sizeof editBuf, "%s", buf);
         }
         if (ImGui::IsItemDeactivatedAfterEdit() && editing == int(i)) {
-            Settings next = app.settings();
+            Settings next = app.ws().settings();
             const std::string err = renameBookmark(next, i, editBuf);
             if (err.empty())
-                app.applyEdit("rename view: " + b.name + " -> " + editBuf, next);
+                app.ws().applyEdit("rename view: " + b.name + " -> " + editBuf, next);
             else
-                app.error = err;
+                app.ws().journal().fail(err);
             editing = -1;
         }
         ImGui::TableNextColumn();
         if (ImGui::SmallButton("go")) {
             if (applyBookmark(app.camera(), b))
-                app.addMessage("view " + b.name);
+                app.ws().journal().note("view " + b.name);
             else
-                app.error = "view '" + b.name + "' has unusable directions";
+                app.ws().journal().fail("view '" + b.name + "' has unusable directions");
         }
         ImGui::TableNextColumn();
         ImGui::TextDisabled("%.0f Å  dir %.2f %.2f %.2f  up %.2f %.2f %.2f", b.distance, double(b.viewDir[0]),
@@ -82,10 +82,10 @@ void drawViewsPanel(StudioApp& app) {
     }
     ImGui::EndTable();
     if (remove >= 0) {
-        Settings next = app.settings();
+        Settings next = app.ws().settings();
         const std::string name = next.bookmarks[size_t(remove)].name;
         deleteBookmark(next, size_t(remove));
-        app.applyEdit("delete view: " + name, next);
+        app.ws().applyEdit("delete view: " + name, next);
     }
 }
 

@@ -1,22 +1,16 @@
-// The preset search path, used by the CLI, the studio and the benches alike: user presets
-// ($XDG_DATA_HOME/semshade/presets) first, then the shipped ones (share/semshade/presets next
-// to the executable). A preset argument is a file path or the name of a preset on that path.
+// The standard preset folders and shorthands over PresetSearchPath::standard() (the one search
+// path, workspace/PresetSearchPath.hpp), used by the CLI, the studio and the benches alike: user
+// presets ($XDG_DATA_HOME/semshade/presets) first, then the shipped ones (share/semshade/presets
+// next to the executable).
 #pragma once
+
+#include "workspace/PresetSearchPath.hpp"
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
 namespace semshade {
-
-enum class PresetOrigin { User, Shipped };
-
-struct PresetEntry {
-    std::string name;            ///< file stem: what --preset takes
-    std::filesystem::path path;
-    PresetOrigin origin;
-    bool shadowed = false;       ///< a shipped preset hidden by a user preset of the same name
-};
 
 /// The installed or staged presets folder (share/semshade/presets beside the executable).
 std::filesystem::path shippedPresetDir();

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace semshade::studio {
+namespace semshade {
 
 class EditHistory {
   public:
@@ -49,4 +49,4 @@ class EditHistory {
     bool merging_ = false;
 };
 
-} // namespace semshade::studio
+} // namespace semshade

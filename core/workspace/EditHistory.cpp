@@ -1,9 +1,9 @@
 // Undo/redo of settings edits (EditHistory.hpp), with continuous gestures merged into one entry.
-#include "EditHistory.hpp"
+#include "workspace/EditHistory.hpp"
 
 #include "preset/Preset.hpp"
 
-namespace semshade::studio {
+namespace semshade {
 
 void EditHistory::record(const std::string& label, const Settings& before, const Settings& after,
                          const std::string& mergeKey) {
@@ -45,4 +45,4 @@ void EditHistory::clear() {
     merging_ = false;
 }
 
-} // namespace semshade::studio
+} // namespace semshade

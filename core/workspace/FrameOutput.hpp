@@ -1,0 +1,82 @@
+// One still frame from a Renderer to files, shared by `semshade render` and the studio's
+// export: render until the progressive estimate converges (or one frame), then write every
+// output or none (io::OutputSet). Naming: from a base path BASE, the display image is
+// BASE.png, the linear HDR composite BASE.exr and any further buffer BASE.NAME.exr; the
+// optional statistics file is JSON (frameStatsJson).
+#pragma once
+
+#include "render/Camera.hpp"
+#include "render/Renderer.hpp"
+
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace semshade {
+
+/// BASE + suffix in BASE's folder ("out/a" + ".depth.exr" -> "out/a.depth.exr").
+std::filesystem::path outputSibling(const std::filesystem::path& base, const std::string& suffix);
+/// BASE.NAME.exr: where buffer `aov` of an image written to or based at `base` goes.
+std::filesystem::path aovOutputPath(const std::filesystem::path& base, const std::string& aov);
+/// The base of an image path: "x/a.png" -> "x/a".
+std::filesystem::path outputBase(const std::filesystem::path& imagePath);
+
+/// One file of a frame: which buffer goes where (the format follows the extension).
+struct FrameFile {
+    std::filesystem::path path;
+    std::string aov; ///< "final" (display), "composite" (linear HDR), or a Renderer::aovNames() entry
+};
+
+/// The image files of a frame. An image path (CLI --out) gets "final" for .png and
+/// "composite" for .exr; `aovs` go beside it as BASE.NAME.exr.
+std::vector<FrameFile> framePlanForImage(const std::filesystem::path& image,
+                                         const std::vector<std::string>& aovs);
+/// The studio's export: BASE.png and/or BASE.exr, then BASE.NAME.exr per buffer.
+std::vector<FrameFile> framePlanForBase(const std::filesystem::path& base, bool png, bool exr,
+                                        const std::vector<std::string>& aovs);
+
+/// Renders `aovs` (and the final image) for `camera` at `size`: one render() when
+/// `progressive.maxFrames` is 1, else refine() until the estimate converges (an estimate of
+/// the same view already converged is reused as it is). `eachFrame` sees every frame's stats.
+FrameStats renderUntilConverged(Renderer& renderer, const Camera& camera, const FrameSize& size,
+                                const std::vector<std::string>& aovs, const ProgressiveOptions& progressive,
+                                const std::function<void(const FrameStats&)>& eachFrame = {});
+
+/// What the statistics JSON describes besides the frame's own stats.
+struct FrameStatsContext {
+    std::string deviceName; ///< "platform | device"
+    const Scene* scene = nullptr;
+    Camera camera;
+    FrameSize size;
+};
+/// The process's peak resident memory so far (getrusage), as the statistics report it.
+size_t peakHostBytes();
+/// The --stats document: device, size, scene, camera, passes run and culled with device ms,
+/// levels, shading mode, G-buffer counts, peak host memory (keys in this order).
+nlohmann::ordered_json frameStatsJson(Renderer& renderer, const FrameStats& stats,
+                                      const FrameStatsContext& context);
+
+/// A frame to render and write.
+struct FrameJob {
+    Camera camera;
+    FrameSize size;
+    std::vector<std::string> aovs; ///< buffers rendered (and written when planned)
+    ProgressiveOptions progressive;
+    std::vector<FrameFile> files;
+    std::filesystem::path statsPath; ///< empty: no statistics file
+    FrameStatsContext statsContext;  ///< used when statsPath is set
+};
+
+struct FrameJobResult {
+    FrameStats stats;
+    std::vector<std::filesystem::path> written; ///< in plan order, the statistics file last
+};
+
+/// renderUntilConverged, then every planned file and the statistics, committed together after
+/// the last is written: a failure on the way leaves no output and the old files untouched.
+FrameJobResult renderFrameToFiles(Renderer& renderer, const FrameJob& job,
+                                  const std::function<void(const FrameStats&)>& eachFrame = {});
+
+} // namespace semshade

@@ -1,0 +1,91 @@
+// Direct validation of Settings values against the parameter table (SettingsValidation.hpp).
+#include "workspace/SettingsValidation.hpp"
+
+#include "preset/ParameterTable.hpp"
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace semshade {
+namespace {
+
+// Shortest text that reads back as the same float, as preset files write numbers.
+std::string numberText(double v) {
+    char buf[64];
+    for (int digits = 6; digits <= 9; ++digits) {
+        std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+        if (float(std::strtod(buf, nullptr)) == float(v)) break;
+    }
+    return buf;
+}
+
+[[noreturn]] void fail(const ParamDef& def, const std::string& what) {
+    throw std::invalid_argument(std::string(def.name) + ": " + what);
+}
+
+void checkNumber(const ParamDef& def, double v, const std::string& element = {}) {
+    if (!std::isfinite(v)) fail(def, element + "'" + numberText(v) + "' is not a number");
+    if (v < def.min || v > def.max) fail(def, element + numberText(v) + " is outside " + def.rangeText());
+}
+
+template <typename T> void checkList(const ParamDef& def, const std::vector<T>& v) {
+    for (size_t i = 0; i < v.size(); ++i)
+        checkNumber(def, double(v[i]), v.size() > 1 ? "element " + std::to_string(i) + " " : "");
+    for (size_t i = 1; def.strictlyDescending && i < v.size(); ++i)
+        if (!(v[i] < v[i - 1]))
+            fail(def, "must be strictly descending, but element " + std::to_string(i) + " (" +
+                          numberText(v[i]) + ") is not below element " + std::to_string(i - 1) + " (" +
+                          numberText(v[i - 1]) + ")");
+}
+
+// One parameter of `scratch` (a copy: the table's field accessor hands out mutable storage).
+void checkParameter(const ParamDef& def, Settings& scratch) {
+    void* f = def.field(scratch);
+    switch (def.kind) {
+    case ParamKind::Float:
+        return checkNumber(def, *static_cast<const float*>(f));
+    case ParamKind::Int:
+        return checkNumber(def, *static_cast<const int*>(f));
+    case ParamKind::Bool:
+        return;
+    case ParamKind::Enum: {
+        const int v = *static_cast<const int*>(f); // every Enum field is an int-sized scoped enum
+        if (v < 0 || size_t(v) >= def.enumNames.size())
+            fail(def, std::to_string(v) + " is not one of " + def.rangeText());
+        return;
+    }
+    case ParamKind::Color:
+    case ParamKind::Direction: {
+        const auto& v = *static_cast<const std::array<float, 3>*>(f);
+        for (float c : v)
+            checkNumber(def, c);
+        if (def.kind == ParamKind::Direction &&
+            std::sqrt(double(v[0]) * v[0] + double(v[1]) * v[1] + double(v[2]) * v[2]) < 1e-6)
+            fail(def, "direction must not be zero");
+        return;
+    }
+    case ParamKind::FloatList:
+        return checkList(def, *static_cast<const std::vector<float>*>(f));
+    case ParamKind::IntList:
+        return checkList(def, *static_cast<const std::vector<int>*>(f));
+    }
+}
+
+} // namespace
+
+void validateParameters(const Settings& settings) {
+    Settings scratch = settings;
+    for (const ParamDef& def : parameterTable())
+        checkParameter(def, scratch);
+}
+
+std::unique_ptr<RegionLevels> validateSettings(const Scene& scene, const Settings& settings) {
+    validateParameters(settings);
+    return std::make_unique<RegionLevels>(scene, settings);
+}
+
+} // namespace semshade
