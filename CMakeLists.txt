@@ -11,6 +11,21 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# CI builds (.ci/run) turn the project's own warnings into errors; off by default, so a newer
+# compiler's new warning never stops a user's build. Headers of dependencies are included as
+# system headers (-isystem, imported targets), whose warnings are not reported at all.
+option(SEMSHADE_WERROR "Treat compiler warnings in semshade's own code as errors (CI)" OFF)
+if(SEMSHADE_WERROR)
+  add_compile_options(-Werror)
+endif()
+# Sanitizer builds of the unit tests (.ci/run, tests/sanitize.sh): "address,undefined" or
+# "thread", compiled into every target and linked into every executable. UBSan findings abort
+# (-fno-sanitize-recover) so that a test run with one fails instead of printing and passing.
+set(SEMSHADE_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined or thread (empty: none)")
+if(SEMSHADE_SANITIZE)
+  add_compile_options(-fsanitize=${SEMSHADE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${SEMSHADE_SANITIZE})
+endif()
 # __FILE__ in diagnostics as a repository path ("core/cl/Context.cpp:42"): binaries carry no
 # source-tree path, so nothing can depend on where the sources were built.
 add_compile_options(-fmacro-prefix-map=${CMAKE_SOURCE_DIR}/=)

@@ -9,11 +9,13 @@
 #                       sanitizers), build the fuzz targets into build-fuzz/ and run each for
 #                       FUZZ_SECONDS (default 60) s; exit status 1 on any finding (tests/fuzz/run.sh --check)
 #
+# SEMSHADE_WERROR=1 (CI, .ci/run) builds the project's own code with -Werror.
+#
 # Packages come from apt-get (as root, or through sudo otherwise); when every package is
 # already installed apt is not touched at all. Kernel binaries are cached inside build/.
 set -euo pipefail
 
-usage() { sed -n '2,13s/^# \{0,1\}//p' "$0"; }
+usage() { sed -n '2,15s/^# \{0,1\}//p' "$0"; }
 
 mode="run"
 for arg in "$@"; do
@@ -93,7 +95,9 @@ if [ "$mode" = fuzz ]; then
     cmake --build build-fuzz --target semshade_fuzz -j"$jobs"
     exec tests/fuzz/run.sh --check --jobs "$jobs" build-fuzz "${FUZZ_SECONDS:-60}"
 fi
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+werror=OFF
+[ -z "${SEMSHADE_WERROR:-}" ] || [ "${SEMSHADE_WERROR}" = 0 ] || werror=ON
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSEMSHADE_WERROR=$werror
 cmake --build build -j"$jobs"
 
 # Compiled kernels live in the build tree, never in ~/.cache: a rebuilt checkout never sees

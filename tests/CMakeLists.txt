@@ -4,6 +4,7 @@ add_executable(semshade_tests
   blur_test.cpp
   bounce_test.cpp
   cache_location_test.cpp
+  cli_options_test.cpp
   clutter_test.cpp
   gbuffer_test.cpp
   levels_test.cpp
@@ -54,8 +55,9 @@ add_test(NAME cli_progress COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_progress.sh $<T
 set_tests_properties(cli_progress PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}" TIMEOUT 600)
 
 # Studio: the UI-free logic under GoogleTest; the executable under Xvfb (when it is built).
-add_executable(semshade_studio_tests test_main.cpp studio_logic_test.cpp)
+add_executable(semshade_studio_tests test_main.cpp studio_logic_test.cpp studio_worker_test.cpp)
 target_link_libraries(semshade_studio_tests PRIVATE semshade_studio_logic GTest::gtest)
+target_include_directories(semshade_studio_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(semshade_studio_tests TEST_PREFIX "studio." PROPERTIES ENVIRONMENT "${SEMSHADE_TEST_ENV}"
   DISCOVERY_TIMEOUT 60)
 find_program(SEMSHADE_XVFB_RUN xvfb-run)

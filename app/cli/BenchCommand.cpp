@@ -8,10 +8,8 @@
 #include "render/Roofline.hpp"
 #include "scene/SceneSource.hpp"
 
-#include <charconv>
 #include <cstdio>
 #include <memory>
-#include <sstream>
 
 namespace semshade::cli {
 namespace {
@@ -20,21 +18,12 @@ struct BenchOptions {
     std::string device;
     int width = 1280, height = 720;
     int runs = 7;
-    std::string atoms = "100000,1000000,2000000";
+    std::vector<int> atoms{100000, 1000000, 2000000};
 };
 
 int runGBufferBench(const BenchOptions& o) {
     if (o.runs < 5) throw UsageError("--runs must be at least 5 (medians of fewer runs mislead)");
-    std::vector<int> counts; // all checked before any device work
-    std::stringstream ss(o.atoms);
-    for (std::string item; std::getline(ss, item, ',');) {
-        int n = 0;
-        const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), n);
-        if (item.empty() || ec != std::errc() || end != item.data() + item.size() || n < 1 || n > 50'000'000)
-            throw UsageError("--atoms: '" + io::quoteForMessage(item) + "' is not an atom count in [1, 50000000]");
-        counts.push_back(n);
-    }
-    if (counts.empty()) throw UsageError("--atoms: no atom count given");
+    const std::vector<int>& counts = o.atoms; // each checked by --atoms' validator when parsed
     cl::Context ctx(cl::selectDevice(o.device));
     ctx.setProgress(&progress());
     std::printf("device: %s | %s\n", ctx.device().platformName.c_str(), ctx.device().name.c_str());
@@ -88,7 +77,11 @@ Action addBenchCommand(CLI::App& app) {
     g->add_option("--width", o->width, "Image width in pixels")->capture_default_str();
     g->add_option("--height", o->height, "Image height in pixels")->capture_default_str();
     g->add_option("--runs", o->runs, "Timed runs per configuration (>= 5)")->capture_default_str();
-    g->add_option("--atoms", o->atoms, "Comma-separated atom counts")->capture_default_str();
+    g->add_option("--atoms", o->atoms, "Comma-separated atom counts")
+        ->delimiter(',')
+        ->check(numberIn(1, 50'000'000, true))
+        ->type_name("N,...")
+        ->default_str("100000,1000000,2000000");
     addDeviceOption(*g, o->device);
     addQuietOption(*g);
     const Action passes = addPassesBenchCommand(*bench);

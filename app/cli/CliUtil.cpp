@@ -9,11 +9,36 @@
 #include "scene/SceneSource.hpp"
 #include "scene/StructureImport.hpp"
 
-#include <charconv>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <optional>
 #include <stdexcept>
 #include <sys/resource.h>
 
 namespace semshade::cli {
+
+namespace {
+
+// CLI11 reports a bad value as "--flag: what" (ValidationError, ArgumentMismatch,
+// ConversionError): the value the user gave goes after the flag, "--size 96x: ...", so the
+// line shows what was wrong even when CLI11's own part does not.
+std::string withGivenValue(const CLI::App& cmd, const std::string& message) {
+    const size_t colon = message.find(": ");
+    if (colon == std::string::npos || message.rfind("-", 0) != 0) return message;
+    const CLI::Option* opt = cmd.get_option_no_throw(message.substr(0, colon));
+    if (!opt || opt->results().empty()) return message;
+    return message.substr(0, colon) + " " + givenValue(*opt) + message.substr(colon);
+}
+
+} // namespace
+
+std::string givenValue(const CLI::Option& opt) {
+    const std::string delimiter(1, opt.get_delimiter() ? opt.get_delimiter() : ' ');
+    std::string given;
+    for (const std::string& r : opt.results()) given += (given.empty() ? "" : delimiter) + r;
+    return given;
+}
 
 std::string usageMessage(const CLI::App& cmd, const CLI::ParseError& error) {
     // CLI11 leaves what it could not place in the remaining() of the subcommand it was in.
@@ -21,7 +46,7 @@ std::string usageMessage(const CLI::App& cmd, const CLI::ParseError& error) {
     for (const CLI::App* p = cmd.get_parent(); extras.empty() && p; p = p->get_parent()) extras = p->remaining();
     // CLI11's messages and the words quoted here hold what the user typed: escaped and cut, so
     // the error stays one line (fuzz_cli found a control character echoed raw).
-    if (extras.empty()) return io::quoteForMessage(error.what(), 300);
+    if (extras.empty()) return io::quoteForMessage(withGivenValue(cmd, error.what()), 300);
     const std::string& first = extras.front();
     std::vector<std::string> names;
     std::string listed;
@@ -48,9 +73,8 @@ void nameTextTypes(CLI::App& app) {
     static const std::map<std::string, std::string> kinds = {
         {"--scene", "SPEC"},          {"--out", "FILE"},         {"--stats", "FILE"},
         {"--map", "FILE"},            {"--reference-cache", "FILE"}, {"--device", "INDEX|NAME"},
-        {"--view-dir", "x,y,z"},      {"--up", "x,y,z"},         {"--aov", "NAME,..."},
-        {"--bookmark", "NAME"},       {"--atoms", "N,..."},      {"--sizes", "WxH,..."},
-        {"--views", "NAME,..."},      {"--quality", "{low|medium|high|ultra}"},
+        {"--bookmark", "NAME"},       {"--sizes", "WxH,..."},    {"--views", "NAME,..."},
+        {"--quality", "{low|medium|high|ultra}"},
         {"images", "IMAGE ..."},      {"presets", "NAME|FILE ..."}};
     for (CLI::Option* o : app.get_options()) {
         if (o->get_type_name() != "TEXT") continue;
@@ -60,23 +84,93 @@ void nameTextTypes(CLI::App& app) {
     for (CLI::App* sub : app.get_subcommands({})) nameTextTypes(*sub);
 }
 
-glm::dvec3 parseVec3(const std::string& flag, const std::string& text) {
-    glm::dvec3 v(0.0);
-    size_t start = 0;
-    for (int i = 0; i < 3; ++i) {
-        const size_t comma = text.find(',', start);
-        if ((i < 2) != (comma != std::string::npos))
-            throw UsageError(flag + " '" + text +
-                                        "': expected three comma-separated numbers x,y,z");
-        const std::string part = text.substr(start, i < 2 ? comma - start : std::string::npos);
-        double value = 0.0;
-        const auto [ptr, ec] = std::from_chars(part.data(), part.data() + part.size(), value);
-        if (part.empty() || ec != std::errc() || ptr != part.data() + part.size() || !std::isfinite(value))
-            throw UsageError(flag + " '" + text + "': '" + part + "' is not a finite number");
-        v[i] = value;
-        start = comma + 1;
+namespace {
+
+// A bound as written in messages and --help: "8192", "0.1", "1e-05".
+std::string boundText(double v) {
+    if (v == std::floor(v) && std::fabs(v) < 1e15) return std::to_string(static_cast<long long>(v));
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+
+std::string quotedItem(const std::string& item) { return "'" + io::quoteForMessage(item, 80) + "'"; }
+
+// CLI11's own conversions, which the option's value goes through after the validators.
+std::optional<double> numberOf(const std::string& text, bool integer) {
+    if (integer) {
+        long long n = 0;
+        if (!CLI::detail::lexical_cast(text, n)) return std::nullopt;
+        return double(n);
     }
+    double v = 0.0;
+    if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v)) return std::nullopt;
     return v;
+}
+
+} // namespace
+
+CLI::Validator finiteNumber() {
+    return CLI::Validator(
+        [](std::string& item) {
+            return numberOf(item, false) ? std::string() : quotedItem(item) + " is not a finite number";
+        },
+        "", "finite number");
+}
+
+CLI::Validator numberIn(double lo, double hi, bool integer) {
+    const std::string range = "[" + boundText(lo) + ", " + boundText(hi) + "]";
+    return CLI::Validator(
+        [=](std::string& item) {
+            const std::optional<double> v = numberOf(item, integer);
+            if (!v) return quotedItem(item) + (integer ? " is not a whole number" : " is not a finite number");
+            if (*v < lo || *v > hi) return quotedItem(item) + " is outside " + range;
+            return std::string();
+        },
+        "in " + range, "number in " + range);
+}
+
+CLI::Validator oneOf(std::vector<std::string> names, const std::string& what) {
+    std::string listed;
+    for (const auto& n : names) listed += (listed.empty() ? "" : ",") + n;
+    return CLI::Validator(
+        [names = std::move(names), listed, what](std::string& item) {
+            if (std::find(names.begin(), names.end(), item) != names.end()) return std::string();
+            return "unknown " + what + " " + quotedItem(item) + " (known: " + listed + ")";
+        },
+        "", "one of " + listed);
+}
+
+CLI::Validator sizeWxH(int lo, int hi) {
+    const CLI::Validator side = numberIn(lo, hi, true);
+    return CLI::Validator(
+        [side](std::string& item) {
+            const std::vector<std::string> parts = CLI::detail::split(item, 'x');
+            if (parts.size() != 2) return quotedItem(item) + " is not WIDTHxHEIGHT";
+            for (std::string p : parts)
+                if (std::string error = side(p); !error.empty()) return quotedItem(item) + ": " + error;
+            return std::string();
+        },
+        "", "WxH");
+}
+
+std::array<int, 2> sideLengths(const std::string& wxh) {
+    const std::vector<std::string> parts = CLI::detail::split(wxh, 'x');
+    std::array<int, 2> sides{0, 0};
+    if (parts.size() != 2 || !CLI::detail::lexical_cast(parts[0], sides[0]) ||
+        !CLI::detail::lexical_cast(parts[1], sides[1]))
+        throw std::logic_error("sideLengths: '" + wxh + "' did not pass sizeWxH");
+    return sides;
+}
+
+CLI::Option* addVec3Option(CLI::App& cmd, const std::string& name, std::array<double, 3>& value,
+                           const std::string& help) {
+    const std::string shown = boundText(value[0]) + "," + boundText(value[1]) + "," + boundText(value[2]);
+    return cmd.add_option(name, value, help)
+        ->delimiter(',')
+        ->check(finiteNumber())
+        ->type_name("x,y,z")
+        ->default_str(shown);
 }
 
 void addDeviceOption(CLI::App& cmd, std::string& spec) {
@@ -87,10 +181,12 @@ void addDeviceOption(CLI::App& cmd, std::string& spec) {
 
 void addStructureOptions(CLI::App& cmd, StructureFlags& f) {
     f.modelOpt = cmd.add_option("--model", f.model,
-                                "Structure files: the N-th model (1-based; default 1), as SCENE?model=N");
+                                "Structure files: the N-th model (1-based; default 1), as SCENE?model=N")
+                     ->check(numberIn(1, 1'000'000, true));
     f.assemblyOpt = cmd.add_option("--assembly", f.assembly,
                                    "Structure files: expand biological assembly N (0: asymmetric unit, the "
-                                   "default), as SCENE?assembly=N");
+                                   "default), as SCENE?assembly=N")
+                        ->check(numberIn(0, 1'000'000, true));
 }
 
 std::string withStructureFlags(const std::string& scene, const StructureFlags& f) {
@@ -104,10 +200,8 @@ std::string withStructureFlags(const std::string& scene, const StructureFlags& f
                                     ".gz) have models and assemblies, not scene " +
                                     spec.name);
     std::string out = scene;
-    const auto add = [&](const char* name, const std::string& key, int value, int lo) {
-        if (value < lo || value > 1'000'000)
-            throw UsageError(std::string(name) + " " + std::to_string(value) + ": outside [" +
-                                        std::to_string(lo) + ", 1000000]");
+    // The values passed the flags' ranges (addStructureOptions) when they were parsed.
+    const auto add = [&](const char* name, const std::string& key, int value) {
         const auto it = spec.params.find(key);
         if (it != spec.params.end() && it->second != std::to_string(value))
             throw UsageError(std::string(name) + " " + std::to_string(value) + " disagrees with " +
@@ -115,8 +209,8 @@ std::string withStructureFlags(const std::string& scene, const StructureFlags& f
         if (it == spec.params.end())
             out += (out.find('?') == std::string::npos ? "?" : "&") + key + "=" + std::to_string(value);
     };
-    if (model) add("--model", "model", f.model, 1);
-    if (assembly) add("--assembly", "assembly", f.assembly, 0);
+    if (model) add("--model", "model", f.model);
+    if (assembly) add("--assembly", "assembly", f.assembly);
     return out;
 }
 
@@ -143,10 +237,14 @@ void addSettingsOptions(CLI::App& cmd, SettingsFlags& flags) {
         std::string help(def.description);
         if (!def.unit.empty()) help += " (" + std::string(def.unit) + ")";
         if (def.kind == ParamKind::Color) help += "; #rrggbb is sRGB";
-        cmd.add_option_function<std::string>(
-               names, [&flags, name](const std::string& v) { flags.params[name] = v; }, help)
-            ->type_name(def.typeName())
-            ->group("Shading parameters");
+        CLI::Option* opt = cmd.add_option_function<std::string>(
+                                  names, [&flags, name](const std::string& v) { flags.params[name] = v; }, help)
+                               ->type_name(def.typeName())
+                               ->group("Shading parameters");
+        // Numbers are range-checked as they are parsed, like every other numeric flag (the type
+        // name already shows the range); the table checks again, and the rest, in settingsFrom.
+        if (def.kind == ParamKind::Float || def.kind == ParamKind::Int)
+            opt->check(numberIn(def.min, def.max).description(""));
     }
 }
 

@@ -5,6 +5,7 @@
 #include "preset/Settings.hpp"
 
 #include <CLI/CLI.hpp>
+#include <array>
 #include <filesystem>
 #include <glm/glm.hpp>
 #include <map>
@@ -24,11 +25,31 @@ struct UsageError : std::invalid_argument {
 std::string usageMessage(const CLI::App& cmd, const CLI::ParseError& error);
 
 /// Gives every option still typed TEXT in `app` and its subcommands the name of what it takes
-/// (SPEC, FILE, x,y,z, NAME,..., ...), so --help says what to write; one table for all commands.
+/// (SPEC, FILE, NAME, ...), so --help says what to write; one table for all commands.
 void nameTextTypes(CLI::App& app);
 
-/// Parses "x,y,z" into a vector; throws std::invalid_argument naming the flag.
-glm::dvec3 parseVec3(const std::string& flag, const std::string& text);
+// Value kinds of the flags, as CLI11 validators: CLI11 splits lists and x,y,z / WxH at their
+// delimiter, runs the validator on each item before converting it, and a bad value fails the
+// parse with one line, "--flag VALUE: 'ITEM' is ..." (usageMessage), exit status 2.
+
+/// A finite decimal number (no nan, inf or hex).
+CLI::Validator finiteNumber();
+/// A number in [lo, hi]; `integer`: a whole number.
+CLI::Validator numberIn(double lo, double hi, bool integer = false);
+/// One of `names`; the message lists them, naming an item a `what` ("buffer", "view").
+CLI::Validator oneOf(std::vector<std::string> names, const std::string& what);
+/// WIDTHxHEIGHT, each side a whole number in [lo, hi] (an item of a list of sizes).
+CLI::Validator sizeWxH(int lo, int hi);
+/// The two sides of an item sizeWxH accepted.
+std::array<int, 2> sideLengths(const std::string& wxh);
+
+/// What the user wrote for `opt` (its items joined at its delimiter): "96x54", "0,1,0".
+std::string givenValue(const CLI::Option& opt);
+
+/// --NAME x,y,z into `value`: three finite numbers (CLI11 splits at the commas).
+CLI::Option* addVec3Option(CLI::App& cmd, const std::string& name, std::array<double, 3>& value,
+                           const std::string& help);
+inline glm::dvec3 toVec3(const std::array<double, 3>& v) { return {v[0], v[1], v[2]}; }
 
 /// Adds --device to a subcommand (index or name substring; see `semshade devices`).
 void addDeviceOption(CLI::App& cmd, std::string& spec);

@@ -73,28 +73,12 @@ struct Measurement {
 struct ExperimentOptions {
     std::string out = "clutter-zoom";
     int width = 1280, height = 720;
-    std::string size; ///< --size WxH, the older spelling of --width/--height
+    std::array<int, 2> size{0, 0}; ///< --size WxH, the older spelling of --width/--height
+    CLI::Option* sizeOpt = nullptr;
     std::string scene = "builtin:hiv";
     std::string device;
     bool noPlot = false;
 };
-
-void parseSize(const std::string& text, int& w, int& h) {
-    const auto x = text.find('x');
-    try {
-        size_t used = 0;
-        if (x == std::string::npos) throw std::invalid_argument("");
-        w = std::stoi(text.substr(0, x), &used);
-        if (used != x) throw std::invalid_argument("");
-        h = std::stoi(text.substr(x + 1), &used);
-        if (used != text.size() - x - 1) throw std::invalid_argument("");
-    } catch (const std::logic_error&) {
-        throw UsageError("--size " + text + ": expected WIDTHxHEIGHT, e.g. 1280x720");
-    }
-    if (w < 16 || h < 16 || w > 8192 || h > 8192)
-        throw UsageError("--size " + text + ": each side must be 16..8192 pixels");
-}
-
 
 /// The display image as the PNG stores it (k/255), so the measurement is that of the file.
 io::Image quantised(io::Image img) {
@@ -255,11 +239,8 @@ std::string imageName(int zoom, const Config& c) {
 int runClutterZoom(const ExperimentOptions& o) {
     mallopt(M_MMAP_THRESHOLD, 1 << 30); // see ClutterCommand: many image-sized planes
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
-    int w = o.width, h = o.height;
-    if (!o.size.empty()) parseSize(o.size, w, h);
-    if (w < 16 || h < 16 || w > 8192 || h > 8192)
-        throw UsageError("--width/--height " + std::to_string(w) + "x" + std::to_string(h) +
-                         ": each side must be 16..8192 pixels");
+    // Both spellings of the size were range-checked when the command line was parsed.
+    const int w = o.sizeOpt->count() ? o.size[0] : o.width, h = o.sizeOpt->count() ? o.size[1] : o.height;
     const fs::path out = o.out;
     std::error_code ec;
     fs::create_directories(out, ec);
@@ -351,12 +332,15 @@ Action addExperimentCommand(CLI::App& app) {
         "clutter-zoom",
         "Fig. 5: Feature Congestion of SSAO, semantic SSDO (+ shadows) and flat at four zoom levels");
     zoom->add_option("--out", o->out, "Output directory (created)")->capture_default_str();
-    zoom->add_option("--width", o->width, "Render width in pixels (16..8192)")->capture_default_str();
-    zoom->add_option("--height", o->height, "Render height in pixels (16..8192)")->capture_default_str();
-    zoom->add_option("--size", o->size, "Render size as WIDTHxHEIGHT (instead of --width/--height)")
-        ->type_name("WxH")
-        ->excludes("--width")
-        ->excludes("--height");
+    const CLI::Validator side = numberIn(16, 8192, true);
+    zoom->add_option("--width", o->width, "Render width in pixels")->check(side)->capture_default_str();
+    zoom->add_option("--height", o->height, "Render height in pixels")->check(side)->capture_default_str();
+    o->sizeOpt = zoom->add_option("--size", o->size, "Render size as WIDTHxHEIGHT (instead of --width/--height)")
+                     ->delimiter('x')
+                     ->check(side)
+                     ->type_name("WxH")
+                     ->excludes("--width")
+                     ->excludes("--height");
     zoom->add_option("--scene", o->scene, "Scene (the zoom presets are made for builtin:hiv)")
         ->capture_default_str();
     zoom->add_flag("--no-plot", o->noPlot, "Skip the matplotlib line plot");

@@ -17,7 +17,6 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <stdexcept>
 #include <utility>
 
@@ -32,10 +31,10 @@ struct RenderOptions {
     std::string out;
     int width = 1280, height = 720;
     double distance = 0.0;
-    std::string viewDir = "0,0,-1", up = "0,1,0";
+    std::array<double, 3> viewDir{0, 0, -1}, up{0, 1, 0};
     double fov = 40.0;
     double ortho = 0.0;
-    std::string aovs;
+    std::vector<std::string> aovs;
     std::string stats;
     std::string device;
     SettingsFlags shading; ///< --preset, --quality, --shading, parameter flags
@@ -47,14 +46,6 @@ struct RenderOptions {
     CLI::Option* viewDirOpt = nullptr;
     CLI::Option* upOpt = nullptr;
 };
-
-std::vector<std::string> splitList(const std::string& text) {
-    std::vector<std::string> items;
-    std::stringstream ss(text);
-    for (std::string item; std::getline(ss, item, ',');)
-        if (!item.empty()) items.push_back(item);
-    return items;
-}
 
 std::filesystem::path aovPath(const std::filesystem::path& out, const std::string& name) {
     std::filesystem::path p = out;
@@ -89,16 +80,7 @@ int runRender(const RenderOptions& o) {
     const std::filesystem::path out = o.out;
     if (!io::isSupportedImagePath(out))
         throw UsageError("--out " + o.out + ": the extension must be .png or .exr");
-    const auto aovs = splitList(o.aovs);
-    for (const auto& a : aovs) {
-        const auto& known = Renderer::aovNames();
-        if (std::find(known.begin(), known.end(), a) == known.end()) {
-            std::string list;
-            for (const auto& k : known)
-                list += (list.empty() ? "" : ",") + k;
-            throw UsageError("--aov: unknown buffer '" + a + "' (known: " + list + ")");
-        }
-    }
+    const std::vector<std::string>& aovs = o.aovs; // names checked by --aov's validator
     // Every output is a distinct file (--stats onto --out would replace the image with JSON,
     // --stats onto the preset the preset), and each destination is writable, before any work.
     std::vector<io::NamedOutput> outputs = {{"--out", out}};
@@ -109,8 +91,8 @@ int runRender(const RenderOptions& o) {
     for (const auto& [what, path] : outputs)
         io::checkWritableTarget(path);
     CameraSpec camSpec;
-    camSpec.viewDir = parseVec3("--view-dir", o.viewDir);
-    camSpec.up = parseVec3("--up", o.up);
+    camSpec.viewDir = toVec3(o.viewDir);
+    camSpec.up = toVec3(o.up);
     camSpec.fovYDegrees = o.fov;
     if (o.distanceOpt->count()) camSpec.distance = o.distance;
     if (o.orthoOpt->count()) camSpec.orthoHeight = o.ortho;
@@ -136,9 +118,9 @@ int runRender(const RenderOptions& o) {
         const Vec3f view{float(camSpec.viewDir.x), float(camSpec.viewDir.y), float(camSpec.viewDir.z)};
         const Vec3f up{float(camSpec.up.x), float(camSpec.up.y), float(camSpec.up.z)};
         if (o.viewDirOpt->count() != o.upOpt->count() && upViewSine(view, up) < kMinUpViewSine)
-            throw UsageError(o.viewDirOpt->count() ? "--view-dir " + o.viewDir + ": parallel to the up direction of --bookmark " +
+            throw UsageError(o.viewDirOpt->count() ? "--view-dir " + givenValue(*o.viewDirOpt) + ": parallel to the up direction of --bookmark " +
                                                          o.bookmark + " (give --up too)"
-                                                   : "--up " + o.up + ": parallel to the view direction of --bookmark " +
+                                                   : "--up " + givenValue(*o.upOpt) + ": parallel to the view direction of --bookmark " +
                                                          o.bookmark + " (give --view-dir too)");
     }
 
@@ -255,9 +237,8 @@ Action addRenderCommand(CLI::App& app) {
     cmd->add_option("--height", o->height, "Image height in pixels")->capture_default_str();
     o->distanceOpt = cmd->add_option("--distance", o->distance,
                                      "Camera to scene-centre distance in Å (default: frame the scene)");
-    o->viewDirOpt = cmd->add_option("--view-dir", o->viewDir, "Direction from camera to scene centre, x,y,z")
-                        ->capture_default_str();
-    o->upOpt = cmd->add_option("--up", o->up, "Up direction, x,y,z")->capture_default_str();
+    o->viewDirOpt = addVec3Option(*cmd, "--view-dir", o->viewDir, "Direction from camera to scene centre");
+    o->upOpt = addVec3Option(*cmd, "--up", o->up, "Up direction");
     // Below ~0.1 degree the framing distance grows past what float depth can resolve (1e-30
     // put the camera at 5e33 Å and rendered nothing).
     auto* fov = cmd->add_option("--fov", o->fov, "Vertical field of view in degrees (perspective)")
@@ -270,7 +251,10 @@ Action addRenderCommand(CLI::App& app) {
     for (const auto& a : Renderer::aovNames())
         aovList += (aovList.empty() ? "" : ",") + a;
     cmd->add_option("--aov", o->aovs,
-                    "Comma-separated buffers written next to --out as STEM.NAME.exr: " + aovList);
+                    "Comma-separated buffers written next to --out as STEM.NAME.exr: " + aovList)
+        ->delimiter(',')
+        ->check(oneOf(Renderer::aovNames(), "buffer"))
+        ->type_name("NAME,...");
     addSettingsOptions(*cmd, o->shading);
     cmd->add_option("--bookmark", o->bookmark, "A named camera view of the preset (camera.bookmarks)");
     addStructureOptions(*cmd, o->structure);

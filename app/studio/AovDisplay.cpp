@@ -25,8 +25,6 @@ bool isBackgroundId(uint32_t v) { return v == SEMSHADE_BACKGROUND || v == 0u; }
 
 } // namespace
 
-bool isIdBuffer(const std::string& name) { return name == "id" || name == "region" || name == "region-next"; }
-
 uint32_t hashColor(uint32_t id) {
     // Murmur3 finaliser, then lift every channel above 48 so no id is (near) black.
     uint32_t h = id;

@@ -30,7 +30,4 @@ uint32_t hashColor(uint32_t id);
 /// "instance 12, atom 3" / "R 0.125 G ... " for pixel (x, y); "" outside the image.
 std::string probeText(const io::Image& image, int x, int y);
 
-/// The buffer is integer ids (hash palette) rather than values.
-bool isIdBuffer(const std::string& name);
-
 } // namespace semshade::studio

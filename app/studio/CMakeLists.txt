@@ -1,12 +1,13 @@
-# The studio's UI-free logic (camera math, undo history, region flags, buffer display) is a
-# library of its own so GoogleTest covers it without a window; the executable needs Dear
+# The studio's UI-free logic (camera math, undo history, region flags, buffer display, the
+# render worker thread) is a library of its own so GoogleTest covers it without a window; the executable needs Dear
 # ImGui, GLFW and OpenGL and is built only when they are found (see app/CMakeLists.txt).
 add_library(semshade_studio_logic STATIC
   AovDisplay.cpp
   Bookmarks.cpp
   CameraController.cpp
   EditHistory.cpp
-  RegionFlags.cpp)
+  RegionFlags.cpp
+  RenderWorker.cpp)
 target_include_directories(semshade_studio_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(semshade_studio_logic PUBLIC semshade_core)
 
@@ -14,7 +15,6 @@ if(SEMSHADE_BUILD_STUDIO)
   add_executable(semshade-studio
     main.cpp
     StudioApp.cpp
-    RenderWorker.cpp
     GlTexture.cpp
     ViewportPanel.cpp
     ThresholdBar.cpp

@@ -32,8 +32,8 @@ void lowerThreadPriority() {
 } // namespace
 
 RenderWorker::RenderWorker(std::shared_ptr<const Scene> scene, std::string deviceSpec,
-                           std::function<void()> wake)
-    : scene_(std::move(scene)), wake_(std::move(wake)), initialSpec_(std::move(deviceSpec)) {
+                           std::function<void()> wake, bool yieldToUi)
+    : scene_(std::move(scene)), wake_(std::move(wake)), initialSpec_(std::move(deviceSpec)), yieldToUi_(yieldToUi) {
     thread_ = std::thread([this] { run(); });
 }
 
@@ -232,7 +232,7 @@ std::vector<std::string> RenderWorker::runExport(const ExportRequest& e) {
 }
 
 void RenderWorker::run() {
-    lowerThreadPriority();
+    if (yieldToUi_) lowerThreadPriority();
     ensureContext(initialSpec_);
     if (wake_) wake_();
     for (;;) {

@@ -78,8 +78,11 @@ class RenderWorker {
   public:
     /// Starts the thread; it lists devices and builds the context for `deviceSpec` at once
     /// (so kernel builds overlap with the UI's start). `wake` is called from the worker thread
-    /// whenever something is ready (glfwPostEmptyEvent).
-    RenderWorker(std::shared_ptr<const Scene> scene, std::string deviceSpec, std::function<void()> wake);
+    /// whenever something is ready (glfwPostEmptyEvent). `yieldToUi`: the worker thread (and
+    /// the OpenCL threads it starts) run at nice 19 so the UI stays responsive; tests turn it
+    /// off, as on a loaded machine nice 19 starves the worker for minutes.
+    RenderWorker(std::shared_ptr<const Scene> scene, std::string deviceSpec, std::function<void()> wake,
+                 bool yieldToUi = true);
     ~RenderWorker();
     RenderWorker(const RenderWorker&) = delete;
     RenderWorker& operator=(const RenderWorker&) = delete;
@@ -134,6 +137,7 @@ class RenderWorker {
     std::string deviceName_;
     std::vector<std::string> devices_;
     std::string initialSpec_;
+    bool yieldToUi_ = true;
 
     std::atomic<bool> busy_{false};
     std::atomic<bool> deviceFailed_{false};

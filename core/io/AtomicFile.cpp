@@ -13,12 +13,6 @@
 namespace semshade::io {
 namespace fs = std::filesystem;
 
-void replaceFileAtomically(const fs::path& target, const std::function<void(const fs::path&)>& writer) {
-    OutputSet one;
-    one.stage(target, writer);
-    one.commit();
-}
-
 void writeFileAtomically(const fs::path& target, const void* data, size_t bytes) {
     OutputSet one;
     one.stageBytes(target, data, bytes);

@@ -7,18 +7,12 @@
 #include "io/TemporaryFiles.hpp"
 
 #include <filesystem>
-#include <functional>
 #include <string>
 
 namespace semshade::io {
 
 void writeFileAtomically(const std::filesystem::path& target, const void* data, size_t bytes);
 void writeFileAtomically(const std::filesystem::path& target, const std::string& text);
-
-/// Calls `writer(tempPath)`, then fsyncs and renames it onto `target`; on any exception the
-/// temporary file is removed and the exception rethrown.
-void replaceFileAtomically(const std::filesystem::path& target,
-                           const std::function<void(const std::filesystem::path&)>& writer);
 
 /// Throws std::runtime_error("<path>: directory does not exist / is not writable / is a
 /// directory") early, before any rendering work is spent.

@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# Sanitizer builds and runs of the unit tests: the .ci/run stages "asan+ubsan" and "tsan".
+#
+#   tests/sanitize.sh address [GTEST_FILTER]   ASan + UBSan: builds semshade_tests and
+#                                              semshade_studio_tests into build-asan/, runs both
+#   tests/sanitize.sh thread [GTEST_FILTER]    TSan: builds semshade_studio_tests into build-tsan/,
+#                                              runs the render worker's tests (RenderWorker*)
+#
+# Only these targets are built (CMake option SEMSHADE_SANITIZE, -O1 with line tables), with the
+# compiler the rest of the build uses (Debian 12: GCC 12, whose libasan8/libubsan1/libtsan2
+# come with g++). Any sanitizer report fails the run: ASan and TSan exit with an error on their
+# first report (TSan: halt_on_error), UBSan halts on its first (halt_on_error=1). UBSan stays
+# recoverable at compile time only so that its suppression file can silence the findings inside
+# gemmi's headers (tests/fuzz/ubsan.supp; -fno-sanitize-recover would abort before a suppression
+# is looked at). Suppressions (tests/sanitizers/*.supp) name third-party frames only.
+# The packages are setup.sh's; run ./setup.sh --test (or ./setup.sh) once first on a new machine.
+set -euo pipefail
+cd "$(dirname "$(readlink -f "$0")")/.."
+src=$PWD
+
+kind=${1:-}
+filter=${2:-*}
+case $kind in
+address)
+    build=build-asan
+    sanitize=address,undefined
+    targets=(semshade_tests semshade_studio_tests)
+    ;;
+thread)
+    build=build-tsan
+    sanitize=thread
+    targets=(semshade_studio_tests)
+    [ "$filter" != "*" ] || filter='RenderWorker*'
+    ;;
+*)
+    sed -n '2,7s/^# \{0,1\}//p' "$0" >&2
+    exit 2
+    ;;
+esac
+
+jobs=$(nproc 2>/dev/null || echo 2)
+start=$SECONDS
+mkdir -p "$build"
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" \
+    -DSEMSHADE_SANITIZE="$sanitize" -DSEMSHADE_WARM_KERNELS=OFF >"$build/configure.log" ||
+    { cat "$build/configure.log" >&2; exit 1; }
+cmake --build "$build" -j"$jobs" --target "${targets[@]}"
+echo "sanitize: $kind build took $((SECONDS - start)) s"
+
+export POCL_CACHE_DIR="$PWD/$build/pocl-cache"
+export SEMSHADE_CACHE_DIR="$PWD/$build/kernel-cache"
+mkdir -p "$POCL_CACHE_DIR" "$SEMSHADE_CACHE_DIR"
+supp=$src/tests/sanitizers
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1"
+export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$src/tests/fuzz/ubsan.supp"
+export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp/tsan.supp"
+
+status=0
+for t in "${targets[@]}"; do
+    run_start=$SECONDS
+    echo "sanitize: $build/bin/$t --gtest_filter='$filter'"
+    "$build/bin/$t" --gtest_filter="$filter" --gtest_brief=1 || status=$?
+    echo "sanitize: $t under $kind took $((SECONDS - run_start)) s, exit status $status"
+    [ "$status" -eq 0 ] || break
+done
+echo "sanitize: $kind total $((SECONDS - start)) s"
+exit "$status"
