@@ -97,8 +97,29 @@ TEST(FrameGraph, TransientsWhoseLifetimesDoNotOverlapShareOneBuffer) {
     addFill(g, ran, "b", {}, "B", 2, "", {Element::Float, 2, 1});
     addFill(g, ran, "d", {"A", "B"}, "D", 4);
     const auto r2 = g.execute({"D"});
-    EXPECT_EQ(r2.memory.heldBytes, 4 * bytes); // A and D share; B is two planes
+    EXPECT_EQ(r2.memory.heldBytes, 4 * bytes); // A, B (two planes) and D are all live in d
     EXPECT_EQ(g.heldBytes(), 4 * bytes);
+
+    // Best fit: a one-plane image takes the finished two-plane buffer rather than a new one,
+    // and a pass sees the resource's own size through share(). (A new graph: g's pool still
+    // has last frame's one-plane buffers, which E would fit best.)
+    FrameGraph g3(test::device());
+    g3.reset(size);
+    ran.clear();
+    addFill(g3, ran, "b", {}, "B", 2, "", {Element::Float, 2, 1});
+    addFill(g3, ran, "c", {"B"}, "C", 3);
+    size_t seen = 0;
+    g3.addPass(
+        "e",
+        [](FrameGraph::Builder& b) {
+            b.read("C");
+            b.create("E", kOnePlane);
+        },
+        [&](const FrameGraph::Resources& r) { seen = r.share(FrameGraph::Id(2)).bytes; });
+    const auto r3 = g3.execute({"E"});
+    EXPECT_EQ(r3.memory.declaredBytes, 4 * bytes);
+    EXPECT_EQ(r3.memory.heldBytes, 3 * bytes); // E lives in B's buffer
+    EXPECT_EQ(seen, bytes);
 }
 
 TEST(FrameGraph, PersistentResourcesKeepContentsAcrossFramesUntilNoFrameDeclaresThem) {

@@ -102,11 +102,17 @@ std::vector<bool> FrameGraph::livePasses(const std::vector<Id>& requested) const
 }
 
 int FrameGraph::acquire(size_t bytes) {
+    // Best fit among the free buffers: a resource may live in a larger buffer (passes see its
+    // own size through Resources::share), so a 1-plane temp can take a finished 3-plane image.
+    int best = -1;
     for (size_t i = 0; i < pool_.size(); ++i)
-        if (!pool_[i].inUse && pool_[i].buffer.bytes == bytes) {
-            pool_[i].inUse = pool_[i].touched = true;
-            return int(i);
-        }
+        if (!pool_[i].inUse && pool_[i].buffer.bytes >= bytes &&
+            (best < 0 || pool_[i].buffer.bytes < pool_[size_t(best)].buffer.bytes))
+            best = int(i);
+    if (best >= 0) {
+        pool_[size_t(best)].inUse = pool_[size_t(best)].touched = true;
+        return best;
+    }
     Slot s;
     s.buffer = ctx_.createBuffer(bytes);
     s.inUse = s.touched = true;
@@ -227,6 +233,12 @@ const cl::Buffer& FrameGraph::Resources::operator[](Id id) const {
                                                 : graph_.pool_[size_t(res.storage)].buffer;
 }
 
-cl::Buffer FrameGraph::Resources::share(Id id) const { return (*this)[id].share(); }
+cl::Buffer FrameGraph::Resources::share(Id id) const {
+    // The view reports the resource's own size: passes that check or allocate by size
+    // (ensureBuffer) keep a graph buffer that is larger than the resource.
+    cl::Buffer view = (*this)[id].share();
+    view.bytes = graph_.resources_.at(size_t(graph_.resolve(id))).desc.bytes(graph_.frame_);
+    return view;
+}
 
 } // namespace semshade

@@ -2,7 +2,8 @@
 // Builder which images they create and read (element type, planes, size relative to the
 // frame); compile() culls every pass whose outputs no requested resource needs (recording
 // why), works out each resource's lifetime, and gives it device memory from a pool the graph
-// owns — transient images whose lifetimes do not overlap share one buffer, and buffers no
+// owns — transient images whose lifetimes do not overlap share one buffer (best fit: a small
+// image may take a larger finished one's), and buffers no
 // live resource needs are freed at the end of the frame, so a culled pass holds nothing.
 // Persistent resources (refinement's running means, the G-buffer reused across its frames)
 // keep their contents from frame to frame while some frame keeps declaring them.
@@ -70,7 +71,8 @@ class FrameGraph {
     class Resources {
       public:
         const cl::Buffer& operator[](Id id) const;
-        /// A second owning handle of the same memory, for structs that hold cl::Buffer.
+        /// A second owning handle of the same memory, for structs that hold cl::Buffer; its
+        /// `bytes` is the resource's size (operator[] gives the buffer, which may be larger).
         cl::Buffer share(Id id) const;
 
       private:

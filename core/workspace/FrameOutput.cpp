@@ -91,6 +91,11 @@ nlohmann::ordered_json frameStatsJson(Renderer& renderer, const FrameStats& stat
     for (const auto& cu : stats.culled)
         culled.push_back({{"name", cu.pass}, {"reason", cu.reason}});
     j["passes_culled"] = culled;
+    // The frame graph's buffers: each resource alone, and what is held after transient
+    // resources with disjoint lifetimes shared a buffer (culled passes hold none).
+    j["frame_graph_memory"] = {{"declared_bytes", stats.memory.declaredBytes},
+                               {"held_bytes", stats.memory.heldBytes},
+                               {"buffers", stats.memory.buffers}};
     const auto& lv = renderer.levels();
     j["levels"] = {{"k", lv.levelName(stats.levels.levelK)},
                    {"k_plus_1", lv.levelName(stats.levels.levelK1)},
