@@ -1,5 +1,5 @@
 // One function per panel, each in its own file. Panels read StudioApp's state and edit the
-// document only through StudioApp::applyEdit (undoable); none holds shading logic.
+// document only through StudioApp::ws().applyEdit (validated, undoable); none holds shading logic.
 #pragma once
 
 namespace semshade::studio {

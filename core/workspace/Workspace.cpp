@@ -33,9 +33,13 @@ std::shared_ptr<const Scene> initialScene(const std::string& spec, Journal& jour
 
 } // namespace
 
-void Journal::note(const std::string& text) {
+void Journal::log(const std::string& text) const {
     std::printf("%s: %s\n", prefix_.c_str(), text.c_str());
     std::fflush(stdout);
+}
+
+void Journal::note(const std::string& text) {
+    log(text);
     notes_.push_back(text);
     if (notes_.size() > 50) notes_.erase(notes_.begin());
 }
@@ -107,10 +111,7 @@ bool Workspace::adoptScene(OpenedScene opened) {
 bool Workspace::applyEdit(const std::string& label, const Settings& next, const std::string& mergeKey) {
     try {
         // Each new undo step is logged (scripted tests read which region a click painted).
-        if (document_.apply(label, next, mergeKey)) {
-            std::printf("studio: edit %s\n", label.c_str());
-            std::fflush(stdout);
-        }
+        if (document_.apply(label, next, mergeKey)) journal_.log("edit " + label);
         return true;
     } catch (const std::invalid_argument& e) {
         journal_.fail(e.what());

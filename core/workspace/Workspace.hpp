@@ -31,6 +31,8 @@ class Journal {
     void clearError() { error_.clear(); }
     const std::string& error() const { return error_; }
     const std::vector<std::string>& notes() const { return notes_; }
+    /// Prints "PREFIX: text" without keeping it as a note (a log line for scripts only).
+    void log(const std::string& text) const;
 
   private:
     std::string prefix_;
