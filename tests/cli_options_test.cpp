@@ -56,14 +56,15 @@ TEST(CliOptions, BadValuesNameFlagValueAndProblem) {
         {{"render", "--out", "o.png", "--up", "0,1,0,4"}, "--up 0,1,0,4: At Most 3"},
         {{"render", "--out", "o.png", "--aov", "depth,bogus"},
          "--aov depth,bogus: unknown buffer 'bogus' (known: "},
-        {{"render", "--out", "o.png", "--aov", "depth,,id"}, "unknown buffer ''"},
         {{"info", "--model", "0"}, "--model 0: '0' is outside [1, 1000000]"},
         {{"info", "--assembly", "2.5"}, "--assembly 2.5: '2.5' is not a whole number"},
         {{"bench", "gbuffer", "--atoms", "1000,50000001"},
          "--atoms 1000,50000001: '50000001' is outside [1, 50000000]"},
-        {{"experiment", "clutter-zoom", "--size", "96x"}, "--size 96x: '' is not a whole number"},
-        {{"experiment", "clutter-zoom", "--size", "10x100"}, "--size 10x100: '10' is outside [16, 8192]"},
-        {{"experiment", "clutter-zoom", "--size", "96x54x2"}, "--size 96x54x2: At Most 2"},
+        {{"experiment", "clutter-zoom", "--size", "96x"}, "--size 96x: '96x': '' is not a whole number"},
+        {{"experiment", "clutter-zoom", "--size", "10x100"},
+         "--size 10x100: '10x100': '10' is outside [16, 8192]"},
+        {{"experiment", "clutter-zoom", "--size", "96x54x2"},
+         "--size 96x54x2: '96x54x2' is not WIDTHxHEIGHT"},
         {{"experiment", "clutter-zoom", "--width", "9000"}, "--width 9000: '9000' is outside [16, 8192]"},
     };
     for (const auto& [args, needle] : rows) {
@@ -78,6 +79,8 @@ TEST(CliOptions, GoodValuesParse) {
     EXPECT_EQ(parseError({"render", "--out", "o.png", "--view-dir", "1,-2.5,1e3", "--up", "0,0,1"}),
               std::nullopt);
     EXPECT_EQ(parseError({"render", "--out", "o.png", "--aov", "depth,normal,id"}), std::nullopt);
+    EXPECT_EQ(parseError({"render", "--out", "o.png", "--aov", "depth,,id"}),
+              std::nullopt); // empty items dropped
     EXPECT_EQ(parseError({"experiment", "clutter-zoom", "--size", "16x8192"}), std::nullopt);
     EXPECT_EQ(parseError({"bench", "gbuffer", "--atoms", "1,50000000"}), std::nullopt);
 }

@@ -73,8 +73,7 @@ struct Measurement {
 struct ExperimentOptions {
     std::string out = "clutter-zoom";
     int width = 1280, height = 720;
-    std::array<int, 2> size{0, 0}; ///< --size WxH, the older spelling of --width/--height
-    CLI::Option* sizeOpt = nullptr;
+    std::string size; ///< --size WxH, the older spelling of --width/--height (checked by sizeWxH)
     std::string scene = "builtin:hiv";
     std::string device;
     bool noPlot = false;
@@ -240,7 +239,8 @@ int runClutterZoom(const ExperimentOptions& o) {
     mallopt(M_MMAP_THRESHOLD, 1 << 30); // see ClutterCommand: many image-sized planes
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
     // Both spellings of the size were range-checked when the command line was parsed.
-    const int w = o.sizeOpt->count() ? o.size[0] : o.width, h = o.sizeOpt->count() ? o.size[1] : o.height;
+    const std::array<int, 2> sides = o.size.empty() ? std::array<int, 2>{o.width, o.height} : sideLengths(o.size);
+    const int w = sides[0], h = sides[1];
     const fs::path out = o.out;
     std::error_code ec;
     fs::create_directories(out, ec);
@@ -335,12 +335,13 @@ Action addExperimentCommand(CLI::App& app) {
     const CLI::Validator side = numberIn(16, 8192, true);
     zoom->add_option("--width", o->width, "Render width in pixels")->check(side)->capture_default_str();
     zoom->add_option("--height", o->height, "Render height in pixels")->check(side)->capture_default_str();
-    o->sizeOpt = zoom->add_option("--size", o->size, "Render size as WIDTHxHEIGHT (instead of --width/--height)")
-                     ->delimiter('x')
-                     ->check(side)
-                     ->type_name("WxH")
-                     ->excludes("--width")
-                     ->excludes("--height");
+    // One string checked whole (not split at 'x' by CLI11, which drops empty sides), so the
+    // message quotes what was given: "--size 96x: '96x': '' is not a whole number".
+    zoom->add_option("--size", o->size, "Render size as WIDTHxHEIGHT (instead of --width/--height)")
+        ->check(sizeWxH(16, 8192))
+        ->type_name("WxH")
+        ->excludes("--width")
+        ->excludes("--height");
     zoom->add_option("--scene", o->scene, "Scene (the zoom presets are made for builtin:hiv)")
         ->capture_default_str();
     zoom->add_flag("--no-plot", o->noPlot, "Skip the matplotlib line plot");

@@ -242,10 +242,10 @@ Action addRenderCommand(CLI::App& app) {
     // Below ~0.1 degree the framing distance grows past what float depth can resolve (1e-30
     // put the camera at 5e33 Å and rendered nothing).
     auto* fov = cmd->add_option("--fov", o->fov, "Vertical field of view in degrees (perspective)")
-                    ->check(CLI::Range(0.1, 179.0))
+                    ->check(numberIn(0.1, 179.0))
                     ->capture_default_str();
     o->orthoOpt = cmd->add_option("--ortho", o->ortho, "Orthographic projection with this view height in Å")
-                      ->check(CLI::Range(1e-3, 1e8));
+                      ->check(numberIn(1e-3, 1e8));
     fov->excludes(o->orthoOpt);
     std::string aovList;
     for (const auto& a : Renderer::aovNames())
@@ -263,7 +263,7 @@ Action addRenderCommand(CLI::App& app) {
            "Progressive refinement: average up to N frames with new sample rotations until the estimated "
            "error of blurred visibility and shadow is <= 0.002 (1: one frame)")
         ->capture_default_str()
-        ->check(CLI::Range(1, 4096));
+        ->check(numberIn(1, 4096, true));
     cmd->add_option("--stats", o->stats, "Write frame statistics (device, per-pass ms, memory) as JSON");
     addDeviceOption(*cmd, o->device);
     addQuietOption(*cmd);
