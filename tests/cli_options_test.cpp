@@ -60,7 +60,7 @@ TEST(CliOptions, BadValuesNameFlagValueAndProblem) {
         {{"info", "--assembly", "2.5"}, "--assembly 2.5: '2.5' is not a whole number"},
         {{"bench", "gbuffer", "--atoms", "1000,50000001"},
          "--atoms 1000,50000001: '50000001' is outside [1, 50000000]"},
-        {{"experiment", "clutter-zoom", "--size", "96x"}, "--size 96x: '96x': '' is not a whole number"},
+        {{"experiment", "clutter-zoom", "--size", "96x"}, "--size 96x: '96x' is not WIDTHxHEIGHT"},
         {{"experiment", "clutter-zoom", "--size", "10x100"},
          "--size 10x100: '10x100': '10' is outside [16, 8192]"},
         {{"experiment", "clutter-zoom", "--size", "96x54x2"},
