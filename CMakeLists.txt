@@ -26,6 +26,8 @@ find_package(glm REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# oneTBB, the task system (core/task/TaskSystem.hpp); Debian's libtbb-dev ships its CMake config.
+find_package(TBB REQUIRED)
 include(third_party/OpenImageIO.cmake)
 
 enable_testing()

@@ -39,7 +39,8 @@ cd "$(dirname "$(readlink -f "$0")")"
 # Build: cmake, make (cmake only recommends it: a minimal Debian 12 has no make and the
 # configure step fails), g++, pkg-config. OpenCL: PoCL's CPU device, the ICD loader, C and C++
 # headers, clinfo. Libraries: GLFW, glm, Dear ImGui 1.86, OpenImageIO (+ opencv-core, which its
-# CMake config names), gemmi (+ PEGTL and zlib, which its headers use), nlohmann-json, CLI11.
+# CMake config names), gemmi (+ PEGTL and zlib, which its headers use), nlohmann-json, CLI11,
+# oneTBB (the task system).
 # Tests: GoogleTest, Google Benchmark, Xvfb + xauth (xvfb-run) + xdotool + Mesa + ImageMagick
 # (screenshots) for the studio, matplotlib for plots; structure files that Debian ships as test
 # data (pdbfixer, pymol-data, freesasa, prody-tests); numpy, scipy and PIL for the Feature
@@ -50,7 +51,7 @@ packages=(
     cmake make g++ pkg-config
     pocl-opencl-icd ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers clinfo
     libglfw3-dev libglm-dev libimgui-dev libopenimageio-dev openimageio-tools libopencv-core-dev
-    gemmi-dev tao-pegtl-dev zlib1g-dev nlohmann-json3-dev libcli11-dev
+    gemmi-dev tao-pegtl-dev zlib1g-dev nlohmann-json3-dev libcli11-dev libtbb-dev
     libgtest-dev libbenchmark-dev
     xvfb xauth xdotool libgl1-mesa-dri libgl-dev imagemagick
     python3-matplotlib python3-pdbfixer pymol-data freesasa python3-prody-tests

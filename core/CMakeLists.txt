@@ -9,6 +9,16 @@ add_custom_command(
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedKernels.cmake
   DEPENDS ${SEMSHADE_KERNEL_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedKernels.cmake
   COMMENT "Embedding OpenCL kernel sources")
+# builtin:hiv's plasma recipe, embedded the same way so the scene builds from any directory.
+set(SEMSHADE_PLASMA_RECIPE ${CMAKE_CURRENT_SOURCE_DIR}/scene/recipes/blood-plasma.json)
+set(SEMSHADE_EMBEDDED_RECIPE ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_plasma_recipe.cpp)
+add_custom_command(
+  OUTPUT ${SEMSHADE_EMBEDDED_RECIPE}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${SEMSHADE_PLASMA_RECIPE} -DNAME=core/scene/recipes/blood-plasma.json
+          -DFUNCTION=builtinPlasmaRecipeText -DOUTPUT=${SEMSHADE_EMBEDDED_RECIPE}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedText.cmake
+  DEPENDS ${SEMSHADE_PLASMA_RECIPE} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedText.cmake
+  COMMENT "Embedding the built-in plasma recipe")
 
 add_library(semshade_core STATIC
   cl/CacheLocation.cpp
@@ -45,22 +55,25 @@ add_library(semshade_core STATIC
   render/Renderer.cpp
   scene/BuiltinScenes.cpp
   scene/CellpackRecipe.cpp
+  scene/HivCapsid.cpp
   scene/HivScene.cpp
   scene/LodSpheres.cpp
   scene/MortonOrder.cpp
   scene/Packer.cpp
   scene/ProceduralMolecule.cpp
+  scene/RecipeStandIns.cpp
   scene/RegionLevels.cpp
   scene/Scene.cpp
   scene/SceneFile.cpp
   scene/StructureImport.cpp
-  ${SEMSHADE_EMBEDDED_KERNELS})
+  ${SEMSHADE_EMBEDDED_KERNELS}
+  ${SEMSHADE_EMBEDDED_RECIPE})
 target_include_directories(semshade_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_SOURCE_DIR}/kernels)
 target_compile_definitions(semshade_core PUBLIC CL_TARGET_OPENCL_VERSION=300 GLM_FORCE_XYZW_ONLY)
 target_link_libraries(semshade_core PUBLIC OpenCL::OpenCL glm::glm nlohmann_json::nlohmann_json
-  OpenImageIO::OpenImageIO Threads::Threads)
+  OpenImageIO::OpenImageIO Threads::Threads TBB::tbb)
 # Structure import: gemmi is header-only in Debian 12 (gemmi-dev); its .gz reading uses zlib.
 find_package(ZLIB REQUIRED)
 target_link_libraries(semshade_core PUBLIC ZLIB::ZLIB)

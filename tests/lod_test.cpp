@@ -403,5 +403,32 @@ TEST(Lod, SwitchingLevelsDoesNotPop) {
     }
 }
 
+// The scene's levels come from tasks on the task system; each must equal its template's own
+// levels built alone, whatever ran beside it.
+TEST(Lod, SceneLevelsEqualEachTemplateBuiltAlone) {
+    Scene scene;
+    for (uint32_t k = 0; k < 6; ++k) {
+        ProceduralSpec spec;
+        spec.massDa = 20000.0 + 15000.0 * k;
+        spec.seed = 40 + k;
+        spec.subunits = 1 + int(k % 3);
+        scene.templates.push_back(makeProceduralMolecule("t" + std::to_string(k), spec));
+    }
+    const std::vector<TemplateLod> all = buildSceneLod(scene, {}, nullptr);
+    ASSERT_EQ(all.size(), scene.templates.size());
+    for (size_t t = 0; t < all.size(); ++t) {
+        const TemplateLod alone = buildTemplateLod(scene.templates[t], {});
+        ASSERT_EQ(all[t].levels.size(), alone.levels.size()) << t;
+        for (size_t l = 0; l < alone.levels.size(); ++l) {
+            const LodLevel &a = all[t].levels[l], &b = alone.levels[l];
+            EXPECT_EQ(a.spheres, b.spheres) << t << " level " << l;
+            EXPECT_EQ(a.colors, b.colors) << t << " level " << l;
+            EXPECT_EQ(a.atom, b.atom) << t << " level " << l;
+            EXPECT_EQ(a.clusterOf, b.clusterOf) << t << " level " << l;
+            EXPECT_EQ(a.typicalRadius, b.typicalRadius) << t << " level " << l;
+        }
+    }
+}
+
 } // namespace
 } // namespace semshade

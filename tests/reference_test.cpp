@@ -397,5 +397,38 @@ TEST(Reference, SemanticRuleMatchesTheScreenSpaceKernel) {
     }
 }
 
+// Rows are tasks of the task system and every pixel has its own stream: the frame is the same
+// bit for bit on one thread or several.
+TEST(Reference, FrameDoesNotDependOnTheThreadCount) {
+    Balls b; // two touching balls: occlusion varies across the frame
+    b.add("ball", {0, 0, 0}, 10.0);
+    b.add("other", {9, 9, 6}, 6.0);
+    CameraSpec spec;
+    spec.distance = 60.0;
+    b.finish(spec, 40, 30);
+    ReferenceTracer tracer(b.scene);
+    tracer.setView(b.camera, plainSettings());
+    ReferenceOptions o;
+    o.rays = 8;
+    o.threads = 1;
+    const ReferenceFrame one = tracer.render(40, 30, o);
+    for (const int threads : {3, 0}) {
+        o.threads = threads;
+        const ReferenceFrame f = tracer.render(40, 30, o);
+        EXPECT_EQ(f.surface, one.surface) << threads;
+        EXPECT_EQ(f.instance, one.instance) << threads;
+        EXPECT_EQ(f.atom, one.atom) << threads;
+        EXPECT_EQ(f.depth, one.depth) << threads;
+        EXPECT_EQ(f.visibility, one.visibility) << threads;
+        EXPECT_EQ(f.visibilityError, one.visibilityError) << threads;
+        EXPECT_EQ(f.shadow, one.shadow) << threads;
+        EXPECT_EQ(f.occlusionRgb, one.occlusionRgb) << threads;
+    }
+    int surface = 0;
+    for (const uint8_t v : one.surface) surface += v;
+    EXPECT_GT(surface, 100); // the frame sees the balls, not only background
+    EXPECT_LT(*std::min_element(one.visibility.begin(), one.visibility.end()), 0.9f); // and some occlusion
+}
+
 } // namespace
 } // namespace semshade

@@ -6,6 +6,7 @@
 #include "scene/HivScene.hpp"
 #include "scene/Packer.hpp"
 #include "scene/ProceduralMolecule.hpp"
+#include "scene/RecipeStandIns.hpp"
 #include "scene/SceneFile.hpp"
 #include "scene/SceneSource.hpp"
 
@@ -388,42 +389,92 @@ TEST(SceneHiv, DefaultSizeAndDimensions) {
     EXPECT_LE(worstOverlap(worldAtoms(s, [&](const Instance& i) { return i.node == capsid; })), 0.0);
 }
 
+// cellPACK's own copy of the blood-plasma recipe (tests/data/recipes), the truth the built-in
+// recipe is checked against.
+RecipeContents upstreamPlasmaRecipe(const RecipeOptions& options = {}) {
+    const auto path = std::filesystem::path(SEMSHADE_SOURCE_DIR) / "tests/data/recipes/BloodPlasma-no-HIV_fv2.1.json";
+    std::ifstream in(path);
+    return readFlatRecipe(nlohmann::json::parse(in), path.filename().string(), options);
+}
+
+TEST(SceneHiv, BuiltinPlasmaRecipeIsCellpacks) {
+    // Same ingredients, order and counts as cellPACK's file; same stand-ins (colours included:
+    // the recipe's where it has them, to the byte) whichever file they are read from.
+    RecipeOptions options;
+    options.atomVolume = 300.0;
+    options.firstStandInSeed = 501;
+    const RecipeContents upstream = upstreamPlasmaRecipe(options);
+    const RecipeContents builtin = readFlatRecipe(builtinPlasmaRecipe(), "builtin", options);
+    EXPECT_EQ(builtin.name, upstream.name);
+    EXPECT_EQ(builtin.boundsVolume(), 300.0 * 1200.0 * 2200.0);
+    EXPECT_EQ(builtin.boundsVolume(), upstream.boundsVolume());
+    ASSERT_EQ(upstream.ingredients.size(), 18u);
+    ASSERT_EQ(builtin.ingredients.size(), upstream.ingredients.size());
+    for (size_t i = 0; i < upstream.ingredients.size(); ++i) {
+        const RecipeIngredient &u = upstream.ingredients[i], &b = builtin.ingredients[i];
+        EXPECT_EQ(b.object, u.object);
+        EXPECT_EQ(b.count, u.count) << u.object;
+        EXPECT_EQ(b.standIn.seed, 501u + i) << u.object;
+        EXPECT_EQ(b.standIn.seed, u.standIn.seed) << u.object;
+        EXPECT_EQ(b.standIn.massDa, u.standIn.massDa) << u.object;
+        EXPECT_EQ(b.standIn.shape, u.standIn.shape) << u.object;
+        EXPECT_EQ(b.standIn.subunits, u.standIn.subunits) << u.object;
+        EXPECT_EQ(b.standIn.length, u.standIn.length) << u.object;
+        EXPECT_EQ(b.standIn.density, u.standIn.density) << u.object;
+        EXPECT_EQ(b.standIn.atomVolume, 300.0) << u.object;
+        EXPECT_EQ(b.standIn.roughness, u.standIn.roughness) << u.object;
+        EXPECT_EQ(b.standIn.color, u.standIn.color) << u.object;
+    }
+    // Where cellPACK gives a colour, the built-in recipe says so and rounds it to the same bytes.
+    const auto path = std::filesystem::path(SEMSHADE_SOURCE_DIR) / "tests/data/recipes/BloodPlasma-no-HIV_fv2.1.json";
+    std::ifstream in(path);
+    const nlohmann::json upstreamJson = nlohmann::json::parse(in);
+    for (const auto& ing : upstream.ingredients) {
+        const auto& color = upstreamJson["objects"][ing.object]["color"];
+        EXPECT_EQ(builtinPlasmaRecipe()["objects"][ing.object]["color_source"], color.is_null() ? "semshade" : "recipe")
+            << ing.object;
+        if (color.is_null()) continue;
+        const auto byte = [&](int k) { return int(std::lround(color[size_t(k)].get<double>() * 255.0)); };
+        EXPECT_EQ(ing.standIn.color, packColor(uint8_t(byte(0)), uint8_t(byte(1)), uint8_t(byte(2)))) << ing.object;
+    }
+}
+
 TEST(SceneHiv, PlasmaFollowsTheRecipe) {
     const DefaultHiv& h = defaultHiv();
-    const auto& recipe = bloodPlasmaRecipe();
-    ASSERT_EQ(recipe.size(), 18u);
-    EXPECT_EQ(std::string(recipe[9].name), "SerumAlbumin");
-    EXPECT_EQ(recipe[9].recipeCount, 805);
+    const RecipeContents recipe = upstreamPlasmaRecipe();
+    ASSERT_EQ(recipe.ingredients.size(), 18u);
+    EXPECT_EQ(recipe.ingredients[9].object, "SerumAlbumin");
+    EXPECT_EQ(recipe.ingredients[9].count, 805);
     int total = 0;
-    for (const auto& i : recipe) total += i.recipeCount;
+    for (const auto& i : recipe.ingredients) total += i.count;
     EXPECT_EQ(total, 1227);
-    const double ratio = h.report.layout.plasmaVolume / kRecipeVolume;
+    const double ratio = h.report.layout.plasmaVolume / recipe.boundsVolume();
     EXPECT_GT(ratio, 1.0);
     std::map<std::string, HivCount> byName;
     for (const auto& c : h.report.counts)
         if (c.node == "plasma") byName[c.templateName] = c;
     ASSERT_EQ(byName.size(), 18u);
     int placed = 0, requested = 0;
-    for (const auto& ing : recipe) {
-        const HivCount& c = byName.at(ing.name);
-        EXPECT_EQ(c.requested, int(std::lround(ing.recipeCount * ratio))) << ing.name;
-        EXPECT_GE(c.placed, int(0.85 * c.requested)) << ing.name; // a crowded slab: a few may not fit
-        EXPECT_EQ(c.kept, c.placed) << ing.name;                  // the cut-away spares the plasma
+    for (const auto& ing : recipe.ingredients) {
+        const HivCount& c = byName.at(ing.object);
+        EXPECT_EQ(c.requested, int(std::lround(ing.count * ratio))) << ing.object;
+        EXPECT_GE(c.placed, int(0.85 * c.requested)) << ing.object; // a crowded slab: a few may not fit
+        EXPECT_EQ(c.kept, c.placed) << ing.object;                  // the cut-away spares the plasma
         placed += c.placed;
         requested += c.requested;
     }
     EXPECT_GE(placed, int(0.95 * requested));
     // The colours the recipe gives are kept.
     const Scene& s = h.scene;
-    for (const auto& ing : recipe) {
+    for (const auto& ing : recipe.ingredients) {
         for (const auto& t : s.templates) {
-            if (t.name != ing.name) continue;
+            if (t.name != ing.object) continue;
             for (int shift : {0, 8, 16}) { // atoms vary ±10% in brightness about the ingredient colour
                 double mean = 0.0;
                 for (const PackedColor c : t.colors) mean += double((c >> shift) & 0xff);
                 mean /= double(t.colors.size());
-                EXPECT_NEAR(mean, double((ing.color >> shift) & 0xff), 0.12 * double((ing.color >> shift) & 0xff) + 2.0)
-                    << ing.name;
+                const double expected = double((ing.standIn.color >> shift) & 0xff);
+                EXPECT_NEAR(mean, expected, 0.12 * expected + 2.0) << ing.object;
             }
         }
     }
@@ -651,6 +702,48 @@ TEST(SceneRecipe, BadRecipesNameTheJsonPath) {
     }
     EXPECT_NE(errorOf([] { parseSceneJson(R"({"format_version": "3.0", "objects": {}, "composition": {}})", "r.json"); })
                   .find("r.json: /format_version: unsupported cellPACK format '3.0'"),
+              std::string::npos);
+}
+
+// An object's own "stand_in" sizes it as the built-in recipe's object of the same stand-in does;
+// bad stand-ins and recipes with compartments (for readFlatRecipe) are refused with a JSON path.
+TEST(SceneRecipe, StandInFieldsAndFlatRecipes) {
+    const auto recipeWith = [](const std::string& object, const nlohmann::json& standIn) {
+        nlohmann::json r = {{"format_version", "2.1"},
+                            {"bounding_box", {{-200, -200, -200}, {200, 200, 200}}},
+                            {"objects", {{object, {{"color", {0.86, 0.77, 0.58}}}}}},
+                            {"composition", {{"space", {{"regions", {{"interior", {{{"object", object}, {"count", 3}}}}}}}}}}};
+        if (!standIn.is_null()) r["objects"][object]["stand_in"] = standIn;
+        return r;
+    };
+    const nlohmann::json albumin = {{"mass_da", 66500}, {"shape", "globular"}, {"subunits", 3}, {"density", 1.35}};
+    const RecipeContents own = readFlatRecipe(recipeWith("albumin_copy", albumin), "own.json");
+    const RecipeContents known = readFlatRecipe(recipeWith("SerumAlbumin", nullptr), "known.json");
+    ASSERT_EQ(own.ingredients.size(), 1u);
+    ASSERT_EQ(known.ingredients.size(), 1u);
+    const ProceduralSpec &a = own.ingredients[0].standIn, &b = known.ingredients[0].standIn;
+    EXPECT_EQ(a.massDa, 66500.0);
+    EXPECT_EQ(a.subunits, 3);
+    EXPECT_EQ(a.shape, MoleculeShape::Globular);
+    EXPECT_EQ(a.massDa, b.massDa);
+    EXPECT_EQ(a.density, b.density);
+    EXPECT_EQ(a.seed, b.seed);
+    EXPECT_EQ(a.color, b.color);
+    EXPECT_EQ(makeProceduralMolecule("x", a).atoms.size(), makeProceduralMolecule("x", b).atoms.size());
+    EXPECT_EQ(own.boundsVolume(), 400.0 * 400.0 * 400.0);
+
+    nlohmann::json badShape = albumin;
+    badShape["shape"] = "cube";
+    EXPECT_NE(errorOf([&] { readFlatRecipe(recipeWith("p", badShape), "bad.json"); })
+                  .find("bad.json: /objects/p/stand_in/shape:"),
+              std::string::npos);
+    EXPECT_NE(errorOf([&] { readFlatRecipe(recipeWith("p", nlohmann::json{{"shape", "sphere"}}), "bad.json"); })
+                  .find("bad.json: /objects/p/stand_in: a stand-in needs 'mass_da'"),
+              std::string::npos);
+    const auto nested = std::filesystem::path(SEMSHADE_SOURCE_DIR) / "tests/data/recipes/nested-recipe.json";
+    std::ifstream in(nested);
+    EXPECT_NE(errorOf([&] { readFlatRecipe(nlohmann::json::parse(in), "nested-recipe.json"); })
+                  .find("nested-recipe.json: /composition: expected a recipe without compartments"),
               std::string::npos);
 }
 

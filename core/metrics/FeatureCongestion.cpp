@@ -4,35 +4,21 @@
 #include "io/Image.hpp"
 #include "io/InputFile.hpp"
 #include "io/OutputSet.hpp"
+#include "task/TaskSystem.hpp"
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 namespace semshade::metrics {
 namespace {
 
-/// Runs fn(begin, end) over [0, n) split across the hardware threads.
+/// Runs fn(begin, end) over chunks of rows (or columns) of [0, n): each writes only its own.
 template <class F>
 void parallelFor(int n, F&& fn) {
-    const int hw = int(std::max(1u, std::thread::hardware_concurrency()));
-    const int threads = std::min(hw, std::max(1, n / 16));
-    if (threads <= 1) {
-        fn(0, n);
-        return;
-    }
-    std::vector<std::thread> pool;
-    pool.reserve(size_t(threads - 1));
-    const int chunk = (n + threads - 1) / threads;
-    for (int t = 1; t < threads; ++t) {
-        const int b = t * chunk, e = std::min(n, b + chunk);
-        if (b < e) pool.emplace_back([&fn, b, e] { fn(b, e); });
-    }
-    fn(0, std::min(n, chunk));
-    for (auto& th : pool) th.join();
+    task::forChunks(n, 16, fn);
 }
 
 /// Odd reflection (reflect-101) of an index into [0, n).

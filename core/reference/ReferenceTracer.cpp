@@ -5,15 +5,14 @@
 #include "shared/frame_layout.h"
 #include "shared/gbuffer_types.h"
 #include "shared/regions.h"
+#include "task/TaskSystem.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <glm/gtc/quaternion.hpp>
 #include <limits>
 #include <stdexcept>
-#include <thread>
 
 namespace semshade {
 
@@ -423,9 +422,11 @@ ReferenceFrame ReferenceTracer::render(int width, int height, const ReferenceOpt
     const double half = cam.orthographic ? cam.orthoHalfHeight : cam.tanHalfFovY;
     const double sx = half * double(width) / height, sy = half;
 
-    std::atomic<int> nextRow{0}, rowsDone{0};
-    const auto work = [&] {
-        for (int y; (y = nextRow.fetch_add(1)) < height; rowsDone.fetch_add(1)) {
+    // Rows are tasks (task/TaskSystem.hpp); every pixel has its own seed and writes only its
+    // own outputs, so the image does not depend on the threads.
+    ProgressStep step = startStep(o.progress, o.progressName, uint64_t(height), "rows");
+    const auto work = [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y, step.advance(1)) {
             for (int x = 0; x < width; ++x) {
                 const size_t i = size_t(y) * width + x;
                 const double u = ((x + 0.5) * (2.0 / width) - 1.0) * sx;
@@ -449,17 +450,7 @@ ReferenceFrame ReferenceTracer::render(int width, int height, const ReferenceOpt
             }
         }
     };
-    const int threads = o.threads > 0 ? o.threads : std::max(1, int(std::thread::hardware_concurrency()));
-    std::vector<std::thread> pool;
-    for (int k = 0; k < threads; ++k)
-        pool.emplace_back(work);
-    ProgressStep step = startStep(o.progress, o.progressName, uint64_t(height), "rows");
-    while (rowsDone.load() < height) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-        step.set(uint64_t(rowsDone.load()));
-    }
-    for (auto& t : pool)
-        t.join();
+    task::withThreads(o.threads, [&] { task::forChunks(height, 1, work); });
     step.set(uint64_t(height));
     step.done(std::to_string(width) + "x" + std::to_string(height) + " pixels, " + std::to_string(o.rays) +
               " rays per pixel and radius");

@@ -8,6 +8,7 @@
 #include "scene/HivScene.hpp"
 #include "scene/Packer.hpp"
 #include "scene/ProceduralMolecule.hpp"
+#include "scene/RecipeStandIns.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -90,7 +91,8 @@ struct Compartment {
 
 /// An ingredient entry waiting for every compartment to be placed (interiors subtract them).
 struct Ingredient {
-    uint32_t templateIndex = 0;
+    std::string object;
+    uint32_t templateIndex = 0; ///< set by makeTemplates()
     size_t compartment = 0;
     bool surface = false;
     int count = 0;
@@ -102,9 +104,7 @@ class RecipeBuilder {
     RecipeBuilder(const Ctx& ctx, const json& objects, const json& composition, const RecipeOptions& options,
                   Scene& scene, glm::dvec3 lo, glm::dvec3 hi)
         : ctx_(ctx), objects_(objects), composition_(composition), options_(options), scene_(scene), lo_(lo),
-          hi_(hi), placeRng_(options.seed ^ 0xC0FFEEull) {
-        for (const auto& ing : bloodPlasmaRecipe()) known_[ing.name] = &ing;
-    }
+          hi_(hi), placeRng_(options.seed ^ 0xC0FFEEull), seed_(options.firstStandInSeed) {}
 
     /// Reads entry `id` (placed as compartment `index`) and, recursively, its compartments.
     void readEntry(const std::string& id, size_t index, int depth) {
@@ -141,6 +141,27 @@ class RecipeBuilder {
     }
 
     void addRoot(int node) { comps_.push_back({node, 0.5 * (lo_ + hi_), -1.0, {}, -1}); }
+
+    /// The stand-ins' molecules, one template per object in order of first use. Apart from
+    /// reading, as building the atoms is most of a recipe's cost and readFlatRecipe needs none.
+    void makeTemplates() {
+        for (Ingredient& ing : ingredients_) {
+            auto it = templateOf_.find(ing.object);
+            if (it == templateOf_.end()) {
+                scene_.templates.push_back(makeProceduralMolecule(ing.object, specOf_.at(ing.object)));
+                it = templateOf_.emplace(ing.object, uint32_t(scene_.templates.size() - 1)).first;
+            }
+            ing.templateIndex = it->second;
+        }
+    }
+
+    /// The ingredients of a recipe whose root holds no compartments, in recipe order.
+    std::vector<RecipeIngredient> flatIngredients() const {
+        if (comps_.size() > 1) ctx_.fail("/composition", "expected a recipe without compartments");
+        std::vector<RecipeIngredient> out;
+        for (const Ingredient& ing : ingredients_) out.push_back({ing.object, ing.count, specOf_.at(ing.object)});
+        return out;
+    }
 
     /// One pack over every ingredient of every compartment.
     std::vector<PackOutcome> pack(std::vector<std::string>* compartmentOfRequest, ProgressStep* progress) {
@@ -295,16 +316,25 @@ class RecipeBuilder {
             ctx_.fail(ip + "/count", "the recipe asks for more than the limit of " +
                                         std::to_string(options_.maxMolecules) + " molecules");
         total_ += count;
-        ingredients_.push_back({templateFor(name), compartment, surface, int(count), ip});
+        standInFor(name);
+        ingredients_.push_back({name, 0, compartment, surface, int(count), ip});
     }
 
-    uint32_t templateFor(const std::string& name) {
-        if (const auto it = templateOf_.find(name); it != templateOf_.end()) return it->second;
+    /// The stand-in of object `name` (read, validated and given the next seed on first use).
+    const ProceduralSpec& standInFor(const std::string& name) {
+        if (const auto it = specOf_.find(name); it != specOf_.end()) return it->second;
         std::set<std::string> seen;
         const json obj = resolveObject(ctx_, objects_, name, seen);
         const std::string op = "/objects/" + key(name);
-        const auto k = known_.find(name);
+        const ProceduralSpec* known = knownStandIn(name);
         ProceduralSpec spec;
+        if (obj.contains("stand_in") && !(obj.contains("radius") && !obj["radius"].is_null())) {
+            try {
+                spec = readStandIn(obj["stand_in"], op + "/stand_in");
+            } catch (const std::invalid_argument& e) {
+                throw std::invalid_argument(ctx_.label + ": " + e.what());
+            }
+        }
         spec.seed = seed_++;
         spec.atomVolume = options_.atomVolume;
         spec.roughness = 2.5 * std::max(1.0, std::cbrt(options_.atomVolume / kHeavyAtomVolume));
@@ -313,26 +343,25 @@ class RecipeBuilder {
             if (!(radius > 0.0) || radius > 1e4) ctx_.fail(op + "/radius", "must lie in (0, 1e4] Å");
             spec.massDa = 4.0 / 3.0 * 3.141592653589793 * radius * radius * radius * kProteinDensity /
                           (kDaltonGrams * 1e24);
-        } else if (k != known_.end()) {
-            spec.massDa = k->second->massDa;
-            spec.shape = k->second->shape;
-            spec.subunits = k->second->subunits;
-            spec.length = k->second->length;
-            spec.density = k->second->density;
+        } else if (obj.contains("stand_in")) {
+            // Read above.
+        } else if (known) {
+            spec.massDa = known->massDa;
+            spec.shape = known->shape;
+            spec.subunits = known->subunits;
+            spec.length = known->length;
+            spec.density = known->density;
         } else {
             ctx_.fail(op, "no size for a stand-in: give 'radius' (Å); its atomic structure is not available locally");
         }
         spec.color = colorOf(ctx_, obj.value("color", json()), op + "/color",
-                             k != known_.end() ? k->second->color : packColor(200, 200, 200));
+                             known ? known->color : packColor(200, 200, 200));
         try {
             validate(spec);
         } catch (const std::invalid_argument& e) {
             ctx_.fail(op, e.what());
         }
-        scene_.templates.push_back(makeProceduralMolecule(name, spec));
-        const uint32_t index = uint32_t(scene_.templates.size() - 1);
-        templateOf_[name] = index;
-        return index;
+        return specOf_.emplace(name, spec).first->second;
     }
 
     const Ctx& ctx_;
@@ -344,11 +373,11 @@ class RecipeBuilder {
     Rng placeRng_;
     std::vector<Compartment> comps_;
     std::vector<Ingredient> ingredients_;
+    std::map<std::string, ProceduralSpec> specOf_;
     std::map<std::string, uint32_t> templateOf_;
-    std::map<std::string, const PlasmaIngredient*> known_;
     std::set<std::string> readIds_;
     long long total_ = 0;
-    uint32_t seed_ = 1;
+    uint32_t seed_;
 };
 
 } // namespace
@@ -361,9 +390,15 @@ Scene packCellpackRecipe(const json& root, const std::string& label, const Recip
     return io::oneLineErrors([&] { return packRecipe(root, label, options, counts, compartments); });
 }
 
-static Scene packRecipe(const json& root, const std::string& label, const RecipeOptions& options,
-                        std::vector<RecipeCount>* counts, std::vector<RecipeCompartment>* compartments) {
-    const Ctx ctx{label};
+namespace {
+
+/// What every recipe needs before its entries are read.
+struct RecipeFrame {
+    glm::dvec3 lo{0.0}, hi{0.0}; ///< the bounding box
+    std::string rootId;          ///< the composition entry no other entry lists
+};
+
+RecipeFrame readFrame(const json& root, const Ctx& ctx) {
     if (root.contains("format_version")) {
         const json& fv = root["format_version"];
         const std::string v = fv.is_string() ? fv.get<std::string>() : fv.dump();
@@ -372,7 +407,6 @@ static Scene packRecipe(const json& root, const std::string& label, const Recipe
     }
     for (const char* k : {"objects", "composition"})
         if (!root.contains(k) || !root[k].is_object()) ctx.fail("", std::string("a recipe needs an object '") + k + "'");
-    const json& objects = root["objects"];
     const json& composition = root["composition"];
 
     // Bounding box.
@@ -409,16 +443,42 @@ static Scene packRecipe(const json& root, const std::string& label, const Recipe
     if (roots.size() != 1)
         ctx.fail("/composition", roots.empty() ? "no root entry (every entry is listed by another)"
                                                : "more than one root entry ('" + roots[0] + "', '" + roots[1] + "')");
-    const std::string rootId = roots[0];
+    return {lo, hi, roots[0]};
+}
 
+} // namespace
+
+RecipeContents readFlatRecipe(const json& root, const std::string& label, const RecipeOptions& options) {
+    return io::oneLineErrors([&] {
+        const Ctx ctx{label};
+        const RecipeFrame frame = readFrame(root, ctx);
+        Scene scratch; // holds the root node only: no molecules are made
+        RecipeBuilder builder(ctx, root["objects"], root["composition"], options, scratch, frame.lo, frame.hi);
+        builder.addRoot(scratch.addNode(frame.rootId, -1, packColor(80, 130, 220)));
+        builder.readEntry(frame.rootId, 0, 0);
+        RecipeContents out;
+        out.name = root.contains("name") && root["name"].is_string() ? root["name"].get<std::string>() : label;
+        out.boundsMin = frame.lo;
+        out.boundsMax = frame.hi;
+        out.ingredients = builder.flatIngredients();
+        return out;
+    });
+}
+
+static Scene packRecipe(const json& root, const std::string& label, const RecipeOptions& options,
+                        std::vector<RecipeCount>* counts, std::vector<RecipeCompartment>* compartments) {
+    const Ctx ctx{label};
+    const RecipeFrame frame = readFrame(root, ctx);
+    const std::string& rootId = frame.rootId;
     Scene scene;
     scene.name = root.contains("name") && root["name"].is_string() ? root["name"].get<std::string>() : label;
     // The stand-ins' atoms take as long as the packing: the step covers both.
     ProgressStep step =
         startStep(options.progress, "packing recipe " + io::oneLine(scene.name), 0, "molecules");
-    RecipeBuilder builder(ctx, objects, composition, options, scene, lo, hi);
+    RecipeBuilder builder(ctx, root["objects"], root["composition"], options, scene, frame.lo, frame.hi);
     builder.addRoot(scene.addNode(rootId, -1, packColor(80, 130, 220)));
     builder.readEntry(rootId, 0, 0);
+    builder.makeTemplates();
     std::vector<std::string> compartmentOf;
     const auto out = builder.pack(&compartmentOf, &step);
     long long requested = 0, placed = 0;

@@ -22,15 +22,16 @@
 //   - counts are per compartment copy; every molecule of every compartment is packed in one
 //     pass of the packer (largest first, no overlaps beyond its 2 Å tolerance).
 // Molecules are procedural stand-ins (the recipes' atomic structures are not local): sized from
-// the object's `radius` when it has one, else from the mass and shape semshade knows for the
-// ingredient (the blood-plasma ingredients of HivScene.hpp), else the recipe is refused with the
-// object's JSON path. Other regions (leaflets, gradients) are refused naming the entry.
+// the object's `radius` when it has one, else from its `stand_in` (RecipeStandIns.hpp), else from
+// the stand-in of the object of that name in the built-in blood-plasma recipe, else the recipe is
+// refused with the object's JSON path. Other regions (leaflets, gradients) are refused naming the entry.
 // Limits: 1,000,000 molecules per recipe, 1,000 compartments, counts integers ≥ 0. A recipe
 // whose molecules do not all fit is refused, naming the ingredient (or, with ?partial=1, packed
 // as far as it goes with a warning); an ingredient stops after kRecipeGiveUpCopies copies in a
 // row found no room, so an overfull recipe fails in seconds rather than minutes.
 #pragma once
 
+#include "scene/ProceduralMolecule.hpp"
 #include "scene/Scene.hpp"
 
 #include <nlohmann/json.hpp>
@@ -69,6 +70,28 @@ struct RecipeOptions {
     /// (its count's JSON path, placed of asked); with this, a warning in Scene::warnings and
     /// the molecules that fit. Scene spec: recipe.json?partial=1.
     bool allowPartial = false;
+    /// The stand-ins' seeds count up from this, one per object in order of first use.
+    uint32_t firstStandInSeed = 1;
+};
+
+/// One ingredient entry of a recipe: its object, count and stand-in (seed, atom volume and
+/// roughness set as packCellpackRecipe sets them).
+struct RecipeIngredient {
+    std::string object;
+    int count = 0;
+    ProceduralSpec standIn;
+};
+
+/// A recipe without compartments, read but not packed: for callers that place the ingredients
+/// into a space of their own (builtin:hiv's plasma slab).
+struct RecipeContents {
+    std::string name;
+    glm::dvec3 boundsMin{0.0}, boundsMax{0.0}; ///< the bounding box the counts refer to
+    std::vector<RecipeIngredient> ingredients; ///< in recipe order
+    double boundsVolume() const {
+        const glm::dvec3 e = boundsMax - boundsMin;
+        return e.x * e.y * e.z;
+    }
 };
 
 /// Consecutive copies of one ingredient that find no room (each after 200 tries) before the
@@ -77,6 +100,10 @@ constexpr int kRecipeGiveUpCopies = 16;
 
 /// True when a parsed JSON document looks like a cellPACK recipe rather than a scene file.
 bool isCellpackRecipe(const nlohmann::json& root);
+
+/// Reads and validates a recipe as packCellpackRecipe does, without packing it; a recipe with
+/// compartments is refused. Errors: std::invalid_argument("label: /json/path: what").
+RecipeContents readFlatRecipe(const nlohmann::json& root, const std::string& label, const RecipeOptions& options = {});
 
 /// Builds and packs the recipe. Errors: std::invalid_argument("label: /json/path: what").
 Scene packCellpackRecipe(const nlohmann::json& root, const std::string& label, const RecipeOptions& options = {},

@@ -2,7 +2,9 @@
 //
 // Hierarchy (node paths):
 //   plasma                 the cellPACK blood-plasma recipe (18 ingredients, recipe counts per
-//                          volume) in a 300 Å thick slab around the virion's equator
+//                          volume) in a 300 Å thick slab around the virion's equator: the
+//                          built-in recipe core/scene/recipes/blood-plasma.json, read by the
+//                          recipe loader (CellpackRecipe.hpp, RecipeStandIns.hpp)
 //   virion                 lumen proteins between matrix and capsid (CypA, Vpr, protease)
 //   virion/envelope        lipid bilayer (two leaflets of two-sphere lipids), Env trimer spikes,
 //                          matrix (MA) trimer layer beneath the inner leaflet
@@ -43,27 +45,6 @@ struct HivParams {
     bool cutaway = true;
     double plasmaAtomVolume = 300.0; ///< Å^3 per sphere for plasma stand-ins; 20 = heavy atoms
 };
-
-/// One ingredient of the cellPACK blood-plasma recipe (BloodPlasma-no-HIV_fv2.1.json): its
-/// name and count from the recipe, its recipe colour (or ours where the recipe has none),
-/// and our stand-in's mass and shape.
-struct PlasmaIngredient {
-    const char* name;
-    int recipeCount;
-    PackedColor color;
-    bool colorFromRecipe;
-    double massDa;
-    MoleculeShape shape;
-    int subunits;
-    double length;  ///< Å, 0: from mass
-    double density; ///< g/cm^3
-    const char* pdb; ///< the recipe's atomic source, for the record
-};
-
-/// The recipe's 18 ingredients, in recipe order.
-const std::vector<PlasmaIngredient>& bloodPlasmaRecipe();
-/// Volume of the recipe's bounding box, 300 × 1200 × 2200 Å.
-constexpr double kRecipeVolume = 300.0 * 1200.0 * 2200.0;
 
 /// The geometry actually built (Å), for tests and `semshade info`.
 struct HivLayout {

@@ -3,13 +3,12 @@
 
 #include "io/Progress.hpp"
 #include "scene/MortonOrder.hpp"
+#include "task/TaskSystem.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <thread>
 
 namespace semshade {
 namespace {
@@ -234,8 +233,8 @@ TemplateLod buildTemplateLod(const MoleculeTemplate& t, const LodBuildOptions& o
 }
 
 std::vector<TemplateLod> buildSceneLod(const Scene& scene, const LodBuildOptions& o, ProgressSink* progress) {
-    // Templates are independent: one worker per core takes them largest first. Each result
-    // depends on its template alone, so the levels do not depend on the thread count.
+    // Templates are independent: one task each, largest first. Each result depends on its
+    // template alone, so the levels do not depend on the thread count.
     const size_t n = scene.templates.size();
     std::vector<TemplateLod> out(n);
     std::vector<size_t> order(n);
@@ -247,20 +246,10 @@ std::vector<TemplateLod> buildSceneLod(const Scene& scene, const LodBuildOptions
     for (const auto& t : scene.templates)
         atoms += t.atoms.size();
     ProgressStep step = startStep(progress, "building LOD", atoms, "atoms");
-    std::atomic<size_t> next{0};
-    const auto work = [&] {
-        for (size_t i; (i = next.fetch_add(1)) < n;) {
-            out[order[i]] = buildTemplateLod(scene.templates[order[i]], o);
-            step.advance(scene.templates[order[i]].atoms.size());
-        }
-    };
-    const size_t threads = std::clamp<size_t>(std::thread::hardware_concurrency(), 1, std::max<size_t>(n, 1));
-    std::vector<std::thread> pool;
-    for (size_t t = 1; t < threads; ++t)
-        pool.emplace_back(work);
-    work();
-    for (auto& t : pool)
-        t.join();
+    task::forEach(n, [&](size_t i) {
+        out[order[i]] = buildTemplateLod(scene.templates[order[i]], o);
+        step.advance(scene.templates[order[i]].atoms.size());
+    });
     step.done(formatCount(n) + " templates, " + formatCount(atoms) + " atoms");
     return out;
 }
