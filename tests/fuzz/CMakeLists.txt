@@ -31,9 +31,11 @@ set(SEMSHADE_FUZZED_SOURCES
   ${core}/preset/Preset.cpp
   ${core}/scene/BuiltinScenes.cpp
   ${core}/scene/CellpackRecipe.cpp
+  ${core}/scene/HivCapsid.cpp
   ${core}/scene/HivScene.cpp
   ${core}/scene/Packer.cpp
   ${core}/scene/ProceduralMolecule.cpp
+  ${core}/scene/RecipeStandIns.cpp
   ${core}/scene/Scene.cpp
   ${core}/scene/SceneFile.cpp
   ${core}/scene/StructureImport.cpp)
@@ -44,7 +46,7 @@ list(APPEND SEMSHADE_FUZZED_SOURCES ${cli_sources})
 get_target_property(core_sources semshade_core SOURCES)
 set(SEMSHADE_UNFUZZED_SOURCES)
 foreach(f ${core_sources})
-  if(f MATCHES "embedded_kernels\\.cpp$")
+  if(f MATCHES "embedded_(kernels|plasma_recipe)\\.cpp$")
     continue()
   endif()
   if(NOT IS_ABSOLUTE ${f})
@@ -63,6 +65,14 @@ add_custom_command(
   DEPENDS ${kernel_files} ${core}/cmake/EmbedKernels.cmake
   COMMENT "Embedding OpenCL kernel sources (fuzz build)")
 list(APPEND SEMSHADE_UNFUZZED_SOURCES ${embedded})
+set(embedded_recipe ${CMAKE_CURRENT_BINARY_DIR}/embedded_plasma_recipe.cpp)
+add_custom_command(
+  OUTPUT ${embedded_recipe}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${core}/scene/recipes/blood-plasma.json -DNAME=core/scene/recipes/blood-plasma.json
+          -DFUNCTION=builtinPlasmaRecipeText -DOUTPUT=${embedded_recipe} -P ${core}/cmake/EmbedText.cmake
+  DEPENDS ${core}/scene/recipes/blood-plasma.json ${core}/cmake/EmbedText.cmake
+  COMMENT "Embedding the built-in plasma recipe (fuzz build)")
+list(APPEND SEMSHADE_UNFUZZED_SOURCES ${embedded_recipe})
 
 add_library(semshade_fuzz_code STATIC ${SEMSHADE_FUZZED_SOURCES} ${SEMSHADE_UNFUZZED_SOURCES})
 set_source_files_properties(${SEMSHADE_FUZZED_SOURCES} PROPERTIES COMPILE_OPTIONS "${SEMSHADE_FUZZED_OPTIONS}")
@@ -76,7 +86,7 @@ target_compile_definitions(semshade_fuzz_code PUBLIC CL_TARGET_OPENCL_VERSION=30
   $<TARGET_PROPERTY:semshade_cli,COMPILE_DEFINITIONS>)
 target_link_options(semshade_fuzz_code PUBLIC ${SEMSHADE_FUZZ_FLAGS})
 target_link_libraries(semshade_fuzz_code PUBLIC OpenCL::OpenCL glm::glm nlohmann_json::nlohmann_json
-  OpenImageIO::OpenImageIO Threads::Threads ZLIB::ZLIB CLI11::CLI11)
+  OpenImageIO::OpenImageIO Threads::Threads TBB::tbb ZLIB::ZLIB CLI11::CLI11)
 
 add_custom_target(semshade_fuzz)
 foreach(target Preset Scene Recipe Pdb Mmcif Image SceneSpec Cli)
