@@ -327,24 +327,19 @@ class RecipeBuilder {
         const json obj = resolveObject(ctx_, objects_, name, seen);
         const std::string op = "/objects/" + key(name);
         const ProceduralSpec* known = knownStandIn(name);
+        // Size: the object's radius, else its own stand-in, else the built-in recipe's.
         ProceduralSpec spec;
-        if (obj.contains("stand_in") && !(obj.contains("radius") && !obj["radius"].is_null())) {
-            try {
-                spec = readStandIn(obj["stand_in"], op + "/stand_in");
-            } catch (const std::invalid_argument& e) {
-                throw std::invalid_argument(ctx_.label + ": " + e.what());
-            }
-        }
-        spec.seed = seed_++;
-        spec.atomVolume = options_.atomVolume;
-        spec.roughness = 2.5 * std::max(1.0, std::cbrt(options_.atomVolume / kHeavyAtomVolume));
         if (obj.contains("radius") && !obj["radius"].is_null()) {
             const double radius = ctx_.number(obj["radius"], op + "/radius");
             if (!(radius > 0.0) || radius > 1e4) ctx_.fail(op + "/radius", "must lie in (0, 1e4] Å");
             spec.massDa = 4.0 / 3.0 * 3.141592653589793 * radius * radius * radius * kProteinDensity /
                           (kDaltonGrams * 1e24);
         } else if (obj.contains("stand_in")) {
-            // Read above.
+            try {
+                spec = readStandIn(obj["stand_in"], op + "/stand_in");
+            } catch (const std::invalid_argument& e) {
+                throw std::invalid_argument(ctx_.label + ": " + e.what());
+            }
         } else if (known) {
             spec.massDa = known->massDa;
             spec.shape = known->shape;
@@ -352,8 +347,12 @@ class RecipeBuilder {
             spec.length = known->length;
             spec.density = known->density;
         } else {
-            ctx_.fail(op, "no size for a stand-in: give 'radius' (Å); its atomic structure is not available locally");
+            ctx_.fail(op, "no size for a stand-in: give 'radius' (Å) or 'stand_in' {mass_da, shape, ...}; its atomic "
+                          "structure is not available locally");
         }
+        spec.seed = seed_++;
+        spec.atomVolume = options_.atomVolume;
+        spec.roughness = 2.5 * std::max(1.0, std::cbrt(options_.atomVolume / kHeavyAtomVolume));
         spec.color = colorOf(ctx_, obj.value("color", json()), op + "/color",
                              known ? known->color : packColor(200, 200, 200));
         try {
