@@ -24,6 +24,7 @@
  * order atomics filled the bins: bit-identical run to run. */
 #include "shared/gbuffer_types.h"
 #include "shared/lanes.h"
+#include "shared/view.h"
 
 /* Loads SEMSHADE_LANES consecutive atoms (xyz, radius), deinterleaved. Reads whole vectors:
  * the host pads the atom array so the last chunk may read past its end. */
@@ -53,14 +54,14 @@ static void load_atoms(__global const float4* p, floatL* x, floatL* y, floatL* z
  * tripled their rows. */
 static void sphere_rects(const SemshadeGBufferParams* P, floatL x, floatL y, floatL z, floatL r, intL* x0,
                          intL* y0, intL* x1, intL* y1) {
-    const float W = (float)P->width, H = (float)P->height;
+    const float W = (float)P->view.width, H = (float)P->view.height;
     floatL xlo, xhi, ylo, yhi; /* in units of the screen half-extent: [-1, 1] spans the image */
     floatL ex, ey;             /* error bounds of those, same units */
     intL cut;                  /* reaches the near plane: may cover any pixel */
     /* ~16 ulps per operand magnitude: the bounds take a handful of roundings each. */
     const float eps = 16.0f * FLT_EPSILON;
-    if (P->orthographic) {
-        const float hx = P->orthoHalfHeight * P->aspect, hy = P->orthoHalfHeight;
+    const float hx = P->view.sx, hy = P->view.sy;
+    if (P->view.orthographic) {
         xlo = (x - r) / hx;
         xhi = (x + r) / hx;
         ylo = (y - r) / hy;
@@ -69,13 +70,12 @@ static void sphere_rects(const SemshadeGBufferParams* P, floatL x, floatL y, flo
         ey = eps * (fabs(y) + r) / hy;
         cut = (intL)(0);
     } else {
-        cut = z - r <= P->nearZ;
+        cut = z - r <= P->view.nearZ;
         /* Tangent lines from the eye to the circle in the xz (yz) plane: exact bounds of the
          * projected sphere where z > r (the other lanes take the whole image below). */
         const floatL den = fmax(z * z - r * r, FLT_MIN);
         const floatL sqx = r * sqrt(x * x + den);
         const floatL sqy = r * sqrt(y * y + den);
-        const float hx = P->tanHalfFovY * P->aspect, hy = P->tanHalfFovY;
         xlo = (x * z - sqx) / (den * hx);
         xhi = (x * z + sqx) / (den * hx);
         ylo = (y * z - sqy) / (den * hy);
@@ -97,7 +97,7 @@ static void sphere_rects(const SemshadeGBufferParams* P, floatL x, floatL y, flo
     fx1 = LANE_SEL(fx1, (floatL)(W - 1.0f), cut);
     fy1 = LANE_SEL(fy1, (floatL)(H - 1.0f), cut);
     /* Comparisons are false on NaN: such a lane is off screen. */
-    const intL on = (z + r >= P->nearZ) & (fx1 >= 0.0f) & (fy1 >= 0.0f) & (fx0 <= W - 1.0f) & (fy0 <= H - 1.0f) &
+    const intL on = (z + r >= P->view.nearZ) & (fx1 >= 0.0f) & (fy1 >= 0.0f) & (fx0 <= W - 1.0f) & (fy0 <= H - 1.0f) &
                     (fx0 <= fx1) & (fy0 <= fy1);
     *x0 = LANE_SEL((intL)(0xffff), CONVERT_INTL(fmax(fx0, 0.0f)), on);
     *y0 = LANE_SEL((intL)(0), CONVERT_INTL(fmax(fy0, 0.0f)), on);
@@ -232,7 +232,7 @@ static void write_row(const SemshadeGBufferParams* P, __global const SemshadeChu
                       floatL bestT, uintL bestIdx, __global float* position, __global float* normal,
                       __global float* depth, __global uint* instanceId, __global uint* atomId,
                       __global uint* albedo) {
-    const uint o = (uint)y * P->pitch + (uint)x0;
+    const uint o = (uint)y * P->view.pitch + (uint)x0;
     const floatL zero = (floatL)(0.0f);
     const uintL bg = (uintL)(SEMSHADE_BACKGROUND);
     /* Padding lanes and rows stay background: rectangles are clamped to the image. */
@@ -273,12 +273,12 @@ static void write_row(const SemshadeGBufferParams* P, __global const SemshadeChu
         col[l] = (vi.color >> 24) != 0u ? vi.color : atomColors[sphere];
     }
     const floatL t = bestT;
-    const floatL px = P->orthographic ? u : u * t, py = P->orthographic ? (floatL)(v) : v * t;
+    const floatL px = P->view.orthographic ? u : u * t, py = P->view.orthographic ? (floatL)(v) : v * t;
     const floatL dx = px - LOAD_L(0, cx), dy = py - LOAD_L(0, cy), dz = t - LOAD_L(0, cz);
     const floatL len = sqrt(dx * dx + dy * dy + dz * dz);
     floatL nx = dx / len, ny = dy / len, nz = dz / len;
     /* Camera inside the sphere: the far (inner) surface is seen; face it to the viewer. */
-    const floatL facing = P->orthographic ? nz : nx * u + (ny * v + nz);
+    const floatL facing = P->view.orthographic ? nz : nx * u + (ny * v + nz);
     const floatL flip = LANE_SEL((floatL)(1.0f), (floatL)(-1.0f), facing > 0.0f);
     nx *= flip;
     ny *= flip;
@@ -322,17 +322,16 @@ __kernel void gbuffer_shade(const SemshadeGBufferParams P, __global const uint* 
     const int x0 = (int)get_global_id(0) * SEMSHADE_LANES;
     const int y0 = (int)get_global_id(1) * SHADE_ROWS;
     const int tile = (y0 / SEMSHADE_TILE) * (int)P.tilesX + x0 / SEMSHADE_TILE;
-    const float sx = (P.orthographic ? P.orthoHalfHeight : P.tanHalfFovY) * P.aspect;
-    const float sy = P.orthographic ? P.orthoHalfHeight : P.tanHalfFovY;
+    const float sx = P.view.sx, sy = P.view.sy;
 
     /* Ray of each lane: perspective o = 0, d = (u, v, 1) so the ray parameter is view z;
      * orthographic o = (u, v, 0), d = (0, 0, 1). */
-    const floatL u = (((float)x0 + LANE_IOTA + 0.5f) * (2.0f / (float)P.width) - 1.0f) * sx;
+    const floatL u = SEMSHADE_PIXEL_U(float, (float)x0 + LANE_IOTA, P.view.width, sx);
     float vRow[SHADE_ROWS];
     floatL aRow[SHADE_ROWS], invARow[SHADE_ROWS], bestT[SHADE_ROWS];
     uintL bestSlot[SHADE_ROWS], bestEntry[SHADE_ROWS]; /* ties go to the smaller slot */
     for (int row = 0; row < SHADE_ROWS; ++row) {
-        const float v = (1.0f - ((float)(y0 + row) + 0.5f) * (2.0f / (float)P.height)) * sy;
+        const float v = SEMSHADE_PIXEL_V(float, (float)(y0 + row), P.view.height, sy);
         vRow[row] = v;
         aRow[row] = u * u + (v * v + 1.0f);
         invARow[row] = 1.0f / aRow[row];
@@ -346,12 +345,12 @@ __kernel void gbuffer_shade(const SemshadeGBufferParams P, __global const uint* 
      * structure, rows with background lanes never settle as a whole, but the spheres behind
      * the structure cover only settled lanes. */
     const uint allLanes = SEMSHADE_LANES == 32 ? 0xffffffffu : (1u << SEMSHADE_LANES) - 1u;
-    const int inImage = clamp((int)P.width - x0, 0, SEMSHADE_LANES);
+    const int inImage = clamp((int)P.view.width - x0, 0, SEMSHADE_LANES);
     const uint padLanes = allLanes & ~(inImage == 32 ? 0xffffffffu : (1u << inImage) - 1u);
     uint settled[SHADE_ROWS];
     uint open = 0; /* rows with a lane not yet settled */
     for (int row = 0; row < SHADE_ROWS; ++row) {
-        settled[row] = y0 + row < (int)P.height ? padLanes : allLanes;
+        settled[row] = y0 + row < (int)P.view.height ? padLanes : allLanes;
         if (settled[row] != allLanes) open |= 1u << row;
     }
 
@@ -385,14 +384,14 @@ __kernel void gbuffer_shade(const SemshadeGBufferParams P, __global const uint* 
                     /* Branch-free on purpose: skipping the square root and division for
                      * rows that miss, or whose lanes all have nearer hits, made shade 1.5-2×
                      * slower on PoCL (the any/all tests mispredict). */
-                    if (P.orthographic) {
+                    if (P.view.orthographic) {
                         const floatL dx = u - sp.x;
                         const float dy = v - sp.y;
                         const floatL disc = (r2 - dy * dy) - dx * dx;
                         const floatL h = sqrt(fmax(disc, 0.0f));
                         const floatL tn = sp.z - h;
-                        t = LANE_SEL(sp.z + h, tn, tn >= P.nearZ);
-                        valid = (disc >= 0.0f) & (t >= P.nearZ);
+                        t = LANE_SEL(sp.z + h, tn, tn >= P.view.nearZ);
+                        valid = (disc >= 0.0f) & (t >= P.view.nearZ);
                     } else {
                         /* Stable form: the discriminant is r² − |f|², f the offset from the ray's
                          * closest approach to the centre, not b² − a·c, which cancels at grazing
@@ -407,8 +406,8 @@ __kernel void gbuffer_shade(const SemshadeGBufferParams P, __global const uint* 
                         const floatL t1 = q * invARow[row];
                         const floatL t2 = cc / q;
                         const floatL tn = fmin(t1, t2), tf = fmax(t1, t2);
-                        t = LANE_SEL(tf, tn, tn >= P.nearZ);
-                        valid = (disc >= 0.0f) & (q != 0.0f) & (t >= P.nearZ);
+                        t = LANE_SEL(tf, tn, tn >= P.view.nearZ);
+                        valid = (disc >= 0.0f) & (q != 0.0f) & (t >= P.view.nearZ);
                     }
                     const uintL bs = bestSlot[row];
                     const intL better = valid & ((t < bt) | ((t == bt) & (slotL < bs)));

@@ -5,8 +5,7 @@
 #include "shared/frame_layout.h"
 #include "shared/gbuffer_types.h"
 #include "shared/regions.h"
-
-#define ATOM_LEVEL 0xffffffffu
+#include "shared/schema.h"
 
 __kernel void label_regions(__global const float* depth, __global const uint* instanceId,
                             __global const uint* atomId, __global const uint* instanceRegionK,
@@ -23,8 +22,8 @@ __kernel void label_regions(__global const float* depth, __global const uint* in
         return;
     }
     uint rk = instanceRegionK[inst], rk1 = instanceRegionK1[inst];
-    if (rk == ATOM_LEVEL) rk = semshade_atom_region(inst, atomId[i]);
-    if (rk1 == ATOM_LEVEL) rk1 = semshade_atom_region(inst, atomId[i]);
+    if (rk == SEMSHADE_ATOM_LEVEL) rk = semshade_atom_region(inst, atomId[i]);
+    if (rk1 == SEMSHADE_ATOM_LEVEL) rk1 = semshade_atom_region(inst, atomId[i]);
     const uint f = instanceFlags[inst];
     const uint packed = (f & SEMSHADE_FLAG_CASTS_OCCLUSION)
                             ? semshade_pack_region(rk) | (semshade_pack_region(rk1) << 16)

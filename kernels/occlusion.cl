@@ -80,7 +80,7 @@ static inline void sample_radius(const SemshadeOcclusionParams* P, __global cons
                                  __global const uint2* depthRegion, const Receiver* x, const Rotation* rot,
                                  float radius, Tally* out) {
     const float W = (float)P->view.width, H = (float)P->view.height;
-    const float kx = 0.5f * W / P->view.sx, ky = 0.5f * H / P->view.sy;
+    const float halfW = 0.5f * W, halfH = 0.5f * H, kx = halfW / P->view.sx, ky = halfH / P->view.sy;
     const int pitch = (int)P->view.pitch;
     const floatL zero = (floatL)(0.0f);
     for (uint i = 0; i < P->samples; ++i) {
@@ -99,8 +99,8 @@ static inline void sample_radius(const SemshadeOcclusionParams* P, __global cons
 
         /* Off-screen or behind the eye: unoccluded. Masked lanes gather pixel 0. */
         const floatL iz = P->view.orthographic ? (floatL)(1.0f) : 1.0f / qz;
-        const floatL fx = qx * iz * kx + 0.5f * W;
-        const floatL fy = 0.5f * H - qy * iz * ky;
+        const floatL fx = SEMSHADE_SCREEN_X(halfW, kx, qx, iz);
+        const floatL fy = SEMSHADE_SCREEN_Y(halfH, ky, qy, iz);
         const intL inside = (qz > P->view.nearZ) & (fx >= 0.0f) & (fx < W) & (fy >= 0.0f) & (fy < H);
         const intL ix = CONVERT_INTL(LANE_SEL(zero, fx, inside));
         const intL iy = CONVERT_INTL(LANE_SEL(zero, fy, inside));
@@ -175,9 +175,8 @@ __kernel void occlusion_one_level(
 
     floatL v = one, r = envR, g = envG, b = envB;
     if (P.samples > 0u && LANE_ANY(receives)) {
-        const float W = (float)P.view.width, H = (float)P.view.height;
-        const floatL u = ((xf + 0.5f) * (2.0f / W) - 1.0f) * P.view.sx;
-        const float vv = (1.0f - ((float)y + 0.5f) * (2.0f / H)) * P.view.sy;
+        const floatL u = SEMSHADE_PIXEL_U(float, xf, P.view.width, P.view.sx);
+        const float vv = SEMSHADE_PIXEL_V(float, (float)y, P.view.height, P.view.sy);
         x.pz = AS_FLOATL(bits);
         x.px = P.view.orthographic ? u : u * x.pz;
         x.py = P.view.orthographic ? (floatL)(vv) : vv * x.pz;

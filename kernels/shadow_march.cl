@@ -117,10 +117,10 @@ __kernel void shadow_march(const SemshadeShadowParams P, __global const float* p
         for (uint i = 0; i < P.steps; ++i) {
             const floatL s = ((float)i + jitter) * P.stepLength;
             const floatL px = sx0 + Lx * s, py = sy0 + Ly * s, pz = sz0 + Lz * s;
-            /* semshade_project_x/y of shared/view.h on lanes, one reciprocal per step. */
+            /* One reciprocal per step for both coordinates. */
             const floatL inv = P.view.orthographic ? (floatL)(1.0f) : 1.0f / fmax(pz, 1e-6f);
-            const floatL fx = halfW + px * inv * kx;
-            const floatL fy = halfH - py * inv * ky;
+            const floatL fx = SEMSHADE_SCREEN_X(halfW, kx, px, inv);
+            const floatL fy = SEMSHADE_SCREEN_Y(halfH, ky, py, inv);
             alive &= (pz >= zMin) & (fx >= 0.0f) & (fx < W) & (fy >= 0.0f) & (fy < H);
             if (!LANE_ANY(alive)) break;
             /* Stopped lanes read their own pixel: always in bounds. */

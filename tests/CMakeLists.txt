@@ -14,6 +14,7 @@ add_executable(semshade_tests
   reference_test.cpp
   runtime_test.cpp
   scene_test.cpp
+  schema_test.cpp
   shadow_test.cpp
   structure_test.cpp
   fuzz_replay_test.cpp

@@ -98,7 +98,7 @@ std::vector<Config> sweep(bool quick) {
                          double scale = 1.0, std::string quality = "") {
         c.push_back({family, name, f, scale, quality});
     };
-    for (const char* q : {"low", "medium", "high", "ultra"})
+    for (const std::string& q : enumNameStrings<Quality>())
         add(
             "quality", q, [q](Settings& s) { applyQuality(s, parseQuality(q)); }, 1.0, q);
     const std::vector<int> samples =

@@ -161,7 +161,7 @@ Action addLodBenchCommand(CLI::App& bench) {
     c->add_option("--runs", o->runs, "Timed frames per stage and setting (>= 5)")->capture_default_str();
     c->add_option("--quality", o->quality, "Quality level")
         ->type_name("{low|medium|high|ultra}")
-        ->check(CLI::IsMember({"low", "medium", "high", "ultra"}))
+        ->check(CLI::IsMember(enumNameStrings<Quality>()))
         ->capture_default_str();
     c->add_option("--lod-pixels", o->lodPixels, "Override lod.pixels of the presets (px)");
     addDeviceOption(*c, o->device);

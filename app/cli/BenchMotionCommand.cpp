@@ -142,7 +142,7 @@ Action addMotionBenchCommand(CLI::App& bench) {
     c->add_option("--max-refine", o->maxRefine, "Refinement frame limit at rest")->capture_default_str();
     c->add_option("--quality", o->quality, "Quality level")
         ->type_name("{low|medium|high|ultra}")
-        ->check(CLI::IsMember({"low", "medium", "high", "ultra"}))
+        ->check(CLI::IsMember(enumNameStrings<Quality>()))
         ->capture_default_str();
     addDeviceOption(*c, o->device);
     addQuietOption(*c);

@@ -86,11 +86,13 @@ void addDeviceOption(CLI::App& cmd, std::string& spec) {
 }
 
 void addStructureOptions(CLI::App& cmd, StructureFlags& f) {
+    using Kind = SceneRequest::Kind;
     f.modelOpt = cmd.add_option("--model", f.model,
-                                "Structure files: the N-th model (1-based; default 1), as SCENE?model=N");
+                                "Structure files: " + std::string(sceneParamHelp(Kind::Structure, "model")) +
+                                    ", as SCENE?model=N");
     f.assemblyOpt = cmd.add_option("--assembly", f.assembly,
-                                   "Structure files: expand biological assembly N (0: asymmetric unit, the "
-                                   "default), as SCENE?assembly=N");
+                                   "Structure files: " + std::string(sceneParamHelp(Kind::Structure, "assembly")) +
+                                       ", as SCENE?assembly=N");
 }
 
 std::string withStructureFlags(const std::string& scene, const StructureFlags& f) {
@@ -134,7 +136,7 @@ void addSettingsOptions(CLI::App& cmd, SettingsFlags& flags) {
         ->type_name("NAME|FILE");
     cmd.add_option("--quality", flags.quality, "Sample counts, march steps and blur radii")
         ->type_name("{low|medium|high|ultra}")
-        ->check(CLI::IsMember({"low", "medium", "high", "ultra"}));
+        ->check(CLI::IsMember(enumNameStrings<Quality>()));
     // One flag per parameter of the table; applied last, validated by the table.
     for (const auto& def : parameterTable()) {
         const std::string name(def.name);

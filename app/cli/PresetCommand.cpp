@@ -58,19 +58,15 @@ int runDiff(const std::string& a, const std::string& b) {
     std::set<std::string> paths;
     for (const auto& [p, f] : sa.regionFlags) paths.insert(p);
     for (const auto& [p, f] : sb.regionFlags) paths.insert(p);
-    const char* names[] = {"casts_occlusion", "receives_occlusion", "casts_shadow", "receives_shadow"};
-    std::optional<bool> RegionFlagOverrides::*fields[] = {
-        &RegionFlagOverrides::castsOcclusion, &RegionFlagOverrides::receivesOcclusion,
-        &RegionFlagOverrides::castsShadow, &RegionFlagOverrides::receivesShadow};
     for (const auto& p : paths) {
         const RegionFlagOverrides none;
         const auto ia = sa.regionFlags.find(p), ib = sb.regionFlags.find(p);
         const RegionFlagOverrides& fa = ia == sa.regionFlags.end() ? none : ia->second;
         const RegionFlagOverrides& fb = ib == sb.regionFlags.end() ? none : ib->second;
-        for (int i = 0; i < 4; ++i)
-            if (fa.*fields[i] != fb.*fields[i]) {
-                std::printf("regions/%s/%s  %s  →  %s\n", p.c_str(), names[i], flagText(fa.*fields[i]).c_str(),
-                            flagText(fb.*fields[i]).c_str());
+        for (const RegionFlagInfo& f : kRegionFlagInfo)
+            if (fa.*f.field != fb.*f.field) {
+                std::printf("regions/%s/%s  %s  →  %s\n", p.c_str(), std::string(f.key).c_str(),
+                            flagText(fa.*f.field).c_str(), flagText(fb.*f.field).c_str());
                 ++differences;
             }
     }

@@ -277,7 +277,8 @@ Action addRenderCommand(CLI::App& app) {
     cmd->add_option(
            "--refine", o->refine,
            "Progressive refinement: average up to N frames with new sample rotations until the estimated "
-           "error of blurred visibility and shadow is <= 0.002 (1: one frame)")
+           "error of blurred visibility and shadow is <= " + formatParameterNumber(kRefineTolerance) +
+               " (1: one frame)")
         ->capture_default_str()
         ->check(CLI::Range(1, 4096));
     cmd->add_option("--stats", o->stats, "Write frame statistics (device, per-pass ms, memory) as JSON");

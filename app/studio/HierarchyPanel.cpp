@@ -13,21 +13,7 @@
 namespace semshade::studio {
 namespace {
 
-const char* shortFlag(RegionFlag f) {
-    switch (f) {
-    case RegionFlag::CastsOcclusion:
-        return "CO";
-    case RegionFlag::ReceivesOcclusion:
-        return "RO";
-    case RegionFlag::CastsShadow:
-        return "CS";
-    case RegionFlag::ReceivesShadow:
-        return "RS";
-    case RegionFlag::Visible:
-        return "V";
-    }
-    return "";
-}
+const char* shortFlag(RegionFlag f) { return regionFlagInfo(f).column.data(); }
 
 void setFlag(StudioApp& app, int node, RegionFlag f, std::optional<bool> value) {
     Settings next = app.settings();

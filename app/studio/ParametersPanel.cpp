@@ -39,12 +39,11 @@ std::string fmtWithUnit(const char* number, std::string_view unit) {
 
 // One widget; edits `next` and returns whether the value changed this frame.
 bool widget(const ParamDef& def, Settings& next, const std::string& label, StudioApp& app) {
-    void* field = def.field(next);
     const float fmin = float(def.min), fmax = float(def.max);
     const ImGuiSliderFlags clamp = ImGuiSliderFlags_AlwaysClamp;
     switch (def.kind) {
     case ParamKind::Float: {
-        float* v = static_cast<float*>(field);
+        float* v = &def.ref<float>(next);
         const std::string fmt = fmtWithUnit("%.4g", def.unit);
         if (def.max - def.min <= 64.0)
             return ImGui::SliderFloat(label.c_str(), v, fmin, fmax, fmt.c_str(), clamp);
@@ -52,24 +51,24 @@ bool widget(const ParamDef& def, Settings& next, const std::string& label, Studi
         return ImGui::DragFloat(label.c_str(), v, speed, fmin, fmax, fmt.c_str(), clamp);
     }
     case ParamKind::Int: {
-        int* v = static_cast<int*>(field);
+        int* v = &def.ref<int>(next);
         const std::string fmt = fmtWithUnit("%d", def.unit);
         if (def.max - def.min <= 256.0)
             return ImGui::SliderInt(label.c_str(), v, int(def.min), int(def.max), fmt.c_str(), clamp);
         return ImGui::DragInt(label.c_str(), v, 1.0f, int(def.min), int(def.max), fmt.c_str(), clamp);
     }
     case ParamKind::Bool:
-        return ImGui::Checkbox(label.c_str(), static_cast<bool*>(field));
+        return ImGui::Checkbox(label.c_str(), &def.ref<bool>(next));
     case ParamKind::Enum: {
-        int* v = static_cast<int*>(field); // every Enum field is an int-sized scoped enum
+        const int v = def.enumIndex(next);
         bool changed = false;
-        const std::string current(def.enumNames[size_t(std::clamp(*v, 0, int(def.enumNames.size()) - 1))]);
+        const std::string current(def.enumNames[size_t(std::clamp(v, 0, int(def.enumNames.size()) - 1))]);
         if (ImGui::BeginCombo(label.c_str(), current.c_str())) {
             for (size_t i = 0; i < def.enumNames.size(); ++i) {
                 const std::string name(def.enumNames[i]);
-                if (ImGui::Selectable(name.c_str(), int(i) == *v)) {
-                    changed = *v != int(i);
-                    *v = int(i);
+                if (ImGui::Selectable(name.c_str(), int(i) == v)) {
+                    changed = v != int(i);
+                    def.setEnumIndex(next, int(i));
                 }
             }
             ImGui::EndCombo();
@@ -77,7 +76,7 @@ bool widget(const ParamDef& def, Settings& next, const std::string& label, Studi
         return changed;
     }
     case ParamKind::Color: {
-        auto* c = static_cast<std::array<float, 3>*>(field);
+        Rgb* c = &def.ref<Rgb>(next);
         const bool changed =
             ImGui::ColorEdit3(label.c_str(), c->data(), ImGuiColorEditFlags_Float | ImGuiColorEditFlags_HDR);
         for (float& x : *c)
@@ -85,7 +84,7 @@ bool widget(const ParamDef& def, Settings& next, const std::string& label, Studi
         return changed;
     }
     case ParamKind::Direction: {
-        auto* d = static_cast<std::array<float, 3>*>(field);
+        Rgb* d = &def.ref<Rgb>(next);
         return ImGui::DragFloat3(label.c_str(), d->data(), 0.01f, fmin, fmax, "%.2f", clamp);
     }
     case ParamKind::FloatList:
@@ -141,11 +140,9 @@ void parameterRow(const ParamDef& def, StudioApp& app, size_t prefixLen) {
 
 void qualityAndDevice(StudioApp& app) {
     ImGui::TextUnformatted("quality");
-    static const std::array<std::pair<const char*, Quality>, 4> levels = {{{"low", Quality::Low},
-                                                                           {"medium", Quality::Medium},
-                                                                           {"high", Quality::High},
-                                                                           {"ultra", Quality::Ultra}}};
-    for (const auto& [name, q] : levels) {
+    for (size_t i = 0; i < std::size(kQualityNames); ++i) {
+        const char* name = kQualityNames[i].data(); // string literals of shared/schema.h
+        const Quality q = Quality(i);
         ImGui::SameLine();
         if (ImGui::SmallButton(name)) {
             Settings next = app.settings();
@@ -170,7 +167,8 @@ void qualityAndDevice(StudioApp& app) {
         app.progressive.tolerance = double(tol);
     if (ImGui::IsItemHovered())
         ImGui::SetTooltip("Stop refining once the estimated RMS standard error of visibility and shadow\n"
-                          "(over covered pixels) is at most this (0.002: half an 8-bit step)");
+                          "(over covered pixels) is at most this (%g: half an 8-bit step)",
+                          kRefineTolerance);
     const auto devices = app.worker().devices();
     const std::string current = app.worker().deviceName().empty() ? "(default)" : app.worker().deviceName();
     if (ImGui::BeginCombo("device", current.c_str())) {

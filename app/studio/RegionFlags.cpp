@@ -9,74 +9,6 @@
 
 namespace semshade::studio {
 
-const char* flagKey(RegionFlag f) {
-    switch (f) {
-    case RegionFlag::CastsOcclusion:
-        return "casts_occlusion";
-    case RegionFlag::ReceivesOcclusion:
-        return "receives_occlusion";
-    case RegionFlag::CastsShadow:
-        return "casts_shadow";
-    case RegionFlag::ReceivesShadow:
-        return "receives_shadow";
-    case RegionFlag::Visible:
-        return "visible";
-    }
-    return "";
-}
-
-const char* flagLabel(RegionFlag f) {
-    switch (f) {
-    case RegionFlag::CastsOcclusion:
-        return "casts occlusion";
-    case RegionFlag::ReceivesOcclusion:
-        return "receives occlusion";
-    case RegionFlag::CastsShadow:
-        return "casts shadow";
-    case RegionFlag::ReceivesShadow:
-        return "receives shadow";
-    case RegionFlag::Visible:
-        return "visible";
-    }
-    return "";
-}
-
-uint32_t flagBit(RegionFlag f) {
-    switch (f) {
-    case RegionFlag::CastsOcclusion:
-        return SEMSHADE_FLAG_CASTS_OCCLUSION;
-    case RegionFlag::ReceivesOcclusion:
-        return SEMSHADE_FLAG_RECEIVES_OCCLUSION;
-    case RegionFlag::CastsShadow:
-        return SEMSHADE_FLAG_CASTS_SHADOW;
-    case RegionFlag::ReceivesShadow:
-        return SEMSHADE_FLAG_RECEIVES_SHADOW;
-    case RegionFlag::Visible:
-        return SEMSHADE_FLAG_VISIBLE;
-    }
-    return 0;
-}
-
-std::optional<bool>& flagField(RegionFlagOverrides& o, RegionFlag f) {
-    switch (f) {
-    case RegionFlag::CastsOcclusion:
-        return o.castsOcclusion;
-    case RegionFlag::ReceivesOcclusion:
-        return o.receivesOcclusion;
-    case RegionFlag::CastsShadow:
-        return o.castsShadow;
-    case RegionFlag::Visible:
-        return o.visible;
-    case RegionFlag::ReceivesShadow:
-        break;
-    }
-    return o.receivesShadow;
-}
-
-std::optional<bool> flagField(const RegionFlagOverrides& o, RegionFlag f) {
-    return flagField(const_cast<RegionFlagOverrides&>(o), f);
-}
-
 std::optional<bool> ownFlag(const Settings& s, const std::string& path, RegionFlag f) {
     const auto it = s.regionFlags.find(path);
     return it == s.regionFlags.end() ? std::nullopt : flagField(it->second, f);
@@ -107,10 +39,7 @@ std::vector<size_t> instancesPerNode(const Scene& scene, bool includeDescendants
 
 int paintNode(const Scene& scene, uint32_t instance, int level) {
     if (instance >= scene.instances.size()) return -1;
-    int node = int(scene.instances[instance].node);
-    while (node >= 0 && scene.nodes[size_t(node)].depth > level)
-        node = scene.nodes[size_t(node)].parent;
-    return node;
+    return scene.ancestorAtDepth(int(scene.instances[instance].node), level);
 }
 
 std::optional<uint32_t> instanceAt(const io::Image& id, int x, int y) {

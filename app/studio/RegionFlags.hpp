@@ -15,20 +15,19 @@
 
 namespace semshade::studio {
 
-enum class RegionFlag { CastsOcclusion, ReceivesOcclusion, CastsShadow, ReceivesShadow, Visible };
-constexpr std::array<RegionFlag, 5> kRegionFlags = {RegionFlag::CastsOcclusion, RegionFlag::ReceivesOcclusion,
-                                                    RegionFlag::CastsShadow, RegionFlag::ReceivesShadow,
-                                                    RegionFlag::Visible};
+// The flags, their keys, labels and bits: SEMSHADE_REGION_FLAGS in kernels/shared/schema.h.
+using semshade::kRegionFlags;
+using semshade::RegionFlag;
 
 /// The preset key ("casts_occlusion", ..., "visible").
-const char* flagKey(RegionFlag f);
-/// Short UI label ("casts occl.", ...).
-const char* flagLabel(RegionFlag f);
+inline const char* flagKey(RegionFlag f) { return regionFlagInfo(f).key.data(); }
+/// UI label ("casts occlusion", ...).
+inline const char* flagLabel(RegionFlag f) { return regionFlagInfo(f).label.data(); }
 /// SEMSHADE_FLAG_* bit of the flag.
-uint32_t flagBit(RegionFlag f);
+inline uint32_t flagBit(RegionFlag f) { return regionFlagInfo(f).bit; }
 
-std::optional<bool>& flagField(RegionFlagOverrides& o, RegionFlag f);
-std::optional<bool> flagField(const RegionFlagOverrides& o, RegionFlag f);
+inline std::optional<bool>& flagField(RegionFlagOverrides& o, RegionFlag f) { return o.*regionFlagInfo(f).field; }
+inline std::optional<bool> flagField(const RegionFlagOverrides& o, RegionFlag f) { return o.*regionFlagInfo(f).field; }
 
 /// The value set on this node's path itself (nullopt: inherited).
 std::optional<bool> ownFlag(const Settings& s, const std::string& path, RegionFlag f);

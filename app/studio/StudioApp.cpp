@@ -342,10 +342,7 @@ void StudioApp::setHighlight(int node, bool withDescendants) {
             under[i] =
                 int(i) == node || (scene_->nodes[i].parent >= 0 && under[size_t(scene_->nodes[i].parent)]);
         } else {
-            int a = int(i);
-            while (a >= 0 && scene_->nodes[size_t(a)].depth > paintLevel_)
-                a = scene_->nodes[size_t(a)].parent;
-            under[i] = a == node;
+            under[i] = scene_->ancestorAtDepth(int(i), paintLevel_) == node;
         }
     }
     // Whatever the scene's colours, the region stands out: everything else is dimmed, the

@@ -4,6 +4,7 @@
 #include "io/Image.hpp"
 #include "io/InputFile.hpp"
 #include "io/OutputSet.hpp"
+#include "io/Srgb.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -237,8 +238,9 @@ double keys(double t) {
 namespace fc {
 
 void rgbToLab(double r, double g, double b, double& L, double& A, double& B) {
-    const auto lin = [](double c) { return c >= 0.04045 ? std::pow((c + 0.055) / 1.055, 2.4) : c / 12.92; };
-    r = lin(r), g = lin(g), b = lin(b);
+    // The port's '>=' at 0.04045 and io's '<=' differ only at c == 0.04045 exactly, which no
+    // code k/255 is, and there by under 1e-9 (the two branches meet).
+    r = io::srgbToLinear(r), g = io::srgbToLinear(g), b = io::srgbToLinear(b);
     double X = 0.412453 * r + 0.357580 * g + 0.180423 * b;
     double Y = 0.212671 * r + 0.715160 * g + 0.072169 * b;
     double Z = 0.019334 * r + 0.119193 * g + 0.950227 * b;

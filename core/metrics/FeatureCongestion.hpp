@@ -34,7 +34,8 @@
 //     clamped to [0,1]; a single-channel image is used as grey RGB (the reference computes only
 //     contrast clutter for grey input); alpha is ignored and colour read as stored, not
 //     premultiplied (as the port's cv2.imread).
-//   - Lab uses the Python port's constants (6-digit sRGB matrix, Zn = 108.833, '>=' thresholds).
+//   - Lab uses the Python port's constants (6-digit sRGB matrix, Zn = 108.833, '>=' thresholds;
+//     the sRGB decode is io/Srgb.hpp's, whose '<=' no k/255 input tells apart).
 //     The MATLAB file's RGB2Lab has a 4-digit matrix, Zn = 108.883 and '>': −0.002% on the
 //     scalar of the README render and of a photograph.
 //   - Diagonal DOOG kernels use Keys cubic convolution (a = −0.5, zero outside), MATLAB's

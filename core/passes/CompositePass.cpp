@@ -1,6 +1,8 @@
 // CompositePass: lights, sRGB tables and the launch of kernels/composite.cl.
 #include "passes/CompositePass.hpp"
 
+#include "io/Srgb.hpp"
+
 #include "shared/composite_types.h"
 
 #include <cmath>
@@ -26,7 +28,7 @@ CompositePass::CompositePass(cl::Context& ctx) : ctx_(ctx) {
     std::vector<float> encode(255);
     // Linear value of the sRGB midpoint between codes k and k+1: exact round-to-nearest in
     // the encoded domain.
-    for (int k = 0; k < 255; ++k) encode[k] = float(decodeSrgb((k + 0.5) / 255.0));
+    for (int k = 0; k < 255; ++k) encode[k] = float(io::srgbToLinear((k + 0.5) / 255.0));
     // Code at the lower edge of each √x bucket (see kernels/composite.cl).
     std::vector<uint8_t> bucket(4096);
     for (int b = 0; b < 4096; ++b) {

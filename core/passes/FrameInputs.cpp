@@ -1,20 +1,34 @@
 // Buffer allocation shared by the passes and the host's sRGB decode table (FrameInputs.hpp).
 #include "passes/FrameInputs.hpp"
 
+#include "io/Srgb.hpp"
+
 #include <cmath>
 
 namespace semshade {
+
+SemshadeView shaderView(const Camera& c, const FrameSize& size) {
+    SemshadeView v{};
+    v.width = uint32_t(size.width);
+    v.height = uint32_t(size.height);
+    v.pitch = uint32_t(size.pitch);
+    v.orthographic = c.orthographic ? 1u : 0u;
+    const double half = c.orthographic ? c.orthoHalfHeight : c.tanHalfFovY;
+    v.sx = float(half * c.aspect);
+    v.sy = float(half);
+    v.nearZ = float(c.nearClip);
+    return v;
+}
 
 void ensureBuffer(cl::Context& ctx, cl::Buffer& b, size_t bytes) {
     if (b.get() && b.bytes == bytes) return;
     b = ctx.createBuffer(bytes);
 }
 
-double decodeSrgb(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
 
 std::vector<float> srgbDecodeTable() {
     std::vector<float> decode(256);
-    for (int k = 0; k < 256; ++k) decode[size_t(k)] = float(decodeSrgb(k / 255.0));
+    for (int k = 0; k < 256; ++k) decode[size_t(k)] = float(io::srgbToLinear(k / 255.0));
     return decode;
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "passes/GBuffer.hpp"
+#include "render/Camera.hpp"
 #include "shared/view.h"
 
 #include <cstdint>
@@ -31,11 +32,14 @@ struct FrameInputs {
     uint32_t plane() const { return uint32_t(gbuffer.size.plane()); }
 };
 
+/// The one encoding of a camera at a frame size that every kernel gets (kernels/shared/view.h):
+/// extent, pitch, projection half-extents in float, near plane. The G-buffer's rays and the
+/// shading passes' reconstruction from depth use the same floats.
+SemshadeView shaderView(const Camera& camera, const FrameSize& size);
+
 /// Allocates `b` with `bytes` unless it already has exactly that size.
 void ensureBuffer(cl::Context& ctx, cl::Buffer& b, size_t bytes);
 
-/// IEC 61966-2-1 sRGB decode of code/255, in double.
-double decodeSrgb(double c);
 /// Linear value of each 8-bit sRGB code, rounded once from double: the kernels' albedo decode
 /// (a gather from 256 floats; pow per channel and sample dominated the bounce pass).
 std::vector<float> srgbDecodeTable();

@@ -1,6 +1,8 @@
 // GBufferPass: host culling, LOD choice, chunking, and the transform, bin and shade launches of gbuffer.cl.
 #include "passes/GBufferPass.hpp"
 
+#include "passes/FrameInputs.hpp"
+
 #include "scene/MortonOrder.hpp"
 #include "shared/gbuffer_types.h"
 
@@ -211,8 +213,8 @@ void GBufferPass::makeChunks(const Camera& cam, const SemshadeGBufferParams& P) 
             u = (cam.orthographic ? c.x : c.x / c.z) / sx;
             w = (cam.orthographic ? c.y : c.y / c.z) / sy;
         }
-        const double px = std::clamp((u + 1.0) * 0.5 * P.width, 0.0, P.width - 1.0);
-        const double py = std::clamp((1.0 - w) * 0.5 * P.height, 0.0, P.height - 1.0);
+        const double px = std::clamp((u + 1.0) * 0.5 * P.view.width, 0.0, P.view.width - 1.0);
+        const double py = std::clamp((1.0 - w) * 0.5 * P.view.height, 0.0, P.view.height - 1.0);
         const double slice = std::clamp(std::floor((c.z - P.sliceZ0) / P.sliceDepth), 0.0, P.slices - 1.0);
         const size_t tile = size_t(py) / SEMSHADE_TILE * P.tilesX + size_t(px) / SEMSHADE_TILE;
         key_[v] = uint32_t(tile * P.slices + size_t(slice));
@@ -243,17 +245,15 @@ GBufferStats GBufferPass::render(const Camera& cam, const FrameSize& size, GBuff
     out.allocate(ctx_, size);
 
     SemshadeGBufferParams P{};
-    P.width = uint32_t(size.width);
-    P.height = uint32_t(size.height);
-    P.pitch = uint32_t(size.pitch);
+    P.view = shaderView(cam, size);
+    // The G-buffer has always cast its rays with sx rounded as float(half) · float(aspect),
+    // where shaderView rounds half · aspect once: the two may differ by one ulp, and the
+    // images depend on it, so the G-buffer keeps its rounding.
+    const double half = cam.orthographic ? cam.orthoHalfHeight : cam.tanHalfFovY;
+    P.view.sx = float(half) * float(cam.aspect);
     P.tilesX = uint32_t(size.pitch / SEMSHADE_TILE);
     P.tilesY = uint32_t(size.paddedHeight / SEMSHADE_TILE);
     P.slices = kSlices;
-    P.orthographic = cam.orthographic ? 1u : 0u;
-    P.tanHalfFovY = float(cam.tanHalfFovY);
-    P.orthoHalfHeight = float(cam.orthoHalfHeight);
-    P.aspect = float(cam.aspect);
-    P.nearZ = float(cam.nearClip);
 
     const auto hostStart = std::chrono::steady_clock::now();
     GBufferStats stats;

@@ -3,7 +3,7 @@
 
 #include "io/DidYouMean.hpp"
 #include "io/InputFile.hpp"
-#include "passes/FrameInputs.hpp"
+#include "io/Srgb.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -13,20 +13,30 @@
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
+#include <utility>
 
 namespace semshade {
 namespace {
 
-#define FIELD(member) [](Settings& s) -> void* { return &s.member; }
+template <class T> ParamField access(T& (*ref)(Settings&), const T& (*read)(const Settings&)) {
+    return FieldAccess<T>{ref, read};
+}
+// A row's field: writer and reader of Settings::member, typed by the member's own type.
+#define FIELD(member)                                                                                        \
+    access<std::remove_cvref_t<decltype(std::declval<Settings&>().member)>>(                                 \
+        [](Settings& s) -> auto& { return s.member; }, [](const Settings& s) -> const auto& { return s.member; })
+
+template <class E> std::vector<std::string_view> namesOf() {
+    const auto names = enumNames<E>();
+    return {names.begin(), names.end()};
+}
 
 std::vector<ParamDef> buildTable() {
     using K = ParamKind;
-    const std::vector<std::string_view> modes = {"semantic", "ssdo", "ssao", "flat"};
-    const std::vector<std::string_view> tones = {"aces", "reinhard", "linear"};
+    static const std::string modeHelp = shadingModeHelp(); // the table holds views of it
     return {
-        {"shading.mode", K::Enum, 0, 0, "", "semantic: hierarchy-aware SSDO; ssdo: same without the region test; "
-         "ssao: scalar AO multiplied onto the lighting; flat: no occlusion or shadows", modes, FIELD(mode),
-         "--shading"},
+        {"shading.mode", K::Enum, 0, 0, "", modeHelp, namesOf<ShadingMode>(), FIELD(mode), "--shading"},
         {"levels.thresholds", K::FloatList, 0, 1e9, "Å", "Camera-to-scene-centre distances, descending, one per "
          "level; between two, both region sets are blended; empty: derived from the scene radius", {},
          FIELD(thresholds), {}, /*strictlyDescending=*/true},
@@ -96,7 +106,7 @@ std::vector<ParamDef> buildTable() {
         {"light.back.color", K::Color, 0, 16, "linear RGB", "Back light colour", {}, FIELD(back.color)},
         {"light.back.intensity", K::Float, 0, 64, "", "Back light intensity", {}, FIELD(back.intensity)},
         {"image.exposure", K::Float, -16, 16, "stops", "Exposure before tone mapping", {}, FIELD(exposure)},
-        {"image.tone_mapping", K::Enum, 0, 0, "", "Tone curve", tones, FIELD(toneMapping)},
+        {"image.tone_mapping", K::Enum, 0, 0, "", "Tone curve", namesOf<ToneMapping>(), FIELD(toneMapping)},
         {"image.background", K::Color, 0, 16, "linear RGB", "Background colour", {}, FIELD(backgroundColor)},
     };
 }
@@ -134,7 +144,7 @@ std::array<float, 3> parseHexColor(const ParamDef& p, const std::string& text) {
         throw std::invalid_argument(std::string(p.name) + ": '" + io::quoteForMessage(text) + "' is not #rrggbb or r,g,b (linear)");
     std::array<float, 3> v{};
     for (int i = 0; i < 3; ++i)
-        v[size_t(i)] = float(decodeSrgb(std::stoi(text.substr(size_t(1 + 2 * i), 2), nullptr, 16) / 255.0));
+        v[size_t(i)] = float(io::srgbToLinear(std::stoi(text.substr(size_t(1 + 2 * i), 2), nullptr, 16) / 255.0));
     return v;
 }
 
@@ -157,6 +167,8 @@ std::string derivedFlag(std::string_view name) {
     return f;
 }
 } // namespace
+
+std::string formatParameterNumber(double v) { return formatNumber(v); }
 
 std::string ParamDef::flag() const { return shortFlag.empty() ? derivedFlag(name) : std::string(shortFlag); }
 
@@ -192,32 +204,66 @@ std::string ParamDef::rangeText() const {
     return r;
 }
 
-void ParamDef::set(Settings& s, const std::string& text) const {
-    void* f = field(s);
+int ParamDef::enumIndex(const Settings& s) const {
+    return std::visit(
+        [&](const auto& access) -> int {
+            using T = std::remove_cvref_t<decltype(access.read(s))>;
+            if constexpr (std::is_enum_v<T>) return int(access.read(s));
+            else throw std::logic_error(std::string(name) + " is not an enum parameter");
+        },
+        field);
+}
+
+void ParamDef::setEnumIndex(Settings& s, int index) const {
+    std::visit(
+        [&](const auto& access) {
+            using T = std::remove_cvref_t<decltype(access.read(s))>;
+            if constexpr (std::is_enum_v<T>) access.ref(s) = T(index);
+            else throw std::logic_error(std::string(name) + " is not an enum parameter");
+        },
+        field);
+}
+
+bool ParamDef::fieldMatchesKind() const {
     switch (kind) {
-    case ParamKind::Float: *static_cast<float*>(f) = float(parseDouble(*this, text)); return;
+    case ParamKind::Float: return std::holds_alternative<FieldAccess<float>>(field);
+    case ParamKind::Int: return std::holds_alternative<FieldAccess<int>>(field);
+    case ParamKind::Bool: return std::holds_alternative<FieldAccess<bool>>(field);
+    case ParamKind::Enum:
+        return std::holds_alternative<FieldAccess<ShadingMode>>(field) ||
+               std::holds_alternative<FieldAccess<ToneMapping>>(field);
+    case ParamKind::Color:
+    case ParamKind::Direction: return std::holds_alternative<FieldAccess<Rgb>>(field);
+    case ParamKind::FloatList: return std::holds_alternative<FieldAccess<std::vector<float>>>(field);
+    case ParamKind::IntList: return std::holds_alternative<FieldAccess<std::vector<int>>>(field);
+    }
+    return false;
+}
+
+void ParamDef::set(Settings& s, const std::string& text) const {
+    switch (kind) {
+    case ParamKind::Float: ref<float>(s) = float(parseDouble(*this, text)); return;
     case ParamKind::Int: {
         const double v = parseDouble(*this, text);
         if (v != std::floor(v)) throw std::invalid_argument(std::string(name) + ": " + io::quoteForMessage(text) + " is not an integer");
-        *static_cast<int*>(f) = int(v);
+        ref<int>(s) = int(v);
         return;
     }
     case ParamKind::Bool:
-        if (text == "true" || text == "1" || text == "on") *static_cast<bool*>(f) = true;
-        else if (text == "false" || text == "0" || text == "off") *static_cast<bool*>(f) = false;
+        if (text == "true" || text == "1" || text == "on") ref<bool>(s) = true;
+        else if (text == "false" || text == "0" || text == "off") ref<bool>(s) = false;
         else throw std::invalid_argument(std::string(name) + ": '" + io::quoteForMessage(text) + "' is not one of " + rangeText());
         return;
     case ParamKind::Enum: {
         const auto it = std::find(enumNames.begin(), enumNames.end(), text);
         if (it == enumNames.end())
             throw std::invalid_argument(std::string(name) + ": '" + io::quoteForMessage(text) + "' is not one of " + rangeText());
-        // Every Enum field is an int-sized scoped enum.
-        *static_cast<int*>(f) = int(it - enumNames.begin());
+        setEnumIndex(s, int(it - enumNames.begin()));
         return;
     }
     case ParamKind::Color:
         if (!text.empty() && text[0] == '#') {
-            *static_cast<std::array<float, 3>*>(f) = parseHexColor(*this, text);
+            ref<Rgb>(s) = parseHexColor(*this, text);
             return;
         }
         [[fallthrough]];
@@ -231,7 +277,7 @@ void ParamDef::set(Settings& s, const std::string& text) const {
         if (kind == ParamKind::Direction &&
             std::sqrt(double(v[0]) * v[0] + double(v[1]) * v[1] + double(v[2]) * v[2]) < 1e-6)
             throw std::invalid_argument(std::string(name) + ": direction must not be zero");
-        *static_cast<std::array<float, 3>*>(f) = v;
+        ref<Rgb>(s) = v;
         return;
     }
     case ParamKind::FloatList: {
@@ -246,7 +292,7 @@ void ParamDef::set(Settings& s, const std::string& text) const {
                                             std::to_string(i) + " (" + io::quoteForMessage(parts[i]) +
                                             ") is not below element " + std::to_string(i - 1) + " (" +
                                             io::quoteForMessage(parts[i - 1]) + ")");
-        *static_cast<std::vector<float>*>(f) = v;
+        ref<std::vector<float>>(s) = v;
         return;
     }
     case ParamKind::IntList: {
@@ -256,33 +302,31 @@ void ParamDef::set(Settings& s, const std::string& text) const {
             if (d != std::floor(d)) throw std::invalid_argument(std::string(name) + ": " + io::quoteForMessage(part) + " is not an integer");
             v.push_back(int(d));
         }
-        *static_cast<std::vector<int>*>(f) = v;
+        ref<std::vector<int>>(s) = v;
         return;
     }
     }
 }
 
-std::string ParamDef::get(const Settings& cs) const {
-    Settings& s = const_cast<Settings&>(cs); // field() is shared by readers and writers
-    void* f = field(s);
+std::string ParamDef::get(const Settings& s) const {
     switch (kind) {
-    case ParamKind::Float: return formatNumber(*static_cast<float*>(f));
-    case ParamKind::Int: return std::to_string(*static_cast<int*>(f));
-    case ParamKind::Bool: return *static_cast<bool*>(f) ? "true" : "false";
-    case ParamKind::Enum: return std::string(enumNames.at(size_t(*static_cast<int*>(f))));
+    case ParamKind::Float: return formatNumber(read<float>(s));
+    case ParamKind::Int: return std::to_string(read<int>(s));
+    case ParamKind::Bool: return read<bool>(s) ? "true" : "false";
+    case ParamKind::Enum: return std::string(enumNames.at(size_t(enumIndex(s))));
     case ParamKind::Color:
     case ParamKind::Direction: {
-        const auto& v = *static_cast<std::array<float, 3>*>(f);
+        const Rgb& v = read<Rgb>(s);
         return formatNumber(v[0]) + "," + formatNumber(v[1]) + "," + formatNumber(v[2]);
     }
     case ParamKind::FloatList: {
         std::string out;
-        for (float x : *static_cast<std::vector<float>*>(f)) out += (out.empty() ? "" : ",") + formatNumber(x);
+        for (float x : read<std::vector<float>>(s)) out += (out.empty() ? "" : ",") + formatNumber(x);
         return out;
     }
     case ParamKind::IntList: {
         std::string out;
-        for (int x : *static_cast<std::vector<int>*>(f)) out += (out.empty() ? "" : ",") + std::to_string(x);
+        for (int x : read<std::vector<int>>(s)) out += (out.empty() ? "" : ",") + std::to_string(x);
         return out;
     }
     }
@@ -307,15 +351,8 @@ std::string closestParameterName(std::string_view name) {
 }
 
 void applyQuality(Settings& s, Quality q) {
-    // Chosen from `semshade bench accuracy` at 640x360 on the idle machine (README "Accuracy"):
-    // each level is a point of the measured image-error-vs-time front of the HIV views. At 8
-    // samples per radius the occlusion blur is the cheapest knob (low: blur 2); past medium,
-    // shadow march steps lower the image error more per millisecond than samples do (high:
-    // 128 steps); 64 samples cost 1.4x 32 for 0.3 % less error, so ultra stops at 32.
-    struct Level { int samples, bounceSamples, shadowSteps, occlusionBlur, bounceBlur, shadowBlur; };
-    static constexpr Level levels[] = {
-        {8, 4, 32, 2, 4, 2}, {8, 4, 32, 4, 4, 2}, {16, 8, 128, 4, 4, 2}, {32, 16, 128, 4, 4, 2}};
-    const Level& l = levels[int(q)];
+    // The levels and why they are what they are: SEMSHADE_QUALITY_LEVELS in shared/schema.h.
+    const QualityLevel& l = kQualityLevels[int(q)];
     s.samples = l.samples;
     s.bounceSamples = l.bounceSamples;
     s.shadowSteps = l.shadowSteps;
@@ -342,16 +379,10 @@ int previewExtent(const Settings& s, int full) {
 }
 
 Quality parseQuality(const std::string& name) {
-    if (name == "low") return Quality::Low;
-    if (name == "medium") return Quality::Medium;
-    if (name == "high") return Quality::High;
-    if (name == "ultra") return Quality::Ultra;
-    throw std::invalid_argument("--quality '" + name + "' is not one of {low|medium|high|ultra}");
+    if (const auto q = enumFromName<Quality>(name)) return *q;
+    throw std::invalid_argument("--quality '" + name + "' is not one of " + enumChoiceText<Quality>());
 }
 
-const char* toString(ShadingMode m) {
-    static const char* names[] = {"semantic", "ssdo", "ssao", "flat"};
-    return names[int(m)];
-}
+const char* toString(ShadingMode m) { return enumName(m).data(); } // names are string literals
 
 } // namespace semshade

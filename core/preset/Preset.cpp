@@ -92,12 +92,6 @@ Json valueJson(const ParamDef& def, const Settings& s) {
     }
 }
 
-const char* kFlagNames[] = {"casts_occlusion", "receives_occlusion", "casts_shadow", "receives_shadow", "visible"};
-std::optional<bool> RegionFlagOverrides::*kFlagFields[] = {
-    &RegionFlagOverrides::castsOcclusion, &RegionFlagOverrides::receivesOcclusion,
-    &RegionFlagOverrides::castsShadow, &RegionFlagOverrides::receivesShadow, &RegionFlagOverrides::visible};
-constexpr int kFlagCount = 5;
-
 void parseRegions(const nlohmann::json& regions, const std::string& where, Settings& s) {
     if (!regions.is_object()) throw std::invalid_argument(where + "/regions: expected an object keyed by hierarchy path");
     s.regionFlags.clear();
@@ -106,14 +100,10 @@ void parseRegions(const nlohmann::json& regions, const std::string& where, Setti
         if (!flags.is_object()) throw std::invalid_argument(at + ": expected an object of flags");
         RegionFlagOverrides o;
         for (const auto& [key, value] : flags.items()) {
-            int i = 0;
-            while (i < kFlagCount && key != kFlagNames[i]) ++i;
-            if (i == kFlagCount)
-                throw std::invalid_argument(at + "/" + key +
-                                            ": unknown flag (known: casts_occlusion, receives_occlusion, "
-                                            "casts_shadow, receives_shadow, visible)");
+            const std::optional<RegionFlag> flag = regionFlagFromKey(key);
+            if (!flag) throw std::invalid_argument(at + "/" + key + ": unknown flag (known: " + regionFlagKeyList() + ")");
             if (!value.is_boolean()) throw std::invalid_argument(at + "/" + key + ": expected true or false");
-            o.*kFlagFields[i] = value.get<bool>();
+            o.*regionFlagInfo(*flag).field = value.get<bool>();
         }
         s.regionFlags[path] = o;
     }
@@ -278,8 +268,8 @@ std::string presetToJson(const Settings& s) {
     entries.reserve(s.regionFlags.size());
     for (const auto& [path, o] : s.regionFlags) {
         Json flags = Json::object();
-        for (int i = 0; i < kFlagCount; ++i)
-            if (o.*kFlagFields[i]) flags[kFlagNames[i]] = *(o.*kFlagFields[i]);
+        for (const RegionFlagInfo& f : kRegionFlagInfo)
+            if (o.*f.field) flags[std::string(f.key)] = *(o.*f.field);
         entries.emplace_back(path, std::move(flags));
     }
     j["regions"] = std::move(regions);

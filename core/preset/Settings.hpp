@@ -4,6 +4,8 @@
 // (a test checks it).
 #pragma once
 
+#include "preset/Schema.hpp" // ShadingMode, ToneMapping, Quality, RegionFlagOverrides
+
 #include <array>
 #include <cmath>
 #include <map>
@@ -12,10 +14,6 @@
 #include <vector>
 
 namespace semshade {
-
-enum class ShadingMode { Semantic, Ssdo, Ssao, Flat };
-enum class ToneMapping { Aces, Reinhard, Linear };
-enum class Quality { Low, Medium, High, Ultra };
 
 using Rgb = std::array<float, 3>;
 using Vec3f = std::array<float, 3>;
@@ -35,14 +33,6 @@ struct LightSettings {
         if (!(len > 1e-12) || !std::isfinite(len)) return {0.0f, 0.0f, 0.0f};
         return {float(direction[0] / len), float(direction[1] / len), float(direction[2] / len)};
     }
-};
-
-/// Per-region flags; unset values inherit from the parent compartment (root default: true).
-struct RegionFlagOverrides {
-    std::optional<bool> castsOcclusion, receivesOcclusion, castsShadow, receivesShadow;
-    std::optional<bool> visible; ///< false: the compartment's instances are not drawn at all
-    bool empty() const { return !castsOcclusion && !receivesOcclusion && !castsShadow && !receivesShadow && !visible; }
-    bool operator==(const RegionFlagOverrides&) const = default;
 };
 
 /// A saved view: the camera looks at the scene centre from `distance` Å along `viewDir`.
@@ -140,6 +130,10 @@ struct Settings {
     /// Every field equal (the renderer restarts progressive refinement on any difference).
     bool operator==(const Settings&) const = default;
 };
+
+/// Progressive refinement's default bound on the estimated error of blurred visibility and
+/// shadow at which a resting view counts as converged: half an 8-bit step.
+constexpr double kRefineTolerance = 0.002;
 
 /// Sample counts, march steps and blur radii of a quality level.
 void applyQuality(Settings& s, Quality q);

@@ -5,6 +5,7 @@
 #include "shared/frame_layout.h"
 #include "shared/gbuffer_types.h"
 #include "shared/regions.h"
+#include "shared/view.h"
 
 #include <algorithm>
 #include <atomic>
@@ -428,8 +429,9 @@ ReferenceFrame ReferenceTracer::render(int width, int height, const ReferenceOpt
         for (int y; (y = nextRow.fetch_add(1)) < height; rowsDone.fetch_add(1)) {
             for (int x = 0; x < width; ++x) {
                 const size_t i = size_t(y) * width + x;
-                const double u = ((x + 0.5) * (2.0 / width) - 1.0) * sx;
-                const double vv = (1.0 - (y + 0.5) * (2.0 / height)) * sy;
+                // The kernels' pixel-centre rays (shared/view.h), in double.
+                const double u = SEMSHADE_PIXEL_U(double, x, width, sx);
+                const double vv = SEMSHADE_PIXEL_V(double, y, height, sy);
                 const glm::dvec3 origin = cam.orthographic ? glm::dvec3(u, vv, 0.0) : glm::dvec3(0.0);
                 const glm::dvec3 dir =
                     cam.orthographic ? glm::dvec3(0, 0, 1) : glm::normalize(glm::dvec3(u, vv, 1.0));

@@ -16,12 +16,6 @@
 
 namespace semshade {
 
-float srgbToLinear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
-float linearToSrgb(float c) {
-    c = std::clamp(c, 0.0f, 1.0f);
-    return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
-}
-
 // The screen-space effects and their buffers (occlusion, bounce, shadow, blurs).
 class ShadingPasses {
   public:
@@ -480,19 +474,6 @@ io::Image Renderer::readAov(const std::string& name) {
         unpad(ctx_.read<float>(*b, plane * planes), img.floats, planes);
     }
     return img;
-}
-
-SemshadeView shaderView(const Camera& c, const FrameSize& size) {
-    SemshadeView v{};
-    v.width = uint32_t(size.width);
-    v.height = uint32_t(size.height);
-    v.pitch = uint32_t(size.pitch);
-    v.orthographic = c.orthographic ? 1u : 0u;
-    const double half = c.orthographic ? c.orthoHalfHeight : c.tanHalfFovY;
-    v.sx = float(half * c.aspect);
-    v.sy = float(half);
-    v.nearZ = float(c.nearClip);
-    return v;
 }
 
 } // namespace semshade

@@ -4,6 +4,7 @@
 
 #include "graph/PassGraph.hpp"
 #include "io/Image.hpp"
+#include "io/Srgb.hpp"
 #include "passes/CompositePass.hpp"
 #include "passes/GBufferPass.hpp"
 #include "passes/LabelRegionsPass.hpp"
@@ -29,7 +30,7 @@ struct PassTiming {
 struct ProgressiveOptions {
     int maxFrames = 64;       ///< hard stop (64 frames × 16 samples = 1024 per radius and pixel)
     int minFrames = 4;        ///< frames before the error estimate is trusted
-    double tolerance = 0.002; ///< blurredError at which the estimate counts as converged (half an 8-bit step)
+    double tolerance = kRefineTolerance; ///< blurredError at which the estimate counts as converged
 };
 
 /// Where a progressive estimate stands after a frame.
@@ -135,12 +136,8 @@ class Renderer {
     } acc_;
 };
 
-/// sRGB transfer functions (IEC 61966-2-1).
-float srgbToLinear(float c);
-float linearToSrgb(float c);
-
-/// What the kernels know of a camera at a frame size (kernels/shared/view.h): extent, pitch,
-/// projection half-extents in float, near plane. Shared by the renderer and the accuracy bench.
-SemshadeView shaderView(const Camera& camera, const FrameSize& size);
+/// sRGB transfer functions (IEC 61966-2-1), defined once in io/Srgb.hpp.
+using io::linearToSrgb;
+using io::srgbToLinear;
 
 } // namespace semshade

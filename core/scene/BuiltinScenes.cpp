@@ -5,6 +5,7 @@
 #include "scene/SceneFile.hpp"
 #include "scene/SceneSource.hpp"
 #include "scene/StructureImport.hpp"
+#include "shared/schema.h"
 
 #include <charconv>
 #include <cmath>
@@ -21,6 +22,24 @@ template <typename T> std::string limitText(T v) {
     std::ostringstream o;
     o << v;
     return o.str();
+}
+
+using Kind = SceneRequest::Kind;
+
+struct SceneParam {
+    Kind kind;
+    std::string_view key, placeholder;
+    double min, max;
+    std::string_view help;
+};
+#define SEMSHADE_X_SCENE_PARAM(kind, key, placeholder, min, max, help) {Kind::kind, key, placeholder, min, max, help},
+constexpr SceneParam kSceneParams[] = {SEMSHADE_SCENE_PARAMS(SEMSHADE_X_SCENE_PARAM)};
+#undef SEMSHADE_X_SCENE_PARAM
+
+const SceneParam& sceneParam(Kind kind, std::string_view key) {
+    for (const SceneParam& p : kSceneParams)
+        if (p.kind == kind && p.key == key) return p;
+    throw std::logic_error("no scene parameter " + std::string(key) + " for this kind of scene");
 }
 
 template <typename T> T parseNumber(const SceneSpec& spec, const std::string& key, T fallback, T lo, T hi) {
@@ -41,13 +60,20 @@ template <typename T> T parseNumber(const SceneSpec& spec, const std::string& ke
     return value;
 }
 
-void rejectUnknown(const SceneSpec& spec, std::initializer_list<const char*> known) {
+// The parameter `key` of a `kind` scene, in its range from the schema (`fallback` if absent).
+template <typename T> T parseParam(const SceneSpec& spec, Kind kind, const std::string& key, T fallback) {
+    const SceneParam& p = sceneParam(kind, key);
+    return parseNumber<T>(spec, key, fallback, T(p.min), T(p.max));
+}
+
+void rejectUnknown(const SceneSpec& spec, Kind kind) {
     for (const auto& [key, value] : spec.params) {
         bool ok = false;
-        for (const char* k : known) ok = ok || key == k;
+        for (const SceneParam& p : kSceneParams) ok = ok || (p.kind == kind && key == p.key);
         if (!ok) {
             std::string list;
-            for (const char* k : known) list += std::string(list.empty() ? "" : ", ") + k;
+            for (const SceneParam& p : kSceneParams)
+                if (p.kind == kind) list += (list.empty() ? "" : ", ") + std::string(p.key);
             throw std::invalid_argument("scene " + io::quoteForMessage(spec.name) + ": unknown parameter '" +
                                         io::quoteForMessage(key, 40) +
                                         "' (known: " + (list.empty() ? "none" : list) + ")");
@@ -145,36 +171,50 @@ Scene makeSpheresScene(int atoms, uint32_t seed) {
     return s;
 }
 
-const char* const kSceneSpecHelp =
-    "Scene: builtin:hiv[?scale=F&seed=N&cut=0|1&plasma_atom_volume=V], builtin:sphere[?radius=R], "
-    "builtin:spheres[?atoms=N&seed=N], a scene .json, a cellPACK recipe .json[?partial=1], or a structure file "
-    "(.pdb, .ent, .cif, .mmcif, optionally .gz)[?model=N&assembly=N]";
+namespace {
+// "[?key=V&key=V]" of a kind's parameters.
+std::string paramSyntax(Kind kind) {
+    std::string out;
+    for (const SceneParam& p : kSceneParams)
+        if (p.kind == kind) out += (out.empty() ? "[?" : "&") + std::string(p.key) + "=" + std::string(p.placeholder);
+    return out.empty() ? out : out + "]";
+}
+std::string sceneSpecHelp() {
+    return "Scene: builtin:hiv" + paramSyntax(Kind::Hiv) + ", builtin:sphere" + paramSyntax(Kind::Sphere) +
+           ", builtin:spheres" + paramSyntax(Kind::Spheres) + ", a scene .json, a cellPACK recipe .json" +
+           paramSyntax(Kind::SceneFile) + ", or a structure file (.pdb, .ent, .cif, .mmcif, optionally .gz)" +
+           paramSyntax(Kind::Structure);
+}
+} // namespace
+
+const std::string kSceneSpecHelp = sceneSpecHelp();
+
+std::string_view sceneParamHelp(SceneRequest::Kind kind, std::string_view key) { return sceneParam(kind, key).help; }
 
 SceneRequest resolveSceneSpec(const std::string& text) {
     const SceneSpec spec = parseSceneSpec(text);
     SceneRequest r;
     r.name = spec.name;
     if (spec.name == "builtin:sphere") {
-        rejectUnknown(spec, {"radius"});
-        r.kind = SceneRequest::Kind::Sphere;
-        r.radius = parseNumber(spec, "radius", 10.0, 1e-3, 1e6);
+        r.kind = Kind::Sphere;
+        rejectUnknown(spec, r.kind);
+        r.radius = parseParam(spec, r.kind, "radius", r.radius);
         return r;
     }
     if (spec.name == "builtin:spheres") {
-        rejectUnknown(spec, {"atoms", "seed"});
-        r.kind = SceneRequest::Kind::Spheres;
-        r.atoms = parseNumber(spec, "atoms", 3000, 1, 50'000'000);
-        r.seed = parseNumber<uint32_t>(spec, "seed", 1u, 0u, 0xffffffffu);
+        r.kind = Kind::Spheres;
+        rejectUnknown(spec, r.kind);
+        r.atoms = parseParam(spec, r.kind, "atoms", r.atoms);
+        r.seed = parseParam(spec, r.kind, "seed", r.seed);
         return r;
     }
     if (spec.name == "builtin:hiv") {
-        rejectUnknown(spec, {"scale", "seed", "cut", "plasma_atom_volume"});
-        r.kind = SceneRequest::Kind::Hiv;
-        r.hiv.scale = parseNumber(spec, "scale", 1.0, 0.2, 2.0);
-        r.hiv.seed = parseNumber<uint32_t>(spec, "seed", 1u, 0u, 0xffffffffu);
-        r.hiv.cutaway = parseNumber(spec, "cut", 1, 0, 1) == 1;
-        r.hiv.plasmaAtomVolume =
-            parseNumber(spec, "plasma_atom_volume", r.hiv.plasmaAtomVolume, 10.0, 5000.0);
+        r.kind = Kind::Hiv;
+        rejectUnknown(spec, r.kind);
+        r.hiv.scale = parseParam(spec, r.kind, "scale", 1.0);
+        r.hiv.seed = parseParam(spec, r.kind, "seed", 1u);
+        r.hiv.cutaway = parseParam(spec, r.kind, "cut", 1) == 1;
+        r.hiv.plasmaAtomVolume = parseParam(spec, r.kind, "plasma_atom_volume", r.hiv.plasmaAtomVolume);
         return r;
     }
     const std::string quoted = io::quoteForMessage(spec.name);
@@ -182,16 +222,16 @@ SceneRequest resolveSceneSpec(const std::string& text) {
         throw std::invalid_argument("unknown built-in scene '" + quoted +
                                     "' (available: builtin:sphere, builtin:spheres, builtin:hiv)");
     if (isSceneFilePath(spec.name)) { // recipe.json?partial=1
-        rejectUnknown(spec, {"partial"});
-        r.kind = SceneRequest::Kind::SceneFile;
-        r.partial = parseNumber(spec, "partial", 0, 0, 1) == 1;
+        r.kind = Kind::SceneFile;
+        rejectUnknown(spec, r.kind);
+        r.partial = parseParam(spec, r.kind, "partial", 0) == 1;
         return r;
     }
     if (isStructureFilePath(spec.name)) { // file.cif?model=1&assembly=1
-        rejectUnknown(spec, {"model", "assembly"});
-        r.kind = SceneRequest::Kind::Structure;
-        r.structure.model = parseNumber(spec, "model", 1, 1, 1'000'000);
-        r.structure.assembly = parseNumber(spec, "assembly", 0, 0, 1'000'000);
+        r.kind = Kind::Structure;
+        rejectUnknown(spec, r.kind);
+        r.structure.model = parseParam(spec, r.kind, "model", 1);
+        r.structure.assembly = parseParam(spec, r.kind, "assembly", 0);
         return r;
     }
     std::error_code ec;

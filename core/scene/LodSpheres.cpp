@@ -2,6 +2,7 @@
 #include "scene/LodSpheres.hpp"
 
 #include "io/Progress.hpp"
+#include "io/Srgb.hpp"
 #include "scene/MortonOrder.hpp"
 
 #include <algorithm>
@@ -16,13 +17,11 @@ namespace {
 
 float linearOf(uint32_t c, int channel) {
     const float v = float(c >> (8 * channel) & 255u) / 255.0f;
-    return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+    return io::srgbToLinear(v);
 }
 
 uint32_t srgbByte(double linear) {
-    const double c = std::clamp(linear, 0.0, 1.0);
-    const double s = c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
-    return uint32_t(std::lround(s * 255.0));
+    return uint32_t(std::lround(io::linearToSrgb(linear) * 255.0));
 }
 
 // Centroids bucketed in a dense uniform grid over the atoms' box (compressed rows: cell

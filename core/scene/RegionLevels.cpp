@@ -79,9 +79,7 @@ LevelSelection RegionLevels::select(double d) const {
 uint32_t RegionLevels::instanceRegion(int level, uint32_t instance) const {
     if (level >= depth_ + 2) return kAtomLevel;
     if (level == depth_ + 1) return uint32_t(scene_.nodes.size()) + 1 + instance;
-    int node = int(scene_.instances[instance].node);
-    while (scene_.nodes[node].depth > level) node = scene_.nodes[node].parent;
-    return uint32_t(node) + 1;
+    return uint32_t(scene_.ancestorAtDepth(int(scene_.instances[instance].node), level)) + 1;
 }
 
 std::vector<uint32_t> resolveRegionFlags(const Scene& scene, const Settings& s,
@@ -104,14 +102,12 @@ std::vector<uint32_t> resolveRegionFlags(const Scene& scene, const Settings& s,
     for (size_t i = 0; i < scene.nodes.size(); ++i) {
         const int parent = scene.nodes[i].parent;
         const uint32_t inherited = parent < 0 ? kAllRegionFlags : resolved[parent];
-        const auto pick = [&](const std::optional<bool>& v, uint32_t bit) {
-            return v ? (*v ? bit : 0u) : (inherited & bit);
-        };
-        resolved[i] = pick(own[i].receivesOcclusion, SEMSHADE_FLAG_RECEIVES_OCCLUSION) |
-                      pick(own[i].receivesShadow, SEMSHADE_FLAG_RECEIVES_SHADOW) |
-                      pick(own[i].castsShadow, SEMSHADE_FLAG_CASTS_SHADOW) |
-                      pick(own[i].castsOcclusion, SEMSHADE_FLAG_CASTS_OCCLUSION) |
-                      pick(own[i].visible, SEMSHADE_FLAG_VISIBLE);
+        uint32_t bits = 0;
+        for (const RegionFlagInfo& f : kRegionFlagInfo) {
+            const std::optional<bool>& v = own[i].*f.field;
+            bits |= v ? (*v ? f.bit : 0u) : (inherited & f.bit);
+        }
+        resolved[i] = bits;
     }
     return resolved;
 }

@@ -39,7 +39,7 @@ class RegionLevels {
     /// Full region id of an instance at a compartment or molecule level (never 0); the atom
     /// level returns kAtomLevel (the kernel hashes instance and atom).
     uint32_t instanceRegion(int level, uint32_t instance) const;
-    static constexpr uint32_t kAtomLevel = 0xffffffffu;
+    static constexpr uint32_t kAtomLevel = SEMSHADE_ATOM_LEVEL;
 
   private:
     const Scene& scene_;
@@ -49,7 +49,7 @@ class RegionLevels {
 };
 
 /// Every SEMSHADE_FLAG_* bit: the top-level default (cast, receive, visible).
-constexpr uint32_t kAllRegionFlags = 31u;
+constexpr uint32_t kAllRegionFlags = SEMSHADE_ALL_REGION_FLAGS;
 
 /// SEMSHADE_FLAG_* of every hierarchy node after inheritance (unset → parent's; top-level
 /// defaults: everything on, visible included). Paths naming no node are returned in `unknownPaths`.

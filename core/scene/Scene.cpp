@@ -43,6 +43,11 @@ std::string Scene::path(int node) const {
     return p;
 }
 
+int Scene::ancestorAtDepth(int node, int depth) const {
+    while (node >= 0 && nodes[size_t(node)].depth > depth) node = nodes[size_t(node)].parent;
+    return node;
+}
+
 int Scene::findNode(const std::string& p) const {
     for (int i = 0; i < static_cast<int>(nodes.size()); ++i)
         if (path(i) == p) return i;

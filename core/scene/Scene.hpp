@@ -66,6 +66,9 @@ class Scene {
     int addNode(const std::string& nodeName, int parent = -1, PackedColor color = packColor(200, 200, 200));
     /// "virion/capsid" style path of a node.
     std::string path(int node) const;
+    /// The compartment that stands for `node` at semantic level `depth`: `node` itself when it
+    /// lies at most that deep, else its ancestor at `depth` (-1 for a negative depth).
+    int ancestorAtDepth(int node, int depth) const;
     /// Node with this path, or -1.
     int findNode(const std::string& path) const;
     int maxDepth() const;

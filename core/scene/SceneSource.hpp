@@ -8,6 +8,7 @@
 
 #include <map>
 #include <string>
+#include <string_view>
 
 namespace semshade {
 
@@ -21,8 +22,9 @@ struct SceneSpec {
 /// Splits "builtin:spheres?count=3000&seed=7"; throws std::invalid_argument on malformed text.
 SceneSpec parseSceneSpec(const std::string& text);
 
-/// --help text of every scene spec and its parameters (what loadScene accepts); kept beside it.
-extern const char* const kSceneSpecHelp;
+/// --help text of every scene spec and its parameters (what loadScene accepts), made from
+/// SEMSHADE_SCENE_PARAMS (kernels/shared/schema.h) like the parser's ranges.
+extern const std::string kSceneSpecHelp;
 
 /// What a spec asks for, every parameter parsed and range-checked but nothing built or read
 /// (the scene-spec fuzz target stops here; loadScene goes on).
@@ -36,6 +38,10 @@ struct SceneRequest {
     StructureImportOptions structure; ///< Structure: model and assembly
     bool partial = false;             ///< SceneFile: a recipe may place fewer molecules (?partial=1)
 };
+
+/// The help text of a scene-spec parameter ("the N-th model (1-based; default 1)"); throws
+/// std::logic_error for a key the kind does not have.
+std::string_view sceneParamHelp(SceneRequest::Kind kind, std::string_view key);
 
 /// Resolves a spec; throws std::invalid_argument (one line, the spec quoted at most ~80
 /// characters) for malformed text, unknown scenes or parameters, bad numbers, or a path that

@@ -3,15 +3,7 @@
 #define SEMSHADE_COMPOSITE_TYPES_H
 
 #include "shared/cl_compat.h"
-
-#define SEMSHADE_MODE_SEMANTIC 0u
-#define SEMSHADE_MODE_SSDO 1u
-#define SEMSHADE_MODE_SSAO 2u
-#define SEMSHADE_MODE_FLAT 3u
-
-#define SEMSHADE_TONE_ACES 0u
-#define SEMSHADE_TONE_REINHARD 1u
-#define SEMSHADE_TONE_LINEAR 2u
+#include "shared/schema.h" /* SEMSHADE_MODE_*, SEMSHADE_TONE_* */
 
 /* Inputs present this frame (the pass graph culls the others). */
 #define SEMSHADE_HAS_OCCLUSION 1u

@@ -19,13 +19,7 @@
 #define SEMSHADE_FRAME_LAYOUT_H
 
 #include "shared/cl_compat.h"
-
-#define SEMSHADE_FLAG_RECEIVES_OCCLUSION 1u
-#define SEMSHADE_FLAG_RECEIVES_SHADOW 2u
-#define SEMSHADE_FLAG_CASTS_SHADOW 4u
-#define SEMSHADE_FLAG_CASTS_OCCLUSION 8u
-/* Host only: GBufferPass draws no instance of a compartment without it (never in a pixel's flags). */
-#define SEMSHADE_FLAG_VISIBLE 16u
+#include "shared/schema.h" /* SEMSHADE_FLAG_* */
 
 /* as_uint(FLT_MAX): background depth inside depthRegion. */
 #define SEMSHADE_FAR_DEPTH_BITS 0x7f7fffffu

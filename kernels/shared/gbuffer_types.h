@@ -4,6 +4,7 @@
 #define SEMSHADE_GBUFFER_TYPES_H
 
 #include "shared/cl_compat.h"
+#include "shared/view.h"
 
 /* Screen tiles are TILE×TILE pixels; buffers are padded to whole tiles, so every row of a
  * tile is a full LANES-wide vector store. */
@@ -50,16 +51,10 @@ typedef struct {
 SEMSHADE_STATIC_ASSERT(sizeof(SemshadeBinList) == 48, "BinList layout");
 
 typedef struct {
-    ss_uint width, height;   /* image size */
-    ss_uint pitch;           /* padded row length = tilesX * TILE */
+    SemshadeView view;       /* image size, pitch = tilesX * TILE, projection; view.nearZ clips hits */
     ss_uint tilesX, tilesY;
     ss_uint slices;          /* depth slices per tile for front-to-back early-out */
     ss_uint sphereSlots;     /* visible atoms: one dense slot each */
-    ss_uint orthographic;    /* 0 perspective, 1 orthographic */
-    ss_float tanHalfFovY;    /* perspective: ray y = ndcY * tanHalfFovY */
-    ss_float orthoHalfHeight;
-    ss_float aspect;         /* width / height */
-    ss_float nearZ;          /* hits with view z below this are clipped */
     ss_float sliceZ0;        /* near depth of slice 0 */
     ss_float sliceDepth;     /* depth extent of one slice */
     ss_float invSliceDepth;

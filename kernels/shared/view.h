@@ -17,22 +17,39 @@ typedef struct {
 } SemshadeView;
 SEMSHADE_STATIC_ASSERT(sizeof(SemshadeView) == 32, "View layout");
 
-/* Screen coordinate u of pixel-centre x (v of row y), in view units at depth 1 (or Å for ortho). */
+/* The one projection, as macros so that the kernels' lane vectors (floatL), host floats and
+ * the reference tracer's doubles all expand the same expression; T is the scalar type of the
+ * arithmetic. The kernels' images depend on these exact operation orders: change them only
+ * with the baseline images re-made.
+ *
+ * Screen coordinate u of pixel-centre x (v of row y), in view units at depth 1 (Å for ortho):
+ * a perspective ray has direction (u, v, 1), an orthographic one starts at (u, v, 0). */
+#define SEMSHADE_PIXEL_U(T, x, width, sx) ((((x) + (T)0.5) * ((T)2 / (T)(width)) - (T)1) * (sx))
+#define SEMSHADE_PIXEL_V(T, y, height, sy) (((T)1 - ((y) + (T)0.5) * ((T)2 / (T)(height))) * (sy))
+/* Continuous pixel coordinates (pixel centres at k + 0.5) of view-space (x, y) at inverse
+ * depth iz (1/z perspective, 1 orthographic), with halfW = W/2 and kx = halfW / sx (halfH,
+ * ky likewise) hoisted out of the caller's loop. Callers floor them to index a pixel. */
+#define SEMSHADE_SCREEN_X(halfW, kx, x, iz) ((halfW) + (x) * (iz) * (kx))
+#define SEMSHADE_SCREEN_Y(halfH, ky, y, iz) ((halfH) - (y) * (iz) * (ky))
+
+/* The same on one float, for host code and tests. Points at or behind the eye map far
+ * outside the image. */
 static inline ss_float semshade_pixel_u(const SemshadeView* v, ss_float x) {
-    return ((x + 0.5f) * (2.0f / (ss_float)v->width) - 1.0f) * v->sx;
+    return SEMSHADE_PIXEL_U(ss_float, x, v->width, v->sx);
 }
 static inline ss_float semshade_pixel_v(const SemshadeView* v, ss_float y) {
-    return (1.0f - (y + 0.5f) * (2.0f / (ss_float)v->height)) * v->sy;
+    return SEMSHADE_PIXEL_V(ss_float, y, v->height, v->sy);
 }
-/* Continuous pixel coordinates (pixel centres at k + 0.5) of a view-space point; callers
- * floor them to index a pixel. Points at or behind the eye map far outside the image. */
+static inline ss_float semshade_inverse_depth(const SemshadeView* v, ss_float z) {
+    return v->orthographic ? 1.0f : 1.0f / (z > 1e-6f ? z : 1e-6f);
+}
 static inline ss_float semshade_project_x(const SemshadeView* v, ss_float x, ss_float z) {
-    const ss_float u = v->orthographic ? x : x / (z > 1e-6f ? z : 1e-6f);
-    return (u / v->sx + 1.0f) * 0.5f * (ss_float)v->width;
+    const ss_float halfW = 0.5f * (ss_float)v->width;
+    return SEMSHADE_SCREEN_X(halfW, halfW / v->sx, x, semshade_inverse_depth(v, z));
 }
 static inline ss_float semshade_project_y(const SemshadeView* v, ss_float y, ss_float z) {
-    const ss_float w = v->orthographic ? y : y / (z > 1e-6f ? z : 1e-6f);
-    return (1.0f - w / v->sy) * 0.5f * (ss_float)v->height;
+    const ss_float halfH = 0.5f * (ss_float)v->height;
+    return SEMSHADE_SCREEN_Y(halfH, halfH / v->sy, y, semshade_inverse_depth(v, z));
 }
 
 #endif
