@@ -135,10 +135,7 @@ void StudioApp::setHighlight(int node, bool withDescendants) {
         if (withDescendants) {
             under[i] = int(i) == node || (scene.nodes[i].parent >= 0 && under[size_t(scene.nodes[i].parent)]);
         } else {
-            int a = int(i);
-            while (a >= 0 && scene.nodes[size_t(a)].depth > paintLevel_)
-                a = scene.nodes[size_t(a)].parent;
-            under[i] = a == node;
+            under[i] = scene.ancestorAtDepth(int(i), paintLevel_) == node;
         }
     }
     // Whatever the scene's colours, the region stands out: everything else is dimmed, the

@@ -1,7 +1,7 @@
 // The AOV table (Aovs.hpp) and the generic read-back of a graph resource into an io::Image.
 #include "render/Aovs.hpp"
 
-#include "render/Renderer.hpp"
+#include "io/Srgb.hpp"
 
 #include <stdexcept>
 
@@ -107,7 +107,7 @@ io::Image readAov(cl::Context& ctx, const FrameGraph& graph, const AovSpec& aov)
     for (size_t i = 0; i < img.pixelCount(); ++i)
         for (int c = 0; c < 3; ++c) {
             const float v = float(packed[i] >> (8 * c) & 255u) / 255.0f;
-            img.floats[i * 3 + size_t(c)] = aov.decode == AovSpec::Decode::SrgbToLinear ? srgbToLinear(v) : v;
+            img.floats[i * 3 + size_t(c)] = aov.decode == AovSpec::Decode::SrgbToLinear ? io::srgbToLinear(v) : v;
         }
     return img;
 }

@@ -13,11 +13,6 @@
 
 namespace semshade {
 
-float srgbToLinear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
-float linearToSrgb(float c) {
-    c = std::clamp(c, 0.0f, 1.0f);
-    return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
-}
 
 Renderer::Renderer(cl::Context& ctx, const Scene& scene)
     : ctx_(ctx), scene_(scene), nodes_(std::make_unique<FrameNodes>(ctx)), graph_(ctx) {
@@ -222,19 +217,6 @@ io::Image Renderer::readAov(const std::string& name) {
     const AovSpec* spec = findAov(name);
     if (!spec) throw std::invalid_argument("unknown buffer '" + name + "'");
     return semshade::readAov(ctx_, graph_, *spec);
-}
-
-SemshadeView shaderView(const Camera& c, const FrameSize& size) {
-    SemshadeView v{};
-    v.width = uint32_t(size.width);
-    v.height = uint32_t(size.height);
-    v.pitch = uint32_t(size.pitch);
-    v.orthographic = c.orthographic ? 1u : 0u;
-    const double half = c.orthographic ? c.orthoHalfHeight : c.tanHalfFovY;
-    v.sx = float(half * c.aspect);
-    v.sy = float(half);
-    v.nearZ = float(c.nearClip);
-    return v;
 }
 
 } // namespace semshade
