@@ -8,8 +8,8 @@
  * (s² / n with s² = M2 / (n − 1)) as its convergence criterion. One work-item per float;
  * `offset` selects a plane of a multi-plane buffer. */
 
-__kernel void accumulate_mean(__global float* mean, __global const float* frame, const uint offset, const float weight,
-                              const uint first) {
+__kernel void accumulate_mean(__global float* mean, __global const float* frame, const uint offset,
+                              const float weight, const uint first) {
     const size_t i = offset + get_global_id(0);
     const float x = frame[i];
     mean[i] = first ? x : mean[i] + (x - mean[i]) * weight;

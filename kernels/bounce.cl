@@ -9,15 +9,14 @@
  *     albedo_s (sRGB → linear) · E_s · F,    E_s = Σ_{key, fill, back} colour · max(0, n_s · l)
  *     F = A_s cosθ_s cosθ_r / (π d² + A_s),  A_s = π R² / M
  *
- * (albedo_s decoded through the host's 256-entry table; E_s: unshadowed Lambert, in the composite's units, no 1/π), if it may: its region is not 0
- * (it casts occlusion) and, with the region test, differs from the receiver's at the level;
- * levels k and k+1 are blended by weighting the contribution (1 − t) ok_k + t ok_k1, which
- * costs nothing since the geometric search is shared. A rejected sender still ends the search:
- * the direction is blocked, just not lit. F is evaluated as (A_s / (π d² + A_s)) ·
- * (cosθ_s cosθ_r), with the cosines from the unnormalised offset v (n·v)(−n_s·v)/|v|²: both
- * factors stay in [0, 1] and finite as d → 0. The sum over the M directions (not the mean:
- * A_s already splits the disc of radius R among them) times bounceStrength is written as
- * 3 planes of linear RGB; the composite multiplies by the receiver's albedo.
+ * (albedo_s decoded through the host's 256-entry table; E_s: unshadowed Lambert, in the composite's units, no
+ * 1/π), if it may: its region is not 0 (it casts occlusion) and, with the region test, differs from the
+ * receiver's at the level; levels k and k+1 are blended by weighting the contribution (1 − t) ok_k + t ok_k1,
+ * which costs nothing since the geometric search is shared. A rejected sender still ends the search: the
+ * direction is blocked, just not lit. F is evaluated as (A_s / (π d² + A_s)) · (cosθ_s cosθ_r), with the
+ * cosines from the unnormalised offset v (n·v)(−n_s·v)/|v|²: both factors stay in [0, 1] and finite as d → 0.
+ * The sum over the M directions (not the mean: A_s already splits the disc of radius R among them) times
+ * bounceStrength is written as 3 planes of linear RGB; the composite multiplies by the receiver's albedo.
  * Background, padding and pixels that do not receive occlusion get 0. */
 #include "shared/lanes.h"
 #include "shared/occlusion_types.h"

@@ -25,7 +25,8 @@ static float lambert(const SemshadeLight* l, float nx, float ny, float nz) {
 }
 static float tone(uint op, float x) {
     const float aces = semshade_tone_aces(x);
-    return op == SEMSHADE_TONE_ACES ? aces : (op == SEMSHADE_TONE_REINHARD ? x / (1.0f + x) : clamp(x, 0.0f, 1.0f));
+    return op == SEMSHADE_TONE_ACES ? aces
+                                    : (op == SEMSHADE_TONE_REINHARD ? x / (1.0f + x) : clamp(x, 0.0f, 1.0f));
 }
 
 __kernel void composite(const SemshadeCompositeParams P, __global const float* normal,
@@ -43,21 +44,23 @@ __kernel void composite(const SemshadeCompositeParams P, __global const float* n
     const float key = lambert(&P.key, nx, ny, nz) * (1.0f - P.shadowStrength * blocked);
     const float fill = lambert(&P.fill, nx, ny, nz), back = lambert(&P.back, nx, ny, nz);
     const bool occ = (P.inputs & SEMSHADE_HAS_OCCLUSION) != 0u;
-    const bool ssao = P.mode == SEMSHADE_MODE_SSAO, directional = occ && !ssao && P.mode != SEMSHADE_MODE_FLAT;
+    const bool ssao = P.mode == SEMSHADE_MODE_SSAO,
+               directional = occ && !ssao && P.mode != SEMSHADE_MODE_FLAT;
     const float v = (occ && ssao) ? occlusion[i + 3 * plane] : 1.0f;
     /* Unoccluded environment seen by the normal: ground → sky by its up component. */
     const float up = 0.5f + 0.5f * ny;
-#define SEMSHADE_CHANNEL(c)                                                                          \
-    {                                                                                                \
-        const float a = srgbDecode[(a8 >> (8 * c)) & 255u];                                          \
-        const float direct = key * P.key.radiance[c] + fill * P.fill.radiance[c] + back * P.back.radiance[c]; \
-        const float env = directional ? occlusion[i + c * plane] : mix(P.ground[c], P.sky[c], up);   \
-        float value = a * (direct + env) * v;                                                        \
-        if (P.inputs & SEMSHADE_HAS_BOUNCE) value += a * bounce[i + c * plane];                      \
-        value = bg ? P.background[c] : fmax(value, 0.0f);                                            \
-        composite[i + c * plane] = value;                                                            \
-        const float shown = bg ? value : tone(P.toneMapping, value * P.exposureScale);               \
-        packed |= encode_srgb8(srgbEncode, srgbBucket, shown) << (8 * c);                            \
+#define SEMSHADE_CHANNEL(c)                                                                                  \
+    {                                                                                                        \
+        const float a = srgbDecode[(a8 >> (8 * c)) & 255u];                                                  \
+        const float direct =                                                                                 \
+            key * P.key.radiance[c] + fill * P.fill.radiance[c] + back * P.back.radiance[c];                 \
+        const float env = directional ? occlusion[i + c * plane] : mix(P.ground[c], P.sky[c], up);           \
+        float value = a * (direct + env) * v;                                                                \
+        if (P.inputs & SEMSHADE_HAS_BOUNCE) value += a * bounce[i + c * plane];                              \
+        value = bg ? P.background[c] : fmax(value, 0.0f);                                                    \
+        composite[i + c * plane] = value;                                                                    \
+        const float shown = bg ? value : tone(P.toneMapping, value * P.exposureScale);                       \
+        packed |= encode_srgb8(srgbEncode, srgbBucket, shown) << (8 * c);                                    \
     }
     /* The background is a chosen display colour: not exposed or tone mapped. */
     uint packed = 0xff000000u;

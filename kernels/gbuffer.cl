@@ -97,8 +97,8 @@ static void sphere_rects(const SemshadeGBufferParams* P, floatL x, floatL y, flo
     fx1 = LANE_SEL(fx1, (floatL)(W - 1.0f), cut);
     fy1 = LANE_SEL(fy1, (floatL)(H - 1.0f), cut);
     /* Comparisons are false on NaN: such a lane is off screen. */
-    const intL on = (z + r >= P->view.nearZ) & (fx1 >= 0.0f) & (fy1 >= 0.0f) & (fx0 <= W - 1.0f) & (fy0 <= H - 1.0f) &
-                    (fx0 <= fx1) & (fy0 <= fy1);
+    const intL on = (z + r >= P->view.nearZ) & (fx1 >= 0.0f) & (fy1 >= 0.0f) & (fx0 <= W - 1.0f) &
+                    (fy0 <= H - 1.0f) & (fx0 <= fx1) & (fy0 <= fy1);
     *x0 = LANE_SEL((intL)(0xffff), CONVERT_INTL(fmax(fx0, 0.0f)), on);
     *y0 = LANE_SEL((intL)(0), CONVERT_INTL(fmax(fy0, 0.0f)), on);
     *x1 = LANE_SEL((intL)(0), CONVERT_INTL(fmin(fx1, W - 1.0f)), on);
@@ -227,11 +227,10 @@ __kernel void gbuffer_bin_fill(const SemshadeGBufferParams P, __global const Sem
  * (scalar stores into ten planes were a fifth of the shade time). */
 static void write_row(const SemshadeGBufferParams* P, __global const SemshadeChunk* chunks,
                       __global const float4* spheres, __global const SemshadeVisibleInstance* instances,
-                      __global const uint* atomColors, __global const uint* sphereAtom, uint plane,
-                      int x0, int y, floatL u, float v,
-                      floatL bestT, uintL bestIdx, __global float* position, __global float* normal,
-                      __global float* depth, __global uint* instanceId, __global uint* atomId,
-                      __global uint* albedo) {
+                      __global const uint* atomColors, __global const uint* sphereAtom, uint plane, int x0,
+                      int y, floatL u, float v, floatL bestT, uintL bestIdx, __global float* position,
+                      __global float* normal, __global float* depth, __global uint* instanceId,
+                      __global uint* atomId, __global uint* albedo) {
     const uint o = (uint)y * P->view.pitch + (uint)x0;
     const floatL zero = (floatL)(0.0f);
     const uintL bg = (uintL)(SEMSHADE_BACKGROUND);
@@ -298,9 +297,9 @@ static void write_row(const SemshadeGBufferParams* P, __global const SemshadeChu
 /* Bit l set where lane l of the mask is true. */
 static uint lane_bits(intL m) {
 #if SEMSHADE_LANES == 16
-    const uint16 b = as_uint16(m) & (uint16)(1u << 0, 1u << 1, 1u << 2, 1u << 3, 1u << 4, 1u << 5, 1u << 6, 1u << 7,
-                                             1u << 8, 1u << 9, 1u << 10, 1u << 11, 1u << 12, 1u << 13, 1u << 14,
-                                             1u << 15);
+    const uint16 b =
+        as_uint16(m) & (uint16)(1u << 0, 1u << 1, 1u << 2, 1u << 3, 1u << 4, 1u << 5, 1u << 6, 1u << 7,
+                                1u << 8, 1u << 9, 1u << 10, 1u << 11, 1u << 12, 1u << 13, 1u << 14, 1u << 15);
     const uint8 o8 = b.lo | b.hi;
     const uint4 o4 = o8.lo | o8.hi;
     const uint2 o2 = o4.lo | o4.hi;
@@ -316,9 +315,9 @@ __kernel void gbuffer_shade(const SemshadeGBufferParams P, __global const uint* 
                             __global const float4* spheres, __global const uint2* rects,
                             __global const SemshadeVisibleInstance* instances,
                             __global const uint* atomColors, __global const uint* sphereAtom,
-                            const uint plane, __global float* position,
-                            __global float* normal, __global float* depth, __global uint* instanceId,
-                            __global uint* atomId, __global uint* albedo) {
+                            const uint plane, __global float* position, __global float* normal,
+                            __global float* depth, __global uint* instanceId, __global uint* atomId,
+                            __global uint* albedo) {
     const int x0 = (int)get_global_id(0) * SEMSHADE_LANES;
     const int y0 = (int)get_global_id(1) * SHADE_ROWS;
     const int tile = (y0 / SEMSHADE_TILE) * (int)P.tilesX + x0 / SEMSHADE_TILE;
@@ -429,6 +428,6 @@ __kernel void gbuffer_shade(const SemshadeGBufferParams P, __global const uint* 
     }
 
     for (int row = 0; row < SHADE_ROWS; ++row)
-        write_row(&P, chunks, spheres, instances, atomColors, sphereAtom, plane, x0, y0 + row, u, vRow[row], bestT[row],
-                  bestEntry[row], position, normal, depth, instanceId, atomId, albedo);
+        write_row(&P, chunks, spheres, instances, atomColors, sphereAtom, plane, x0, y0 + row, u, vRow[row],
+                  bestT[row], bestEntry[row], position, normal, depth, instanceId, atomId, albedo);
 }

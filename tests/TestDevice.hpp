@@ -31,6 +31,8 @@ inline cl::Context& deviceWithLanes(int lanes) {
 }
 
 /// Both lane widths, wide first.
-inline std::vector<cl::Context*> bothLaneWidths() { return {&deviceWithLanes(16), &deviceWithLanes(1)}; }
+inline std::vector<cl::Context*> bothLaneWidths() {
+    return {&deviceWithLanes(16), &deviceWithLanes(1)};
+}
 
 } // namespace semshade::test

@@ -26,7 +26,9 @@ using test::HostFrame;
 using test::Primitive;
 
 /// The test device compiled for one lane per work-item (GPU-style code on PoCL).
-cl::Context& scalarDevice() { return test::deviceWithLanes(1); }
+cl::Context& scalarDevice() {
+    return test::deviceWithLanes(1);
+}
 
 /// Device buffers of one synthetic frame.
 struct Rig {

@@ -23,7 +23,9 @@ namespace {
 using test::HostFrame;
 using test::Primitive;
 
-std::vector<cl::Context*> contexts() { return test::bothLaneWidths(); }
+std::vector<cl::Context*> contexts() {
+    return test::bothLaneWidths();
+}
 
 struct Options {
     float t = 0.0f;

@@ -3,9 +3,8 @@
 // <build>/kernel-cache, the directory the build's warm-kernels step fills.
 #include "cl/CacheLocation.hpp"
 
-#include <gtest/gtest.h>
-
 #include <cstdlib>
+#include <gtest/gtest.h>
 #include <optional>
 #include <string>
 
@@ -43,8 +42,9 @@ TEST(CacheLocation, BuildTreeCacheUnlessTheEnvironmentNamesOne) {
     {
         ScopedEnv unset("SEMSHADE_CACHE_DIR", nullptr);
         ScopedEnv xdg("XDG_CACHE_HOME", "/nonexistent/xdg"); // the build tree comes first
-        EXPECT_EQ(std::filesystem::weakly_canonical(cl::defaultProgramCacheDirectory()),
-                  std::filesystem::weakly_canonical(std::filesystem::path(SEMSHADE_BINARY_DIR) / "kernel-cache"));
+        EXPECT_EQ(
+            std::filesystem::weakly_canonical(cl::defaultProgramCacheDirectory()),
+            std::filesystem::weakly_canonical(std::filesystem::path(SEMSHADE_BINARY_DIR) / "kernel-cache"));
     }
     ScopedEnv set("SEMSHADE_CACHE_DIR", "/tmp/elsewhere");
     EXPECT_EQ(cl::defaultProgramCacheDirectory(), std::filesystem::path("/tmp/elsewhere"));

@@ -6,11 +6,10 @@
 #include "metrics/FeatureCongestion.hpp"
 
 #include <OpenImageIO/imageio.h>
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <gtest/gtest.h>
 #include <random>
 #include <unistd.h>
 
@@ -19,7 +18,8 @@ namespace {
 
 std::vector<float> uniform(int w, int h, float r, float g, float b) {
     std::vector<float> px(size_t(w) * h * 3);
-    for (size_t i = 0; i < px.size(); i += 3) px[i] = r, px[i + 1] = g, px[i + 2] = b;
+    for (size_t i = 0; i < px.size(); i += 3)
+        px[i] = r, px[i + 1] = g, px[i + 2] = b;
     return px;
 }
 
@@ -27,7 +27,8 @@ std::vector<float> colourNoise(int w, int h, float amplitude, unsigned seed = 7)
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> u(-1.0f, 1.0f);
     std::vector<float> px(size_t(w) * h * 3);
-    for (float& v : px) v = std::clamp(0.5f + amplitude * u(rng), 0.0f, 1.0f);
+    for (float& v : px)
+        v = std::clamp(0.5f + amplitude * u(rng), 0.0f, 1.0f);
     return px;
 }
 
@@ -35,12 +36,14 @@ Plane randomPlane(int w, int h, unsigned seed) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     Plane p(w, h);
-    for (double& v : p.data) v = u(rng);
+    for (double& v : p.data)
+        v = u(rng);
     return p;
 }
 
 int reflect101(int i, int n) {
-    while (i < 0 || i >= n) i = i < 0 ? -i : 2 * (n - 1) - i;
+    while (i < 0 || i >= n)
+        i = i < 0 ? -i : 2 * (n - 1) - i;
     return i;
 }
 
@@ -53,7 +56,8 @@ TEST(ClutterUniform, RegularisersAloneGiveTheReferenceValue) {
         const auto px = uniform(97, 61, c[0], c[1], c[2]);
         const FeatureCongestion r = featureCongestion(97, 61, 3, px.data());
         EXPECT_NEAR(r.clutter, 1.248283, 1e-6) << c[0] << "," << c[1] << "," << c[2];
-        for (float v : r.map) ASSERT_NEAR(v, 1.248283f, 1e-5f);
+        for (float v : r.map)
+            ASSERT_NEAR(v, 1.248283f, 1e-5f);
     }
 }
 
@@ -74,7 +78,8 @@ TEST(ClutterFilters, SeparableReflectedEqualsDirect2D) {
     const Plane sep = fc::filterCols(fc::filterRows(in, kx), ky);
     std::vector<double> k2(ky.size() * kx.size());
     for (size_t i = 0; i < ky.size(); ++i)
-        for (size_t j = 0; j < kx.size(); ++j) k2[i * kx.size() + j] = ky[i] * kx[j];
+        for (size_t j = 0; j < kx.size(); ++j)
+            k2[i * kx.size() + j] = ky[i] * kx[j];
     const Plane lib2d = fc::filter2D(in, k2, int(kx.size()), int(ky.size()));
     const int rx = int(kx.size()) / 2, ry = int(ky.size()) / 2;
     for (int y = 0; y < in.height; ++y)
@@ -114,15 +119,18 @@ TEST(ClutterFilters, PyramidLevelOfConstantIsDoubled) {
     const Plane down = fc::pyramidDown(in);
     EXPECT_EQ(down.width, 11);
     EXPECT_EQ(down.height, 7);
-    for (double v : down.data) ASSERT_NEAR(v, 6.0, 1e-12); // binomial·√2 per axis
+    for (double v : down.data)
+        ASSERT_NEAR(v, 6.0, 1e-12); // binomial·√2 per axis
 }
 
 TEST(ClutterLab, MatchesIndependentlyComputedValues) {
     // Independent evaluation of the reference's formula (XYZ in [0,1] divided by 95.047 etc.).
     const auto ref = [](double r, double g, double b, double out[3]) {
         double c[3] = {r, g, b};
-        for (double& v : c) v = v > 0.04045 ? std::pow((v + 0.055) / 1.055, 2.4) : v / 12.92;
-        const double M[3][3] = {{0.412453, 0.357580, 0.180423}, {0.212671, 0.715160, 0.072169}, {0.019334, 0.119193, 0.950227}};
+        for (double& v : c)
+            v = v > 0.04045 ? std::pow((v + 0.055) / 1.055, 2.4) : v / 12.92;
+        const double M[3][3] = {
+            {0.412453, 0.357580, 0.180423}, {0.212671, 0.715160, 0.072169}, {0.019334, 0.119193, 0.950227}};
         const double white[3] = {95.047, 100.0, 108.833};
         double f[3];
         for (int i = 0; i < 3; ++i) {
@@ -131,7 +139,8 @@ TEST(ClutterLab, MatchesIndependentlyComputedValues) {
         }
         out[0] = 116 * f[1] - 16, out[1] = 500 * (f[0] - f[1]), out[2] = 200 * (f[1] - f[2]);
     };
-    const double samples[][3] = {{0, 0, 0}, {1, 1, 1}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.5, 0.25, 0.75}, {0.02, 0.9, 0.3}};
+    const double samples[][3] = {{0, 0, 0}, {1, 1, 1},         {1, 0, 0},       {0, 1, 0},
+                                 {0, 0, 1}, {0.5, 0.25, 0.75}, {0.02, 0.9, 0.3}};
     for (const auto& s : samples) {
         double e[3], L, A, B;
         ref(s[0], s[1], s[2], e);
@@ -163,7 +172,8 @@ TEST(ClutterInput, RgbaColourIsReadAsStoredNotPremultiplied) {
         OIIO::ImageSpec spec(4, 3, 4, OIIO::TypeDesc::UINT8);
         spec.attribute("oiio:UnassociatedAlpha", 1);
         std::vector<uint8_t> px(4 * 3 * 4);
-        for (size_t i = 0; i < px.size(); i += 4) px[i] = 204, px[i + 1] = 102, px[i + 2] = 51, px[i + 3] = 128;
+        for (size_t i = 0; i < px.size(); i += 4)
+            px[i] = 204, px[i + 1] = 102, px[i + 2] = 51, px[i + 3] = 128;
         ASSERT_TRUE(out->open(path.string(), spec));
         ASSERT_TRUE(out->write_image(OIIO::TypeDesc::UINT8, px.data()));
         ASSERT_TRUE(out->close());
@@ -179,7 +189,8 @@ TEST(ClutterInput, RgbaColourIsReadAsStoredNotPremultiplied) {
 }
 
 TEST(ClutterMap, IsWrittenAtomically) {
-    const auto dir = std::filesystem::temp_directory_path() / ("semshade_clutter_" + std::to_string(::getpid()));
+    const auto dir =
+        std::filesystem::temp_directory_path() / ("semshade_clutter_" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     const auto px = colourNoise(40, 30, 0.2f);
@@ -192,12 +203,14 @@ TEST(ClutterMap, IsWrittenAtomically) {
         EXPECT_EQ(back.height, 30);
         if (std::string(name) == "map.exr") {
             ASSERT_EQ(back.channelCount(), 1);
-            for (size_t i = 0; i < r.map.size(); ++i) ASSERT_FLOAT_EQ(back.floats[i], r.map[i]);
+            for (size_t i = 0; i < r.map.size(); ++i)
+                ASSERT_FLOAT_EQ(back.floats[i], r.map[i]);
         }
     }
     // Only the two targets: no temporary siblings left behind.
     int files = 0;
-    for (const auto& e : std::filesystem::directory_iterator(dir)) (void)e, ++files;
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+        (void)e, ++files;
     EXPECT_EQ(files, 2);
     // A failing write leaves the old file intact.
     const auto before = std::filesystem::file_size(dir / "map.exr");

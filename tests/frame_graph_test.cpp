@@ -5,9 +5,8 @@
 #include "render/Renderer.hpp"
 #include "scene/SceneSource.hpp"
 
-#include <gtest/gtest.h>
-
 #include <cstring>
+#include <gtest/gtest.h>
 #include <memory>
 
 namespace semshade {
@@ -23,7 +22,8 @@ void addFill(FrameGraph& g, std::vector<std::string>& ran, const std::string& na
     g.addPass(
         name,
         [&, id](FrameGraph::Builder& b) {
-            for (const auto& i : ins) b.read(i);
+            for (const auto& i : ins)
+                b.read(i);
             *id = b.create(out, desc, lifetime);
         },
         [&ran, name, id, value](const FrameGraph::Resources& r) {
@@ -35,7 +35,9 @@ void addFill(FrameGraph& g, std::vector<std::string>& ran, const std::string& na
         std::move(why));
 }
 
-float firstValue(const cl::Buffer& b) { return test::device().read<float>(b, 1)[0]; }
+float firstValue(const cl::Buffer& b) {
+    return test::device().read<float>(b, 1)[0];
+}
 
 TEST(FrameGraph, CullsPassesNothingRequestedReadsWithTheirReasons) {
     FrameGraph g(test::device());
@@ -185,7 +187,7 @@ TEST(FrameGraph, CulledPassesHoldNoDeviceMemory) {
     r.setSettings(Settings{});
     st = r.render(cam, size, {"occlusion", "bounce-blurred"});
     EXPECT_GT(r.deviceBytes(), flatBytes + (5 + 4 + 3) * plane4); // regions, occlusion, bounce
-    EXPECT_LT(st.memory.heldBytes, st.memory.declaredBytes); // transient buffers were shared
+    EXPECT_LT(st.memory.heldBytes, st.memory.declaredBytes);      // transient buffers were shared
     EXPECT_NO_THROW(r.readAov("occlusion"));
 
     r.setSettings(flat);

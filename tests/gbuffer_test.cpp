@@ -65,7 +65,8 @@ std::vector<RefSphere> viewSpheres(const Scene& scene, const Camera& cam,
         for (size_t a = 0; a < spheres->size(); ++a) {
             const glm::vec4& sp = (*spheres)[a];
             const glm::dvec3 world = inst.position + inst.rotation * glm::dvec3(sp);
-            const RefSphere s{cam.toView(world), double(sp.w), uint32_t(i), atomOf ? (*atomOf)[a] : uint32_t(a),
+            const RefSphere s{cam.toView(world), double(sp.w), uint32_t(i),
+                              atomOf ? (*atomOf)[a] : uint32_t(a),
                               (inst.color >> 24) != 0 ? inst.color : (*colors)[a]};
             if (seen.emplace(std::array<double, 4>{s.c.x, s.c.y, s.c.z, s.r}, true).second) out.push_back(s);
         }
@@ -627,7 +628,8 @@ TEST(GBufferTest, CoarseLevelsMatchTheReferenceOfTheirSpheres) {
     ProceduralSpec spec;
     spec.massDa = 30000.0;
     scene.templates.push_back(makeProceduralMolecule("protein", spec)); // ~1800 atoms: three levels
-    for (size_t i = 0; i < scene.instances.size(); i += 7) scene.instances[i].templateIndex = 3;
+    for (size_t i = 0; i < scene.instances.size(); i += 7)
+        scene.instances[i].templateIndex = 3;
     scene.finalize();
     Rig r(scene);
     const auto& lod = r.pass.lodLevels();

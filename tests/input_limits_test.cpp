@@ -10,10 +10,9 @@
 #include "scene/SceneSource.hpp"
 #include "scene/StructureImport.hpp"
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 #include <zlib.h>
@@ -48,7 +47,8 @@ std::string gzipOf(const std::string& text) {
 }
 
 fs::path writeTemp(const std::string& name, const std::string& bytes) {
-    const fs::path p = fs::temp_directory_path() / ("semshade-limits-" + std::to_string(getpid()) + "-" + name);
+    const fs::path p =
+        fs::temp_directory_path() / ("semshade-limits-" + std::to_string(getpid()) + "-" + name);
     std::ofstream(p, std::ios::binary) << bytes;
     return p;
 }
@@ -152,18 +152,21 @@ TEST(RecipeLimits, PartialKeepsWhatFitsAndWarns) {
     EXPECT_EQ(s.instances.size(), size_t(counts[0].placed));
     ASSERT_EQ(s.warnings.size(), 1u);
     EXPECT_NE(s.warnings[0].find("'ball' in space"), std::string::npos) << s.warnings[0];
-    EXPECT_NE(s.warnings[0].find("of 20,000 (/composition/space/regions/interior/0/count)"), std::string::npos)
+    EXPECT_NE(s.warnings[0].find("of 20,000 (/composition/space/regions/interior/0/count)"),
+              std::string::npos)
         << s.warnings[0];
 }
 
 TEST(RecipeLimits, ARecipeThatFitsHasNoWarning) {
-    const Scene s = loadScene((fs::path(SEMSHADE_SOURCE_DIR) / "tests/data/recipes/small-recipe.json").string());
+    const Scene s =
+        loadScene((fs::path(SEMSHADE_SOURCE_DIR) / "tests/data/recipes/small-recipe.json").string());
     EXPECT_TRUE(s.warnings.empty());
 }
 
 TEST(InputLimits, GzipInflatesWhatDeflateMadeAndRefusesCutStreams) {
     std::string text;
-    for (int i = 0; i < 5000; ++i) text += "line " + std::to_string(i * 7919 % 10007) + "\n";
+    for (int i = 0; i < 5000; ++i)
+        text += "line " + std::to_string(i * 7919 % 10007) + "\n";
     const std::string gz = gzipOf(text);
     const fs::path whole = writeTemp("whole.gz", gz);
     EXPECT_EQ(io::readMaybeGzippedInputFile(whole, "test file", 1 << 20, 1 << 20), text);
@@ -174,13 +177,16 @@ TEST(InputLimits, GzipInflatesWhatDeflateMadeAndRefusesCutStreams) {
     const fs::path plain = writeTemp("plain.txt", text);
     EXPECT_EQ(io::readMaybeGzippedInputFile(plain, "test file", 1 << 20, 1 << 20), text);
     const fs::path cut = writeTemp("cut.gz", gz.substr(0, gz.size() / 2));
-    EXPECT_NE(errorOf([&] { io::readMaybeGzippedInputFile(cut, "test file", 1 << 20, 1 << 20); })
-                  .find("cut.gz: gzip data truncated at byte"),
+    EXPECT_NE(errorOf([&] {
+                  io::readMaybeGzippedInputFile(cut, "test file", 1 << 20, 1 << 20);
+              }).find("cut.gz: gzip data truncated at byte"),
               std::string::npos);
-    EXPECT_NE(errorOf([&] { io::readMaybeGzippedInputFile(whole, "test file", 1 << 20, 1000); })
-                  .find("inflates to more than the limit of 1000 bytes"),
+    EXPECT_NE(errorOf([&] {
+                  io::readMaybeGzippedInputFile(whole, "test file", 1 << 20, 1000);
+              }).find("inflates to more than the limit of 1000 bytes"),
               std::string::npos);
-    for (const auto& p : {whole, two, plain, cut}) fs::remove(p);
+    for (const auto& p : {whole, two, plain, cut})
+        fs::remove(p);
 }
 
 TEST(InputLimits, PdbCoordinatesMustBeWholeNumbers) {
@@ -196,20 +202,25 @@ TEST(InputLimits, PdbCoordinatesMustBeWholeNumbers) {
 }
 
 TEST(InputLimits, SceneSpecNumbersNameTheParameterAndRange) {
-    EXPECT_NE(errorOf([] { loadScene("builtin:spheres?atoms=1000000000000"); })
-                  .find("parameter atoms='1000000000000' is outside [1, 50000000]"),
+    EXPECT_NE(errorOf([] {
+                  loadScene("builtin:spheres?atoms=1000000000000");
+              }).find("parameter atoms='1000000000000' is outside [1, 50000000]"),
               std::string::npos);
-    EXPECT_NE(errorOf([] { loadScene("builtin:sphere?radius=nan"); }).find("parameter radius='nan' is outside [0.001, 1e+06]"),
+    EXPECT_NE(errorOf([] {
+                  loadScene("builtin:sphere?radius=nan");
+              }).find("parameter radius='nan' is outside [0.001, 1e+06]"),
               std::string::npos);
-    EXPECT_NE(errorOf([] { loadScene("builtin:sphere?radius=2x"); }).find("parameter radius='2x' is not a number"),
-              std::string::npos);
+    EXPECT_NE(
+        errorOf([] { loadScene("builtin:sphere?radius=2x"); }).find("parameter radius='2x' is not a number"),
+        std::string::npos);
 }
 
 TEST(InputLimits, PresetsRefuseWhatRenderRefuses) {
-    EXPECT_NE(errorOf([] { parsePreset(R"({"version": 1, "levels": {"thresholds": [900, 300, 300]}})", "p.json"); })
-                  .find("p.json: /levels/thresholds: must be strictly descending, but element 2 "
-                        "(300) is not below element 1 (300)"),
-              std::string::npos);
+    EXPECT_NE(
+        errorOf([] { parsePreset(R"({"version": 1, "levels": {"thresholds": [900, 300, 300]}})", "p.json"); })
+            .find("p.json: /levels/thresholds: must be strictly descending, but element 2 "
+                  "(300) is not below element 1 (300)"),
+        std::string::npos);
     EXPECT_NO_THROW(parsePreset(R"({"version": 1, "levels": {"thresholds": [900, 300, 30]}})", "p.json"));
     EXPECT_NE(errorOf([] {
                   parsePreset(R"({"version": 1, "camera": {"bookmarks": [{"name": "a", "distance": 5,
@@ -222,12 +233,12 @@ TEST(InputLimits, PresetsRefuseWhatRenderRefuses) {
 TEST(InputLimits, MessagesEscapeControlBytesAndBrokenUtf8) {
     EXPECT_EQ(io::oneLine("a\nb\tc\x1b[2J"), "a\\nb\\tc\\x1b[2J");
     EXPECT_EQ(io::oneLine(std::string("x\0y", 3)), "x\\x00y");
-    EXPECT_EQ(io::oneLine("5 \xc3\x85"), "5 \xc3\x85");                        // Å stays
-    EXPECT_EQ(io::oneLine("\x89PNG"), "\\x89PNG");                             // binary
-    EXPECT_EQ(io::oneLine("\xc0\xaf"), "\\xc0\\xaf");                          // overlong '/'
-    EXPECT_EQ(io::oneLine("\xed\xa0\x80"), "\\xed\\xa0\\x80");                 // a surrogate
-    EXPECT_EQ(io::oneLine("\xe2\x82"), "\\xe2\\x82");                          // cut short
-    EXPECT_EQ(io::oneLine("\xf0\x9f\x94\xac ok"), "\xf0\x9f\x94\xac ok");      // 4 bytes
+    EXPECT_EQ(io::oneLine("5 \xc3\x85"), "5 \xc3\x85");                   // Å stays
+    EXPECT_EQ(io::oneLine("\x89PNG"), "\\x89PNG");                        // binary
+    EXPECT_EQ(io::oneLine("\xc0\xaf"), "\\xc0\\xaf");                     // overlong '/'
+    EXPECT_EQ(io::oneLine("\xed\xa0\x80"), "\\xed\\xa0\\x80");            // a surrogate
+    EXPECT_EQ(io::oneLine("\xe2\x82"), "\\xe2\\x82");                     // cut short
+    EXPECT_EQ(io::oneLine("\xf0\x9f\x94\xac ok"), "\xf0\x9f\x94\xac ok"); // 4 bytes
 }
 
 } // namespace

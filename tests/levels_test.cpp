@@ -8,11 +8,10 @@
 #include "shared/frame_layout.h"
 #include "shared/regions.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
 
 namespace semshade {
 namespace {
@@ -159,7 +158,8 @@ TEST(Levels, LabelKernelMatchesHostRegionsAtEveryPixel) {
 TEST(Levels, AtomLevelRegionsDifferPerAtomAndPackNonZero) {
     EXPECT_NE(semshade_atom_region(3, 0), semshade_atom_region(3, 1));
     EXPECT_NE(semshade_atom_region(3, 0), semshade_atom_region(4, 0));
-    for (uint32_t id : {1u, 2u, 65535u, 65536u, 0xfffffffeu, semshade_atom_region(7, 9)}) EXPECT_NE(semshade_pack_region(id), 0u);
+    for (uint32_t id : {1u, 2u, 65535u, 65536u, 0xfffffffeu, semshade_atom_region(7, 9)})
+        EXPECT_NE(semshade_pack_region(id), 0u);
     EXPECT_EQ(semshade_pack_region(1234u), 1234u);
 }
 
@@ -194,11 +194,13 @@ TEST(Presets, ErrorsNameTheJsonPathAndRange) {
         }
         return std::string("no error");
     };
-    EXPECT_NE(message(R"({"version":1,"occlusion":{"samples":999}})").find("p.json: /occlusion/samples"), std::string::npos);
+    EXPECT_NE(message(R"({"version":1,"occlusion":{"samples":999}})").find("p.json: /occlusion/samples"),
+              std::string::npos);
     EXPECT_NE(message(R"({"version":1,"occlusion":{"samples":999}})").find("[0, 256]"), std::string::npos);
     EXPECT_NE(message(R"({"version":1,"occlusion":{"sample":4}})").find("did you mean /occlusion/samples"),
               std::string::npos);
-    EXPECT_NE(message(R"({"version":1,"occlusion":{"samples":"many"}})").find("expected a number"), std::string::npos);
+    EXPECT_NE(message(R"({"version":1,"occlusion":{"samples":"many"}})").find("expected a number"),
+              std::string::npos);
     EXPECT_NE(message(R"({"occlusion":{}})").find("/version"), std::string::npos);
     EXPECT_NE(message(R"({"version":1,"regions":{"virion":{"casts":true}}})").find("/regions/virion/casts"),
               std::string::npos);
@@ -206,9 +208,10 @@ TEST(Presets, ErrorsNameTheJsonPathAndRange) {
 }
 
 TEST(Presets, PartialFilesTakeDefaultsAndSavingRoundTrips) {
-    const Settings s = parsePreset(R"({"version":1,"name":"mine","description":"kept","shading":{"mode":"ssao"},"occlusion":{"samples":8},
+    const Settings s = parsePreset(
+        R"({"version":1,"name":"mine","description":"kept","shading":{"mode":"ssao"},"occlusion":{"samples":8},
                                       "regions":{"virion/capsid":{"casts_shadow":false}}})",
-                                   "p.json");
+        "p.json");
     EXPECT_EQ(s.mode, ShadingMode::Ssao);
     EXPECT_EQ(s.samples, 8);
     EXPECT_EQ(s.presetName, "mine");
@@ -265,9 +268,10 @@ TEST(Presets, CameraBookmarksRoundTripAndReportBadEntries) {
     EXPECT_NE(message(R"({"version":1,"camera":{"bookmarks":[{"name":"x","distance":-1}]}})")
                   .find("b.json: /camera/bookmarks/0/distance"),
               std::string::npos);
-    EXPECT_NE(message(R"({"version":1,"camera":{"bookmarks":[{"name":"x","distance":5,"view_dir":[0,0,0]}]}})")
-                  .find("/camera/bookmarks/0/view_dir"),
-              std::string::npos);
+    EXPECT_NE(
+        message(R"({"version":1,"camera":{"bookmarks":[{"name":"x","distance":5,"view_dir":[0,0,0]}]}})")
+            .find("/camera/bookmarks/0/view_dir"),
+        std::string::npos);
     EXPECT_NE(message(R"({"version":1,"camera":{"views":[]}})").find("/camera/views"), std::string::npos);
 }
 

@@ -5,9 +5,8 @@
 #include "render/Renderer.hpp"
 #include "scene/SceneSource.hpp"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 #include <map>
 #include <set>
 
@@ -16,13 +15,15 @@ namespace {
 
 std::map<std::string, int> launchesByPass(cl::Context& ctx) {
     std::map<std::string, int> m;
-    for (const auto& r : ctx.launches()) m[r.pass]++;
+    for (const auto& r : ctx.launches())
+        m[r.pass]++;
     return m;
 }
 
 std::set<std::string> kernelsLaunched(cl::Context& ctx) {
     std::set<std::string> k;
-    for (const auto& r : ctx.launches()) k.insert(r.kernel);
+    for (const auto& r : ctx.launches())
+        k.insert(r.kernel);
     return k;
 }
 
@@ -42,8 +43,8 @@ struct Fixture {
 TEST(PipelineCulling, FullPresetRunsEveryPass) {
     Fixture f;
     const auto m = f.run(Settings{});
-    for (const char* p : {"gbuffer", "regions", "occlusion", "bounce", "shadow", "blur-occlusion", "blur-bounce",
-                          "blur-shadow", "composite"})
+    for (const char* p : {"gbuffer", "regions", "occlusion", "bounce", "shadow", "blur-occlusion",
+                          "blur-bounce", "blur-shadow", "composite"})
         EXPECT_GT(m.count(p) ? m.at(p) : 0, 0) << p;
     EXPECT_EQ(m.at("blur-occlusion"), 2); // horizontal + vertical
     EXPECT_EQ(m.at("composite"), 1);
@@ -62,7 +63,8 @@ TEST(PipelineCulling, BounceStrengthZeroRemovesBounceAndItsBlur) {
 TEST(PipelineCulling, NoShadowCasterOrKeyLightOffRemovesTheMarch) {
     Fixture f;
     Settings s;
-    for (const char* top : {"cluster", "satellite"}) s.regionFlags[top].castsShadow = false;
+    for (const char* top : {"cluster", "satellite"})
+        s.regionFlags[top].castsShadow = false;
     auto m = f.run(s);
     EXPECT_EQ(m.count("shadow"), 0u);
     EXPECT_EQ(m.count("blur-shadow"), 0u);
@@ -88,7 +90,8 @@ TEST(PipelineCulling, OcclusionOffWhenStrengthZeroOrNoCasterOrFlat) {
     s.occlusionStrength = 0.0f;
     EXPECT_EQ(f.run(s).count("occlusion"), 0u);
     Settings c;
-    for (const char* top : {"cluster", "satellite"}) c.regionFlags[top].castsOcclusion = false;
+    for (const char* top : {"cluster", "satellite"})
+        c.regionFlags[top].castsOcclusion = false;
     EXPECT_EQ(f.run(c).count("occlusion"), 0u);
     Settings flat;
     flat.mode = ShadingMode::Flat;
@@ -202,7 +205,8 @@ TEST(PipelineHardCases, EveryBufferFiniteAndInRange) {
 
 TEST(PipelineHardCases, FarFromOriginMatchesSameSceneAtOrigin) {
     Scene a = makeSpheresScene(800, 9), b = a;
-    for (auto& inst : b.instances) inst.position += glm::dvec3(1e5, -1e5, 1e5);
+    for (auto& inst : b.instances)
+        inst.position += glm::dvec3(1e5, -1e5, 1e5);
     b.finalize();
     Renderer ra(test::device(), a), rb(test::device(), b);
     const Camera ca = makeCamera(a, CameraSpec{}, 64, 48), cb = makeCamera(b, CameraSpec{}, 64, 48);
@@ -211,10 +215,12 @@ TEST(PipelineHardCases, FarFromOriginMatchesSameSceneAtOrigin) {
     rb.render(cb, FrameSize::of(64, 48), {"visibility"});
     const io::Image vb = rb.readAov("visibility"), fb = rb.readAov("final");
     double worst = 0.0;
-    for (size_t i = 0; i < va.floats.size(); ++i) worst = std::max(worst, double(std::abs(va.floats[i] - vb.floats[i])));
+    for (size_t i = 0; i < va.floats.size(); ++i)
+        worst = std::max(worst, double(std::abs(va.floats[i] - vb.floats[i])));
     EXPECT_LT(worst, 0.02);
     int differing = 0;
-    for (size_t i = 0; i < fa.floats.size(); ++i) differing += std::abs(fa.floats[i] - fb.floats[i]) > 2.5f / 255;
+    for (size_t i = 0; i < fa.floats.size(); ++i)
+        differing += std::abs(fa.floats[i] - fb.floats[i]) > 2.5f / 255;
     EXPECT_LT(differing, int(fa.floats.size() / 200));
 }
 
@@ -241,7 +247,8 @@ TEST(PipelineHardCases, BlendSweepChangesVisibilityContinuously) {
         EXPECT_NEAR(st.levels.t == 0.0f && i == steps ? 1.0f : st.levels.t, t, 1e-3f);
         const io::Image v = r.readAov("visibility");
         for (size_t p = 0; p < previous.size(); ++p)
-            ASSERT_LE(std::abs(v.floats[p] - previous[p]), 1.0f / steps + 2e-3f) << "pixel " << p << " t " << t;
+            ASSERT_LE(std::abs(v.floats[p] - previous[p]), 1.0f / steps + 2e-3f)
+                << "pixel " << p << " t " << t;
         previous = v.floats;
     }
 }

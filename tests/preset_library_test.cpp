@@ -6,11 +6,10 @@
 #include "preset/Preset.hpp"
 #include "preset/PresetLibrary.hpp"
 
-#include <gtest/gtest.h>
-
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
 
 using namespace semshade;
 namespace fs = std::filesystem;
@@ -30,8 +29,10 @@ struct UserDataHome {
         ::setenv("XDG_DATA_HOME", dir.c_str(), 1);
     }
     ~UserDataHome() {
-        if (had) ::setenv("XDG_DATA_HOME", previous.c_str(), 1);
-        else ::unsetenv("XDG_DATA_HOME");
+        if (had)
+            ::setenv("XDG_DATA_HOME", previous.c_str(), 1);
+        else
+            ::unsetenv("XDG_DATA_HOME");
         fs::remove_all(dir);
     }
 };
@@ -39,7 +40,8 @@ struct UserDataHome {
 } // namespace
 
 TEST(PresetLibrary, ShippedPresetsAreStagedBesideTheExecutable) {
-    EXPECT_EQ(shippedPresetDir(), (executableDir() / ".." / "share" / "semshade" / "presets").lexically_normal());
+    EXPECT_EQ(shippedPresetDir(),
+              (executableDir() / ".." / "share" / "semshade" / "presets").lexically_normal());
     // Every source preset is staged, byte for byte.
     int count = 0;
     for (const auto& e : fs::directory_iterator(SEMSHADE_SOURCE_DIR "/presets")) {
@@ -72,7 +74,8 @@ TEST(PresetLibrary, NamesResolveUserFirstThenShipped) {
     EXPECT_EQ(users, 1);
     EXPECT_EQ(shadowed, 1);
     // A path is taken as it is, even where a name would resolve elsewhere.
-    EXPECT_EQ(resolvePreset((shippedPresetDir() / "semantic.json").string()), shippedPresetDir() / "semantic.json");
+    EXPECT_EQ(resolvePreset((shippedPresetDir() / "semantic.json").string()),
+              shippedPresetDir() / "semantic.json");
 }
 
 TEST(PresetLibrary, UnknownNamesSuggestTheClosest) {

@@ -141,8 +141,8 @@ TEST(Progressive, ErrorAgainstAHighSampleRenderShrinksWithFrames) {
         }
         error.push_back(rmsDifference(f.read("visibility"), reference, covered));
     }
-    std::printf("visibility RMS error vs 4x256 samples after 1, 4, 16 frames: %.5f %.5f %.5f\n", error[0], error[1],
-                error[2]);
+    std::printf("visibility RMS error vs 4x256 samples after 1, 4, 16 frames: %.5f %.5f %.5f\n", error[0],
+                error[1], error[2]);
     EXPECT_GT(error[0], 1e-3);
     EXPECT_LT(error[1], error[0]);
     EXPECT_LT(error[2], error[1]);

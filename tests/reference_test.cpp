@@ -425,7 +425,8 @@ TEST(Reference, FrameDoesNotDependOnTheThreadCount) {
         EXPECT_EQ(f.occlusionRgb, one.occlusionRgb) << threads;
     }
     int surface = 0;
-    for (const uint8_t v : one.surface) surface += v;
+    for (const uint8_t v : one.surface)
+        surface += v;
     EXPECT_GT(surface, 100); // the frame sees the balls, not only background
     EXPECT_LT(*std::min_element(one.visibility.begin(), one.visibility.end()), 0.9f); // and some occlusion
 }

@@ -6,11 +6,10 @@
 #include "render/Camera.hpp"
 #include "scene/SceneSource.hpp"
 
-#include <gtest/gtest.h>
-
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
+#include <gtest/gtest.h>
 #include <stdexcept>
 #include <string>
 #include <unistd.h>
@@ -54,9 +53,10 @@ int runWriteOne(cl::Context& ctx, cl_program program, const char* name) {
 }
 
 cl::SourceSet valueKernel(const std::string& headerText) {
-    return cl::SourceSet({{"kernels/value.cl", "#include \"shared/value.h\"\n"
-                                               "__kernel void write_value(__global int* out) { out[0] = VALUE; }\n"},
-                          {"kernels/shared/value.h", headerText}});
+    return cl::SourceSet(
+        {{"kernels/value.cl", "#include \"shared/value.h\"\n"
+                              "__kernel void write_value(__global int* out) { out[0] = VALUE; }\n"},
+         {"kernels/shared/value.h", headerText}});
 }
 
 TEST(RuntimeErrors, ErrorNameOfKnownAndUnknownCodes) {
@@ -110,10 +110,11 @@ TEST(RuntimeErrors, BuildFailureLogNamesRealFileAndLine) {
 
 TEST(RuntimeErrors, BuildFailureInHeaderNamesTheHeader) {
     cl::Context& ctx = test::device();
-    cl::SourceSet sources({{"kernels/broken.cl", "#include \"shared/x.h\"\n"
-                                                 "__kernel void k(__global int* out) { out[0] = x_value(); }\n"},
-                           {"kernels/shared/x.h", "/* header */\n"
-                                                  "int x_value(void) { return missing_in_header; }\n"}});
+    cl::SourceSet sources(
+        {{"kernels/broken.cl", "#include \"shared/x.h\"\n"
+                               "__kernel void k(__global int* out) { out[0] = x_value(); }\n"},
+         {"kernels/shared/x.h", "/* header */\n"
+                                "int x_value(void) { return missing_in_header; }\n"}});
     cl::ProgramCache cache(ctx.context(), ctx.device(), sources, "-");
     try {
         cache.program("broken.cl", ctx.baseBuildOptions());
@@ -151,7 +152,8 @@ TEST(RuntimeProgramCache, SecondCacheLoadsFromDiskAndEditedHeaderRecompiles) {
         const cl::SourceSet edited = valueKernel("#define VALUE 2\n");
         cl::ProgramCache third(ctx.context(), ctx.device(), edited, dir.path());
         const cl::SourceSet original = valueKernel("#define VALUE 1\n");
-        EXPECT_NE(third.key(edited.expand("value.cl"), options), third.key(original.expand("value.cl"), options));
+        EXPECT_NE(third.key(edited.expand("value.cl"), options),
+                  third.key(original.expand("value.cl"), options));
         cl_program p = third.program("value.cl", options);
         EXPECT_EQ(third.stats().compiledFromSource, 1);
         EXPECT_EQ(third.stats().loadedFromDisk, 0);

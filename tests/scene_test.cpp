@@ -10,18 +10,16 @@
 #include "scene/SceneFile.hpp"
 #include "scene/SceneSource.hpp"
 
-#include <gtest/gtest.h>
-
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <map>
 #include <set>
 #include <string>
-#include <unordered_map>
-
 #include <unistd.h>
+#include <unordered_map>
 
 using namespace semshade;
 
@@ -59,10 +57,13 @@ std::vector<WorldAtom> worldAtoms(const Scene& s, const std::function<bool(const
 // Deepest interpenetration (Å) between atoms of different instances: r1 + r2 − distance.
 double worstOverlap(const std::vector<WorldAtom>& atoms, double cell = 8.0) {
     struct KeyHash {
-        size_t operator()(const glm::ivec3& k) const { return size_t(k.x) * 73856093u ^ size_t(k.y) * 19349663u ^ size_t(k.z) * 83492791u; }
+        size_t operator()(const glm::ivec3& k) const {
+            return size_t(k.x) * 73856093u ^ size_t(k.y) * 19349663u ^ size_t(k.z) * 83492791u;
+        }
     };
     std::unordered_map<glm::ivec3, std::vector<uint32_t>, KeyHash> grid;
-    for (uint32_t i = 0; i < atoms.size(); ++i) grid[glm::ivec3(glm::floor(atoms[i].p / cell))].push_back(i);
+    for (uint32_t i = 0; i < atoms.size(); ++i)
+        grid[glm::ivec3(glm::floor(atoms[i].p / cell))].push_back(i);
     double worst = 0.0;
     for (uint32_t i = 0; i < atoms.size(); ++i) {
         const glm::ivec3 c(glm::floor(atoms[i].p / cell));
@@ -73,7 +74,8 @@ double worstOverlap(const std::vector<WorldAtom>& atoms, double cell = 8.0) {
                     if (it == grid.end()) continue;
                     for (const uint32_t j : it->second) {
                         if (j <= i || atoms[j].instance == atoms[i].instance) continue;
-                        worst = std::max(worst, atoms[i].r + atoms[j].r - glm::length(atoms[i].p - atoms[j].p));
+                        worst =
+                            std::max(worst, atoms[i].r + atoms[j].r - glm::length(atoms[i].p - atoms[j].p));
                     }
                 }
     }
@@ -149,14 +151,16 @@ TEST(SceneProcedural, AtomCountAndSizeFollowMass) {
     EXPECT_LT(m.boundsRadius, 2.0 * radiusFromMass(66500.0));
     // Centred on its atoms.
     glm::dvec3 mean(0.0);
-    for (const auto& a : m.atoms) mean += glm::dvec3(a);
+    for (const auto& a : m.atoms)
+        mean += glm::dvec3(a);
     EXPECT_LT(glm::length(mean / double(m.atoms.size())), 1e-3);
     // Realistic density: nearest neighbours about 2.7 Å apart (20 Å^3 per atom), never stacked.
     double nearestSum = 0.0, nearestMin = 1e9;
     for (size_t i = 0; i < m.atoms.size(); i += 37) {
         double best = 1e9;
         for (size_t j = 0; j < m.atoms.size(); ++j)
-            if (j != i) best = std::min(best, double(glm::length(glm::vec3(m.atoms[i]) - glm::vec3(m.atoms[j]))));
+            if (j != i)
+                best = std::min(best, double(glm::length(glm::vec3(m.atoms[i]) - glm::vec3(m.atoms[j]))));
         nearestSum += best;
         nearestMin = std::min(nearestMin, best);
     }
@@ -189,7 +193,8 @@ TEST(SceneProcedural, DeterministicPerSeedAndEveryShapeBuilds) {
     f.length = 450.0;
     const auto fib = makeProceduralMolecule("fibrinogen", f);
     float lo = 1e9f, hi = -1e9f;
-    for (const auto& a : fib.atoms) lo = std::min(lo, a.x - a.w), hi = std::max(hi, a.x + a.w);
+    for (const auto& a : fib.atoms)
+        lo = std::min(lo, a.x - a.w), hi = std::max(hi, a.x + a.w);
     EXPECT_NEAR(hi - lo, 450.0, 45.0);
     // Coarse spheres: fewer, larger, same volume.
     ProceduralSpec c = s;
@@ -313,8 +318,10 @@ TEST(SceneHiv, HierarchyAsInThePaper) {
     const Scene s = loadScene("builtin:hiv?scale=0.35&seed=2");
     EXPECT_NO_THROW(s.validate());
     std::map<std::string, int> count;
-    for (const auto& inst : s.instances) count[s.path(int(inst.node))]++;
-    for (const char* path : {"plasma", "virion", "virion/envelope", "virion/capsid", "virion/capsid/genome"}) {
+    for (const auto& inst : s.instances)
+        count[s.path(int(inst.node))]++;
+    for (const char* path :
+         {"plasma", "virion", "virion/envelope", "virion/capsid", "virion/capsid/genome"}) {
         ASSERT_GE(s.findNode(path), 0) << path;
         EXPECT_GT(count[path], 0) << path;
     }
@@ -325,19 +332,21 @@ TEST(SceneHiv, HierarchyAsInThePaper) {
     EXPECT_EQ(s.maxDepth(), 2);
     // Compartments have distinct colours.
     std::set<PackedColor> colors;
-    for (const auto& n : s.nodes) colors.insert(n.color);
+    for (const auto& n : s.nodes)
+        colors.insert(n.color);
     EXPECT_EQ(colors.size(), s.nodes.size());
 }
 
 TEST(SceneHiv, DefaultSizeAndDimensions) {
     const DefaultHiv& h = defaultHiv();
     const Scene& s = h.scene;
-    std::printf("builtin:hiv: %.2f s, %zu instances, %llu atoms, %zu templates\n", h.seconds, s.instances.size(),
-                static_cast<unsigned long long>(s.atomCount()), s.templates.size());
+    std::printf("builtin:hiv: %.2f s, %zu instances, %llu atoms, %zu templates\n", h.seconds,
+                s.instances.size(), static_cast<unsigned long long>(s.atomCount()), s.templates.size());
     EXPECT_GE(s.atomCount(), 1'000'000u);
     EXPECT_LE(s.atomCount(), 3'000'000u);
     const HivLayout& L = h.report.layout;
-    const uint32_t envelope = uint32_t(s.findNode("virion/envelope")), capsid = uint32_t(s.findNode("virion/capsid"));
+    const uint32_t envelope = uint32_t(s.findNode("virion/envelope")),
+                   capsid = uint32_t(s.findNode("virion/capsid"));
 
     // Membrane: the lipids' atoms span a shell of outer diameter 1100-1200 Å, ~40 Å thick.
     double rMin = 1e9, rMax = 0.0;
@@ -371,7 +380,8 @@ TEST(SceneHiv, DefaultSizeAndDimensions) {
     EXPECT_NEAR(2.0 * narrow, 200.0, 60.0);
     // Capsomers: hexamers plus pentamers (the fivefold defects).
     std::map<std::string, int> kinds;
-    for (const auto& inst : s.instances) kinds[s.templates[inst.templateIndex].name]++;
+    for (const auto& inst : s.instances)
+        kinds[s.templates[inst.templateIndex].name]++;
     EXPECT_GT(kinds["CA_hexamer"], 20);
     EXPECT_GT(kinds["CA_pentamer"], 2);
     EXPECT_EQ(kinds["RNA_strand_1"], 1);
@@ -392,7 +402,8 @@ TEST(SceneHiv, DefaultSizeAndDimensions) {
 // cellPACK's own copy of the blood-plasma recipe (tests/data/recipes), the truth the built-in
 // recipe is checked against.
 RecipeContents upstreamPlasmaRecipe(const RecipeOptions& options = {}) {
-    const auto path = std::filesystem::path(SEMSHADE_SOURCE_DIR) / "tests/data/recipes/BloodPlasma-no-HIV_fv2.1.json";
+    const auto path =
+        std::filesystem::path(SEMSHADE_SOURCE_DIR) / "tests/data/recipes/BloodPlasma-no-HIV_fv2.1.json";
     std::ifstream in(path);
     return readFlatRecipe(nlohmann::json::parse(in), path.filename().string(), options);
 }
@@ -426,16 +437,19 @@ TEST(SceneHiv, BuiltinPlasmaRecipeIsCellpacks) {
         EXPECT_EQ(b.standIn.color, u.standIn.color) << u.object;
     }
     // Where cellPACK gives a colour, the built-in recipe says so and rounds it to the same bytes.
-    const auto path = std::filesystem::path(SEMSHADE_SOURCE_DIR) / "tests/data/recipes/BloodPlasma-no-HIV_fv2.1.json";
+    const auto path =
+        std::filesystem::path(SEMSHADE_SOURCE_DIR) / "tests/data/recipes/BloodPlasma-no-HIV_fv2.1.json";
     std::ifstream in(path);
     const nlohmann::json upstreamJson = nlohmann::json::parse(in);
     for (const auto& ing : upstream.ingredients) {
         const auto& color = upstreamJson["objects"][ing.object]["color"];
-        EXPECT_EQ(builtinPlasmaRecipe()["objects"][ing.object]["color_source"], color.is_null() ? "semshade" : "recipe")
+        EXPECT_EQ(builtinPlasmaRecipe()["objects"][ing.object]["color_source"],
+                  color.is_null() ? "semshade" : "recipe")
             << ing.object;
         if (color.is_null()) continue;
         const auto byte = [&](int k) { return int(std::lround(color[size_t(k)].get<double>() * 255.0)); };
-        EXPECT_EQ(ing.standIn.color, packColor(uint8_t(byte(0)), uint8_t(byte(1)), uint8_t(byte(2)))) << ing.object;
+        EXPECT_EQ(ing.standIn.color, packColor(uint8_t(byte(0)), uint8_t(byte(1)), uint8_t(byte(2))))
+            << ing.object;
     }
 }
 
@@ -446,7 +460,8 @@ TEST(SceneHiv, PlasmaFollowsTheRecipe) {
     EXPECT_EQ(recipe.ingredients[9].object, "SerumAlbumin");
     EXPECT_EQ(recipe.ingredients[9].count, 805);
     int total = 0;
-    for (const auto& i : recipe.ingredients) total += i.count;
+    for (const auto& i : recipe.ingredients)
+        total += i.count;
     EXPECT_EQ(total, 1227);
     const double ratio = h.report.layout.plasmaVolume / recipe.boundsVolume();
     EXPECT_GT(ratio, 1.0);
@@ -471,7 +486,8 @@ TEST(SceneHiv, PlasmaFollowsTheRecipe) {
             if (t.name != ing.object) continue;
             for (int shift : {0, 8, 16}) { // atoms vary ±10% in brightness about the ingredient colour
                 double mean = 0.0;
-                for (const PackedColor c : t.colors) mean += double((c >> shift) & 0xff);
+                for (const PackedColor c : t.colors)
+                    mean += double((c >> shift) & 0xff);
                 mean /= double(t.colors.size());
                 const double expected = double((ing.standIn.color >> shift) & 0xff);
                 EXPECT_NEAR(mean, expected, 0.12 * expected + 2.0) << ing.object;
@@ -485,7 +501,8 @@ TEST(SceneHiv, PlasmaFollowsTheRecipe) {
         const auto& t = s.templates[inst.templateIndex];
         EXPECT_GT(glm::length(inst.position), h.report.layout.membraneMidRadius + 20.0);
         const glm::dvec3 c = inst.position + inst.rotation * glm::dvec3(t.boundsCentre);
-        EXPECT_LE(std::max(std::abs(c.x), std::abs(c.y)) + t.boundsRadius, 0.5 * h.report.layout.plasmaWidth + 1e-6);
+        EXPECT_LE(std::max(std::abs(c.x), std::abs(c.y)) + t.boundsRadius,
+                  0.5 * h.report.layout.plasmaWidth + 1e-6);
         EXPECT_LE(std::abs(inst.position.z), 0.5 * h.report.layout.plasmaThickness + 1e-6);
     }
 }
@@ -506,10 +523,12 @@ TEST(SceneHiv, DeterministicForASeedAndAtomsApart) {
 }
 
 TEST(SceneHiv, ParametersAreValidated) {
-    EXPECT_NE(errorOf([] { loadScene("builtin:hiv?scale=5"); }).find("scale='5' is outside"), std::string::npos);
-    EXPECT_NE(errorOf([] { loadScene("builtin:hiv?cut=2"); }).find("cut"), std::string::npos);
-    EXPECT_NE(errorOf([] { loadScene("builtin:hiv?frob=1"); }).find("known: scale, seed, cut, plasma_atom_volume"),
+    EXPECT_NE(errorOf([] { loadScene("builtin:hiv?scale=5"); }).find("scale='5' is outside"),
               std::string::npos);
+    EXPECT_NE(errorOf([] { loadScene("builtin:hiv?cut=2"); }).find("cut"), std::string::npos);
+    EXPECT_NE(
+        errorOf([] { loadScene("builtin:hiv?frob=1"); }).find("known: scale, seed, cut, plasma_atom_volume"),
+        std::string::npos);
     EXPECT_NE(errorOf([] { loadScene("builtin:nope"); }).find("builtin:hiv"), std::string::npos);
 }
 
@@ -546,7 +565,8 @@ TEST(SceneHiv, RendersWithContentAcrossTheFrame) {
     };
     float spread = 0.0f;
     for (int y = 0; y < H; y += 4)
-        for (int x = 0; x < W; x += 4) spread = std::max(spread, glm::length(px(x, y) - px(W / 2, H / 2)));
+        for (int x = 0; x < W; x += 4)
+            spread = std::max(spread, glm::length(px(x, y) - px(W / 2, H / 2)));
     EXPECT_GT(spread, 0.2f);
     // Background in the corners (the slab is square, the frame wide).
     EXPECT_EQ(id.uints[0], 0xffffffffu);
@@ -568,7 +588,8 @@ TEST(SceneFile, RoundTripOfBuiltinHiv) {
     EXPECT_EQ(back.name, s.name);
     EXPECT_EQ(sceneToJson(back), text); // a fixed point
     // Through a file, atomically written, and through loadScene's .json dispatch.
-    const auto dir = std::filesystem::temp_directory_path() / ("semshade-scene-test-" + std::to_string(::getpid()));
+    const auto dir =
+        std::filesystem::temp_directory_path() / ("semshade-scene-test-" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     const auto path = dir / "hiv.json";
     writeSceneFile(path, s);
@@ -601,13 +622,15 @@ TEST(SceneFile, MinimalFileWithEveryTemplateSource) {
 
 TEST(SceneFile, BadFilesNameFileAndJsonPath) {
     const std::vector<std::pair<std::string, std::string>> cases = {
-        {"bad-unknown-template.json", "bad-unknown-template.json: /instances/1/template: unknown template 'foo'"},
+        {"bad-unknown-template.json",
+         "bad-unknown-template.json: /instances/1/template: unknown template 'foo'"},
         {"bad-unknown-compartment.json", "/instances/0/compartment: unknown compartment 'virion/nope'"},
         {"bad-zero-radius.json", "/templates/0/spheres/1/3: sphere radius must be > 0"},
         {"bad-overflow.json", "bad-overflow.json:3:76: not valid JSON (number overflow parsing '1e999'"},
         {"bad-nan.json", "bad-nan.json:2:46: not valid JSON (syntax error"},
         {"bad-version.json", "/version: unsupported version 2"},
-        {"bad-truncated.json", "bad-truncated.json:3:1: not valid JSON (syntax error while parsing array - unexpected end"},
+        {"bad-truncated.json",
+         "bad-truncated.json:3:1: not valid JSON (syntax error while parsing array - unexpected end"},
         {"bad-structure.json", "/templates/0/structure: structure file"}, // 1ubq.pdb next to it: no such file
         {"bad-mass.json", "/templates/0/procedural/mass_da: exceeds the limit of 1e8 Da"},
         {"bad-atom-count.json", "more than the limit of 5000000"},
@@ -625,9 +648,12 @@ TEST(SceneFile, BadFilesNameFileAndJsonPath) {
         EXPECT_EQ(what.find('\n'), std::string::npos) << file << ": one line";
     }
     EXPECT_NE(errorOf([] { loadScene("/nonexistent/x.json"); }).find("no such file"), std::string::npos);
-    EXPECT_NE(errorOf([] { parseSceneJson("[]", "a.json"); }).find("a.json: /: expected an object"), std::string::npos);
-    EXPECT_NE(errorOf([] { parseSceneJson(R"({"version":1,"compartments":[],"templates":[],"instances":[]})", "e.json"); })
-                  .find("at least one compartment"),
+    EXPECT_NE(errorOf([] { parseSceneJson("[]", "a.json"); }).find("a.json: /: expected an object"),
+              std::string::npos);
+    EXPECT_NE(errorOf([] {
+                  parseSceneJson(R"({"version":1,"compartments":[],"templates":[],"instances":[]})",
+                                 "e.json");
+              }).find("at least one compartment"),
               std::string::npos);
 }
 
@@ -640,7 +666,8 @@ TEST(SceneRecipe, SmallRecipePacksWithInheritanceAndKnownIngredients) {
     ASSERT_EQ(s.nodes.size(), 1u);
     EXPECT_EQ(s.nodes[0].name, "space");
     std::map<std::string, int> count;
-    for (const auto& inst : s.instances) count[s.templates[inst.templateIndex].name]++;
+    for (const auto& inst : s.instances)
+        count[s.templates[inst.templateIndex].name]++;
     EXPECT_EQ(count["big"], 6);
     EXPECT_EQ(count["small"], 40);
     EXPECT_EQ(count["SerumAlbumin"], 10);
@@ -662,7 +689,8 @@ TEST(SceneRecipe, SmallRecipePacksWithInheritanceAndKnownIngredients) {
 }
 
 TEST(SceneRecipe, BloodPlasmaRecipeLoadsAndPacks) {
-    const auto path = std::filesystem::path(SEMSHADE_SOURCE_DIR) / "tests/data/recipes/BloodPlasma-no-HIV_fv2.1.json";
+    const auto path =
+        std::filesystem::path(SEMSHADE_SOURCE_DIR) / "tests/data/recipes/BloodPlasma-no-HIV_fv2.1.json";
     std::ifstream in(path);
     const nlohmann::json root = nlohmann::json::parse(in);
     ASSERT_TRUE(isCellpackRecipe(root));
@@ -693,15 +721,17 @@ TEST(SceneRecipe, BadRecipesNameTheJsonPath) {
         {"bad-unknown-object.json", "/composition/space/regions/interior/1/object: unknown object 'nope'"},
         {"bad-no-size.json", "/objects/mystery: no size for a stand-in: give 'radius'"},
         {"bad-compartment.json", "/composition/space/regions/interior/0: compartment 'cell'"},
-        {"bad-count.json", "/composition/space/regions/interior/0/count: the recipe asks for more than the limit"},
+        {"bad-count.json",
+         "/composition/space/regions/interior/0/count: the recipe asks for more than the limit"},
     };
     for (const auto& [file, expected] : cases) {
         const std::string what = errorOf([&] { loadScene((dir / file).string()); });
         EXPECT_NE(what.find(expected), std::string::npos) << file << ": " << what;
         EXPECT_NE(what.find(file), std::string::npos) << file << ": " << what;
     }
-    EXPECT_NE(errorOf([] { parseSceneJson(R"({"format_version": "3.0", "objects": {}, "composition": {}})", "r.json"); })
-                  .find("r.json: /format_version: unsupported cellPACK format '3.0'"),
+    EXPECT_NE(errorOf([] {
+                  parseSceneJson(R"({"format_version": "3.0", "objects": {}, "composition": {}})", "r.json");
+              }).find("r.json: /format_version: unsupported cellPACK format '3.0'"),
               std::string::npos);
 }
 
@@ -709,14 +739,17 @@ TEST(SceneRecipe, BadRecipesNameTheJsonPath) {
 // bad stand-ins and recipes with compartments (for readFlatRecipe) are refused with a JSON path.
 TEST(SceneRecipe, StandInFieldsAndFlatRecipes) {
     const auto recipeWith = [](const std::string& object, const nlohmann::json& standIn) {
-        nlohmann::json r = {{"format_version", "2.1"},
-                            {"bounding_box", {{-200, -200, -200}, {200, 200, 200}}},
-                            {"objects", {{object, {{"color", {0.86, 0.77, 0.58}}}}}},
-                            {"composition", {{"space", {{"regions", {{"interior", {{{"object", object}, {"count", 3}}}}}}}}}}};
+        nlohmann::json r = {
+            {"format_version", "2.1"},
+            {"bounding_box", {{-200, -200, -200}, {200, 200, 200}}},
+            {"objects", {{object, {{"color", {0.86, 0.77, 0.58}}}}}},
+            {"composition",
+             {{"space", {{"regions", {{"interior", {{{"object", object}, {"count", 3}}}}}}}}}}};
         if (!standIn.is_null()) r["objects"][object]["stand_in"] = standIn;
         return r;
     };
-    const nlohmann::json albumin = {{"mass_da", 66500}, {"shape", "globular"}, {"subunits", 3}, {"density", 1.35}};
+    const nlohmann::json albumin = {
+        {"mass_da", 66500}, {"shape", "globular"}, {"subunits", 3}, {"density", 1.35}};
     const RecipeContents own = readFlatRecipe(recipeWith("albumin_copy", albumin), "own.json");
     const RecipeContents known = readFlatRecipe(recipeWith("SerumAlbumin", nullptr), "known.json");
     ASSERT_EQ(own.ingredients.size(), 1u);
@@ -734,16 +767,19 @@ TEST(SceneRecipe, StandInFieldsAndFlatRecipes) {
 
     nlohmann::json badShape = albumin;
     badShape["shape"] = "cube";
-    EXPECT_NE(errorOf([&] { readFlatRecipe(recipeWith("p", badShape), "bad.json"); })
-                  .find("bad.json: /objects/p/stand_in/shape:"),
+    EXPECT_NE(errorOf([&] {
+                  readFlatRecipe(recipeWith("p", badShape), "bad.json");
+              }).find("bad.json: /objects/p/stand_in/shape:"),
               std::string::npos);
-    EXPECT_NE(errorOf([&] { readFlatRecipe(recipeWith("p", nlohmann::json{{"shape", "sphere"}}), "bad.json"); })
-                  .find("bad.json: /objects/p/stand_in: a stand-in needs 'mass_da'"),
+    EXPECT_NE(errorOf([&] {
+                  readFlatRecipe(recipeWith("p", nlohmann::json{{"shape", "sphere"}}), "bad.json");
+              }).find("bad.json: /objects/p/stand_in: a stand-in needs 'mass_da'"),
               std::string::npos);
     const auto nested = std::filesystem::path(SEMSHADE_SOURCE_DIR) / "tests/data/recipes/nested-recipe.json";
     std::ifstream in(nested);
-    EXPECT_NE(errorOf([&] { readFlatRecipe(nlohmann::json::parse(in), "nested-recipe.json"); })
-                  .find("nested-recipe.json: /composition: expected a recipe without compartments"),
+    EXPECT_NE(errorOf([&] {
+                  readFlatRecipe(nlohmann::json::parse(in), "nested-recipe.json");
+              }).find("nested-recipe.json: /composition: expected a recipe without compartments"),
               std::string::npos);
 }
 
@@ -758,9 +794,9 @@ TEST(SceneRecipe, NestedCompartmentsAndSurfaceRegions) {
     const Scene s = packCellpackRecipe(root, "nested-recipe.json", {}, &counts, &comps);
 
     // Hierarchy: compartments as child nodes, surfaces as "surface" children.
-    for (const char* p : {"space", "space/cell", "space/cell/surface", "space/cell/nucleus", "space/cell/nucleus/surface",
-                          "space/cell/vesicle 1", "space/cell/vesicle 2", "space/cell/vesicle 3",
-                          "space/cell/vesicle 3/surface"})
+    for (const char* p : {"space", "space/cell", "space/cell/surface", "space/cell/nucleus",
+                          "space/cell/nucleus/surface", "space/cell/vesicle 1", "space/cell/vesicle 2",
+                          "space/cell/vesicle 3", "space/cell/vesicle 3/surface"})
         EXPECT_GE(s.findNode(p), 0) << p;
     EXPECT_EQ(s.nodes.size(), 11u); // space, cell (+surface), nucleus (+surface), 3 vesicles (+3 surfaces)
     EXPECT_EQ(s.maxDepth(), 3);
@@ -781,13 +817,17 @@ TEST(SceneRecipe, NestedCompartmentsAndSurfaceRegions) {
         EXPECT_EQ(requested["space/cell/vesicle " + std::to_string(v) + ":protein"], 2);
         EXPECT_EQ(requested["space/cell/vesicle " + std::to_string(v) + "/surface:coat"], 10);
     }
-    for (const auto& [k, n] : requested) EXPECT_EQ(placed[k], n) << k;
-    for (const Instance& inst : s.instances) placedByNode[s.path(int(inst.node))]++;
-    for (const auto& [k, n] : placed) EXPECT_EQ(placedByNode[k.substr(0, k.find(':'))] > 0, n > 0) << k;
+    for (const auto& [k, n] : requested)
+        EXPECT_EQ(placed[k], n) << k;
+    for (const Instance& inst : s.instances)
+        placedByNode[s.path(int(inst.node))]++;
+    for (const auto& [k, n] : placed)
+        EXPECT_EQ(placedByNode[k.substr(0, k.find(':'))] > 0, n > 0) << k;
 
     // Geometry: every compartment inside its parent, clear of its siblings.
     std::map<std::string, RecipeCompartment> byPath;
-    for (const auto& c : comps) byPath[c.path] = c;
+    for (const auto& c : comps)
+        byPath[c.path] = c;
     ASSERT_EQ(comps.size(), 6u);
     const auto& cell = byPath.at("space/cell");
     EXPECT_DOUBLE_EQ(cell.radius, 420.0);
@@ -796,7 +836,8 @@ TEST(SceneRecipe, NestedCompartmentsAndSurfaceRegions) {
         EXPECT_LE(glm::length(c.centre - cell.centre) + c.radius, cell.radius + 1e-9) << c.path;
         for (const auto& o : comps) {
             if (o.path == c.path || o.path == "space" || o.path == "space/cell") continue;
-            EXPECT_GE(glm::length(c.centre - o.centre), c.radius + o.radius - 1e-9) << c.path << " vs " << o.path;
+            EXPECT_GE(glm::length(c.centre - o.centre), c.radius + o.radius - 1e-9)
+                << c.path << " vs " << o.path;
         }
     }
     for (int a = 0; a < 3; ++a) {
@@ -812,13 +853,15 @@ TEST(SceneRecipe, NestedCompartmentsAndSurfaceRegions) {
         const auto slash = node.rfind("/surface");
         if (slash != std::string::npos && slash + 8 == node.size()) {
             const auto& c = byPath.at(node.substr(0, slash));
-            EXPECT_NEAR(glm::length(inst.position - c.centre), c.radius, kRecipeSurfaceTolerance + 1e-9) << node;
+            EXPECT_NEAR(glm::length(inst.position - c.centre), c.radius, kRecipeSurfaceTolerance + 1e-9)
+                << node;
             continue;
         }
         const glm::dmat3 m = glm::mat3_cast(inst.rotation);
         if (node == "space") {
             for (const auto& a : t.atoms)
-                EXPECT_GE(glm::length(inst.position + m * glm::dvec3(a) - cell.centre), cell.radius + a.w - 1e-6);
+                EXPECT_GE(glm::length(inst.position + m * glm::dvec3(a) - cell.centre),
+                          cell.radius + a.w - 1e-6);
             continue;
         }
         const auto& c = byPath.at(node);
@@ -847,7 +890,8 @@ TEST(SceneRecipe, BadCompartmentsNameTheJsonPath) {
     const auto dir = std::filesystem::path(SEMSHADE_SOURCE_DIR) / "tests/data/recipes";
     const std::vector<std::pair<std::string, std::string>> cases = {
         {"bad-surface-root.json", "/composition/space/regions/surface: the bounding box has no surface"},
-        {"bad-unknown-entry.json", "/composition/space/regions/interior/0: unknown composition entry 'nowhere'"},
+        {"bad-unknown-entry.json",
+         "/composition/space/regions/interior/0: unknown composition entry 'nowhere'"},
         {"bad-too-big.json", "/composition/space/regions/interior/0: compartment 'cell' (radius 80"},
         {"bad-cycle.json", "/composition/b/regions/interior/0: compartment 'a' is listed twice"},
     };

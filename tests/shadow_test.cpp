@@ -26,7 +26,9 @@ using test::HostFrame;
 using test::Primitive;
 
 /// The test device compiled for one lane per work-item (GPU-style code on PoCL).
-cl::Context& scalarDevice() { return test::deviceWithLanes(1); }
+cl::Context& scalarDevice() {
+    return test::deviceWithLanes(1);
+}
 
 const glm::dvec3 kCentre{0, 0, 60};
 constexpr double kRadius = 4;

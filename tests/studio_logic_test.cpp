@@ -3,12 +3,12 @@
 #include "AovDisplay.hpp"
 #include "Bookmarks.hpp"
 #include "CameraController.hpp"
-#include "workspace/EditHistory.hpp"
 #include "RegionFlags.hpp"
 #include "preset/Preset.hpp"
 #include "scene/RegionLevels.hpp"
 #include "scene/SceneSource.hpp"
 #include "shared/gbuffer_types.h"
+#include "workspace/EditHistory.hpp"
 
 #include <cmath>
 #include <gtest/gtest.h>

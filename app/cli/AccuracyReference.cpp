@@ -33,9 +33,9 @@ std::string referenceKey(const ReferenceRequest& r, const Settings& base) {
     std::snprintf(cam, sizeof cam, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g",
                   r.camera.distance.value_or(-1.0), r.camera.viewDir.x, r.camera.viewDir.y,
                   r.camera.viewDir.z, r.camera.up.x, r.camera.up.y, r.camera.up.z);
-    return "semshade reference 1\n" + r.scene + "\n" + r.viewName + " " + cam + "\n" + std::to_string(r.width) +
-           "x" + std::to_string(r.height) + " " + std::to_string(r.rays) + " " + toString(r.mode) + "\n" +
-           presetToJson(s);
+    return "semshade reference 1\n" + r.scene + "\n" + r.viewName + " " + cam + "\n" +
+           std::to_string(r.width) + "x" + std::to_string(r.height) + " " + std::to_string(r.rays) + " " +
+           toString(r.mode) + "\n" + presetToJson(s);
 }
 
 template <class T> void appendVector(std::string& out, const std::vector<T>& v) {
@@ -150,16 +150,17 @@ nlohmann::json errorsJson(const Errors& e) {
 ReferenceFrame referenceFor(ReferenceTracer& tracer, const Camera& camera, const Settings& base,
                             const ReferenceRequest& request) {
     const std::string key = referenceKey(request, base);
-    const std::filesystem::path cached =
-        request.cacheDir.empty()
-            ? std::filesystem::path()
-            : std::filesystem::path(request.cacheDir) /
-                  ("reference-" + request.viewName + "-" + std::to_string(std::hash<std::string>{}(key)) + ".bin");
+    const std::filesystem::path cached = request.cacheDir.empty()
+                                             ? std::filesystem::path()
+                                             : std::filesystem::path(request.cacheDir) /
+                                                   ("reference-" + request.viewName + "-" +
+                                                    std::to_string(std::hash<std::string>{}(key)) + ".bin");
     ReferenceFrame ref;
     if (!cached.empty() && loadReference(cached, key, ref)) {
         ref.mode = request.mode;
         if (!quiet())
-            std::fprintf(stderr, "semshade: %s reference read from %s\n", request.tag.c_str(), cached.string().c_str());
+            std::fprintf(stderr, "semshade: %s reference read from %s\n", request.tag.c_str(),
+                         cached.string().c_str());
         return ref;
     }
     tracer.setView(camera, base);

@@ -7,8 +7,8 @@
 // error; against the converged frame they are sampling noise and blur alone, so the difference
 // is the screen-space approximation itself. Writes CSV + JSON (atomically); the Pareto plot is
 // drawn from the JSON by tests/bench/pareto_plot.py.
-#include "CliProgress.hpp"
 #include "AccuracyReference.hpp"
+#include "CliProgress.hpp"
 #include "CliUtil.hpp"
 #include "Commands.hpp"
 #include "ZoomStages.hpp"
@@ -124,7 +124,8 @@ std::vector<Config> sweep(bool quick) {
 // The display image (RGB in [0, 1]) of the view composited with the given occlusion (RGBV
 // interleaved) and shadow images in place of the renderer's own effects, unblurred.
 std::vector<float> compositeDisplay(Renderer& r, const Camera& cam, const FrameSize& fs, const Settings& s,
-                                    const std::vector<float>& occlusionRgbv, const std::vector<float>& shadow) {
+                                    const std::vector<float>& occlusionRgbv,
+                                    const std::vector<float>& shadow) {
     const auto image = [&](std::vector<std::string> channels, const std::vector<float>& floats) {
         io::Image img;
         img.width = fs.width;
@@ -135,15 +136,16 @@ std::vector<float> compositeDisplay(Renderer& r, const Camera& cam, const FrameS
     };
     r.setSettings(s);
     r.render(cam, fs, {"final"}, 0,
-             {{"occlusion", image({"R", "G", "B", "visibility"}, occlusionRgbv)}, {"shadow", image({"Y"}, shadow)}});
+             {{"occlusion", image({"R", "G", "B", "visibility"}, occlusionRgbv)},
+              {"shadow", image({"Y"}, shadow)}});
     return r.readAov("final").floats;
 }
 
 // The screen-space estimate with its sampling noise averaged away: `frames` refined frames
 // of 64 samples per radius (consecutive Halton runs, frameIndex 0..frames−1) and 256 shadow
 // steps, no blur. Returns RGBV and shadow, interleaved.
-void convergedScreenSpace(Renderer& r, const Camera& cam, const FrameSize& fs, const Settings& base, int frames,
-                          std::vector<float>& rgbv, std::vector<float>& shadow) {
+void convergedScreenSpace(Renderer& r, const Camera& cam, const FrameSize& fs, const Settings& base,
+                          int frames, std::vector<float>& rgbv, std::vector<float>& shadow) {
     Settings s = base;
     s.samples = 64;
     s.shadowSteps = 256;
@@ -157,7 +159,6 @@ void convergedScreenSpace(Renderer& r, const Camera& cam, const FrameSize& fs, c
     rgbv = r.readAov("occlusion").floats;
     shadow = r.readAov("shadow").floats;
 }
-
 
 // What one run shares across its views: inputs, the tracer and renderer, and the growing tables.
 struct BenchRun {
@@ -181,8 +182,8 @@ ViewTargets measureTargets(BenchRun& b, const View& view, const Settings& base, 
     const AccuracyOptions& o = b.o;
     const Camera cam = makeCamera(b.scene, view.camera, o.width, o.height);
     const FrameSize full = FrameSize::of(o.width, o.height);
-    ReferenceRequest request{o.scene, view.name, view.camera, o.width, o.height, o.referenceRays, o.threads,
-                             b.mode, o.referenceCache, tag};
+    ReferenceRequest request{o.scene,         view.name, view.camera, o.width,          o.height,
+                             o.referenceRays, o.threads, b.mode,      o.referenceCache, tag};
     const ReferenceFrame ref = referenceFor(b.tracer, cam, base, request);
 
     ViewTargets t;
@@ -230,7 +231,8 @@ ViewTargets measureTargets(BenchRun& b, const View& view, const Settings& base, 
 
 // One configuration at one view: median device ms per pass over o.runs frames (after a
 // warm-up frame that compiles kernels for new options), and its errors against both targets.
-void measureConfig(BenchRun& b, const View& view, const Settings& base, const ViewTargets& t, const Config& c) {
+void measureConfig(BenchRun& b, const View& view, const Settings& base, const ViewTargets& t,
+                   const Config& c) {
     const AccuracyOptions& o = b.o;
     Settings s = base;
     c.apply(s);
@@ -241,8 +243,10 @@ void measureConfig(BenchRun& b, const View& view, const Settings& base, const Vi
     const FrameSize fs = FrameSize::of(sw, sh);
     std::map<std::string, std::vector<double>> ms;
     for (int run = 0; run <= o.runs; ++run) {
-        const FrameStats st = b.renderer.render(
-            camS, fs, run == o.runs ? std::vector<std::string>{"occlusion-blurred", "final"} : std::vector<std::string>{});
+        const FrameStats st =
+            b.renderer.render(camS, fs,
+                              run == o.runs ? std::vector<std::string>{"occlusion-blurred", "final"}
+                                            : std::vector<std::string>{});
         if (run == 0) continue;
         double total = 0;
         for (const auto& p : st.passes)
@@ -253,7 +257,8 @@ void measureConfig(BenchRun& b, const View& view, const Settings& base, const Vi
     std::vector<float> vis(size_t(sw) * sh);
     for (size_t i = 0; i < vis.size(); ++i)
         vis[i] = occImg.floats[4 * i + 3];
-    const Target got{resample(vis, sw, sh, 1, o.width, o.height), resample(fin.floats, sw, sh, 3, o.width, o.height)};
+    const Target got{resample(vis, sw, sh, 1, o.width, o.height),
+                     resample(fin.floats, sw, sh, 3, o.width, o.height)};
     const Errors er = compare(got, t.ref, t.mask), ec = compare(got, t.conv, t.mask);
     nlohmann::json passMs;
     for (auto& [p, v] : ms)
@@ -277,19 +282,20 @@ void measureConfig(BenchRun& b, const View& view, const Settings& base, const Vi
     std::snprintf(line, sizeof line,
                   "%s,%s,%s,%s,%d,%d,%d,%d,%d,%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.5f,%.5f,%.5f,%.5f,"
                   "%.5f,%.5f,%.5f,%.5f\n",
-                  view.name.c_str(), c.family.c_str(), c.name.c_str(), c.quality.c_str(), s.samples, int(s.halton),
-                  int(s.pixelRotation), s.occlusionBlurRadius, s.shadowSteps, c.scale, passOr0("(total)"),
-                  passOr0("gbuffer"), passOr0("occlusion"), passOr0("blur-occlusion"), passOr0("shadow"),
-                  passOr0("blur-shadow"), passOr0("composite"), er.visRmse, er.visMae, er.imgRmse, er.imgMae,
-                  ec.visRmse, ec.visMae, ec.imgRmse, ec.imgMae);
+                  view.name.c_str(), c.family.c_str(), c.name.c_str(), c.quality.c_str(), s.samples,
+                  int(s.halton), int(s.pixelRotation), s.occlusionBlurRadius, s.shadowSteps, c.scale,
+                  passOr0("(total)"), passOr0("gbuffer"), passOr0("occlusion"), passOr0("blur-occlusion"),
+                  passOr0("shadow"), passOr0("blur-shadow"), passOr0("composite"), er.visRmse, er.visMae,
+                  er.imgRmse, er.imgMae, ec.visRmse, ec.visMae, ec.imgRmse, ec.imgMae);
     b.csv += line;
 }
 
 // Mean ms and mean errors per configuration over the views, in sweep order (printed and returned).
 nlohmann::json summarize(const BenchRun& b, size_t viewCount) {
-    std::printf("\nmean over %zu views (ms: median device ms of %d frames; errors vs the reference | vs converged "
-                "screen space):\n",
-                viewCount, b.o.runs);
+    std::printf(
+        "\nmean over %zu views (ms: median device ms of %d frames; errors vs the reference | vs converged "
+        "screen space):\n",
+        viewCount, b.o.runs);
     std::printf("  %-22s %9s %9s %9s %9s | %9s %9s\n", "config", "ms", "vis rmse", "vis mae", "img rmse",
                 "vis rmse", "img rmse");
     nlohmann::json summary = nlohmann::json::array();
@@ -309,14 +315,17 @@ nlohmann::json summarize(const BenchRun& b, size_t viewCount) {
             }
         for (double& x : e)
             x /= k;
-        std::printf("  %-22s %9.2f %9.4f %9.4f %9.4f | %9.4f %9.4f\n", c.name.c_str(), msSum / k, e[0], e[1], e[2],
-                    e[4], e[5]);
+        std::printf("  %-22s %9.2f %9.4f %9.4f %9.4f | %9.4f %9.4f\n", c.name.c_str(), msSum / k, e[0], e[1],
+                    e[2], e[4], e[5]);
         summary.push_back({{"config", c.name},
                            {"family", c.family},
                            {"quality", c.quality},
                            {"ms_total", msSum / k},
                            {"vs_reference",
-                            {{"visibility_rmse", e[0]}, {"visibility_mae", e[1]}, {"image_rmse", e[2]}, {"image_mae", e[3]}}},
+                            {{"visibility_rmse", e[0]},
+                             {"visibility_mae", e[1]},
+                             {"image_rmse", e[2]},
+                             {"image_mae", e[3]}}},
                            {"vs_converged", {{"visibility_rmse", e[4]}, {"image_rmse", e[5]}}}});
     }
     return summary;
@@ -367,11 +376,18 @@ int runAccuracyBench(AccuracyOptions o) {
     root["reference"] = {{"mode", toString(refMode)}, {"rays", o.referenceRays}};
     root["converged_frames"] = o.convergedFrames;
     root["note"] = "bounce strength 0 in every configuration and reference (the reference traces no bounce)";
-    BenchRun b{o, refMode, scene, tracer, renderer, configs, nlohmann::json::array(), nlohmann::json::array(),
+    BenchRun b{o,
+               refMode,
+               scene,
+               tracer,
+               renderer,
+               configs,
+               nlohmann::json::array(),
+               nlohmann::json::array(),
                "view,family,config,quality,samples,halton,rotation,blur,shadow_steps,scale,ms_total,"
-        "ms_gbuffer,ms_occlusion,ms_blur_occlusion,ms_shadow,ms_blur_shadow,ms_composite,"
-        "ref_vis_rmse,ref_vis_mae,ref_img_rmse,ref_img_mae,conv_vis_rmse,conv_vis_mae,conv_img_rmse,"
-        "conv_img_mae\n"};
+               "ms_gbuffer,ms_occlusion,ms_blur_occlusion,ms_shadow,ms_blur_shadow,ms_composite,"
+               "ref_vis_rmse,ref_vis_mae,ref_img_rmse,ref_img_mae,conv_vis_rmse,conv_vis_mae,conv_img_rmse,"
+               "conv_img_mae\n"};
 
     for (size_t vi = 0; vi < views.size(); ++vi) {
         const View& view = views[vi];
@@ -381,7 +397,8 @@ int runAccuracyBench(AccuracyOptions o) {
         // are the screen-space approximation's, not level of detail's (bench lod, lod_test).
         base.lodEnabled = false;
         applyQuality(base, Quality::Medium);
-        const std::string tag = "[" + std::to_string(vi + 1) + "/" + std::to_string(views.size()) + "] " + view.name;
+        const std::string tag =
+            "[" + std::to_string(vi + 1) + "/" + std::to_string(views.size()) + "] " + view.name;
         const ViewTargets targets = measureTargets(b, view, base, tag);
         ProgressStep sweeping = progress().step(tag + " configurations", configs.size(), "configurations");
         for (size_t ci = 0; ci < configs.size(); ++ci, sweeping.advance())
@@ -417,7 +434,8 @@ Action addAccuracyBenchCommand(CLI::App& bench) {
     a->add_option("--runs", o->runs, "Timed frames per configuration (>= 5)")->capture_default_str();
     a->add_option("--reference-rays", o->referenceRays, "Reference rays per pixel and radius")
         ->capture_default_str();
-    a->add_option("--reference-mode", o->referenceMode, "What counts as occlusion in the reference (see README)")
+    a->add_option("--reference-mode", o->referenceMode,
+                  "What counts as occlusion in the reference (see README)")
         ->type_name("{matched|hit|unbounded}")
         ->check(CLI::IsMember({"matched", "hit", "unbounded"}))
         ->capture_default_str();

@@ -28,9 +28,10 @@ int runGBufferBench(const BenchOptions& o) {
     ctx.setProgress(&progress());
     std::printf("device: %s | %s\n", ctx.device().platformName.c_str(), ctx.device().name.c_str());
     const Roofline roof = measureRoofline(ctx);
-    std::printf("roofline: copy %.1f GB/s, FP32 FMA %.0f GFLOP/s (medians of 7)\n", roof.copyGBs, roof.fmaGflops);
-    std::printf("%-10s %9s %8s %10s %10s %11s %12s %10s\n", "atoms", "visible", "size", "total ms", "shade ms",
-                "Mspheres/s", "GB/s (frac)", "dev MB");
+    std::printf("roofline: copy %.1f GB/s, FP32 FMA %.0f GFLOP/s (medians of 7)\n", roof.copyGBs,
+                roof.fmaGflops);
+    std::printf("%-10s %9s %8s %10s %10s %11s %12s %10s\n", "atoms", "visible", "size", "total ms",
+                "shade ms", "Mspheres/s", "GB/s (frac)", "dev MB");
     for (const int n : counts) {
         const Scene scene = makeSpheresScene(n, 1);
         Renderer renderer(ctx, scene);
@@ -40,14 +41,15 @@ int runGBufferBench(const BenchOptions& o) {
         FrameStats last;
         for (int i = 0; i < o.runs + 1; ++i) {
             last = renderer.render(cam, size, {"depth"}); // the G-buffer alone
-            if (i == 0) continue; // compiles kernels for their work-group sizes
+            if (i == 0) continue;                         // compiles kernels for their work-group sizes
             // Only the G-buffer's own launches count, by name: whatever else the frame runs
             // (the composite, later the shading passes) is not G-buffer time.
             double sum = 0.0, shadeMs = 0.0;
             for (const auto& p : last.passes)
                 if (p.pass == GBufferPass::kName) sum += p.deviceMs;
             for (const auto& l : ctx.launches())
-                if (l.pass == GBufferPass::kName && l.kernel == "gbuffer_shade") shadeMs += cl::Context::milliseconds(l);
+                if (l.pass == GBufferPass::kName && l.kernel == "gbuffer_shade")
+                    shadeMs += cl::Context::milliseconds(l);
             total.push_back(sum);
             shade.push_back(shadeMs);
         }
@@ -60,8 +62,8 @@ int runGBufferBench(const BenchOptions& o) {
         const double gbs = bytes / (t * 1e-3) / 1e9;
         std::printf("%-10d %9llu %4dx%-4d %10.2f %10.2f %11.1f %6.1f (%.2f) %10.1f\n", n,
                     static_cast<unsigned long long>(last.gbuffer.visibleAtoms), o.width, o.height, t,
-                    median(shade), double(last.gbuffer.visibleAtoms) / (t * 1e-3) / 1e6, gbs, gbs / roof.copyGBs,
-                    double(last.gbuffer.deviceBytes) / 1e6);
+                    median(shade), double(last.gbuffer.visibleAtoms) / (t * 1e-3) / 1e6, gbs,
+                    gbs / roof.copyGBs, double(last.gbuffer.deviceBytes) / 1e6);
     }
     std::printf("peak host memory: %.1f MB\n", double(peakHostBytes()) / 1e6);
     return 0;
@@ -71,7 +73,8 @@ int runGBufferBench(const BenchOptions& o) {
 
 Action addBenchCommand(CLI::App& app) {
     auto o = std::make_shared<BenchOptions>();
-    CLI::App* bench = app.add_subcommand("bench", "Benchmarks (medians of >= 5 runs beside the machine's roofline)");
+    CLI::App* bench =
+        app.add_subcommand("bench", "Benchmarks (medians of >= 5 runs beside the machine's roofline)");
     bench->require_subcommand(1);
     CLI::App* g = bench->add_subcommand("gbuffer", "G-buffer: median ms and Mspheres/s per atom count");
     g->add_option("--width", o->width, "Image width in pixels")->capture_default_str();

@@ -49,7 +49,8 @@ struct Orbit {
 };
 
 // `frames` frames along the orbit, each a fresh view; the first (kernel builds) is not timed.
-Orbit orbit(Renderer& r, const Scene& scene, const CameraSpec& start, int width, int height, const MotionOptions& o) {
+Orbit orbit(Renderer& r, const Scene& scene, const CameraSpec& start, int width, int height,
+            const MotionOptions& o) {
     std::vector<double> wall, device;
     CameraSpec spec = start;
     for (int i = 0; i <= o.frames; ++i) {
@@ -61,7 +62,8 @@ Orbit orbit(Renderer& r, const Scene& scene, const CameraSpec& start, int width,
         if (i == 0) continue;
         wall.push_back(msSince(t0));
         double d = 0;
-        for (const auto& p : st.passes) d += p.deviceMs;
+        for (const auto& p : st.passes)
+            d += p.deviceMs;
         device.push_back(d);
     }
     return {median(wall), median(device)};
@@ -77,12 +79,15 @@ int runMotionBench(const MotionOptions& o) {
     ctx.setProgress(&progress());
     const Scene scene = loadSceneReporting(o.scene);
     std::printf("device: %s | %s\nscene: %s (%llu atoms)\n", ctx.device().platformName.c_str(),
-                ctx.device().name.c_str(), o.scene.c_str(), static_cast<unsigned long long>(scene.atomCount()));
+                ctx.device().name.c_str(), o.scene.c_str(),
+                static_cast<unsigned long long>(scene.atomCount()));
     const Roofline roof = measureRoofline(ctx);
-    std::printf("roofline: copy %.1f GB/s, FP32 FMA %.0f GFLOP/s (medians of 7)\n", roof.copyGBs, roof.fmaGflops);
-    std::printf("%dx%d, quality %s, orbit %.1f deg/frame, medians of %d moving frames; wall ms from render call "
-                "to display image on the host\n",
-                o.width, o.height, o.quality.c_str(), o.degreesPerFrame, o.frames);
+    std::printf("roofline: copy %.1f GB/s, FP32 FMA %.0f GFLOP/s (medians of 7)\n", roof.copyGBs,
+                roof.fmaGflops);
+    std::printf(
+        "%dx%d, quality %s, orbit %.1f deg/frame, medians of %d moving frames; wall ms from render call "
+        "to display image on the host\n",
+        o.width, o.height, o.quality.c_str(), o.degreesPerFrame, o.frames);
     std::printf("%-7s %6s | %9s %6s | %-9s %9s %9s %6s | %7s %9s %9s\n", "stage", "dist", "full ms", "fps",
                 "preview", "wall ms", "device", "fps", "refine", "rest ms", "error");
     Renderer r(ctx, scene);
@@ -117,13 +122,14 @@ int runMotionBench(const MotionOptions& o) {
 
         char size[32];
         std::snprintf(size, sizeof size, "%dx%d", pw, ph);
-        std::printf("%-7s %6.0f | %9.1f %6.1f | %-9s %9.1f %9.1f %6.1f | %7d %9.0f %9.5f\n", stage.name.c_str(),
-                    *stage.camera.distance, f.wallMs, 1000.0 / f.wallMs, size, p.wallMs, p.deviceMs,
-                    1000.0 / p.wallMs, st.progress.frames, restMs, st.progress.blurredError);
+        std::printf("%-7s %6.0f | %9.1f %6.1f | %-9s %9.1f %9.1f %6.1f | %7d %9.0f %9.5f\n",
+                    stage.name.c_str(), *stage.camera.distance, f.wallMs, 1000.0 / f.wallMs, size, p.wallMs,
+                    p.deviceMs, 1000.0 / p.wallMs, st.progress.frames, restMs, st.progress.blurredError);
     }
-    std::printf("preview: movingCameraSettings (samples/4, bounce directions/2, shadow steps/2, blur radii x scale) "
-                "at preview.scale %.2f; rest: refine until blurred error <= %.4f or %d frames\n",
-                previewScale, ProgressiveOptions{}.tolerance, o.maxRefine);
+    std::printf(
+        "preview: movingCameraSettings (samples/4, bounce directions/2, shadow steps/2, blur radii x scale) "
+        "at preview.scale %.2f; rest: refine until blurred error <= %.4f or %d frames\n",
+        previewScale, ProgressiveOptions{}.tolerance, o.maxRefine);
     std::printf("peak host memory: %.1f MB\n", double(peakHostBytes()) / 1e6);
     return 0;
 }
@@ -133,7 +139,8 @@ int runMotionBench(const MotionOptions& o) {
 Action addMotionBenchCommand(CLI::App& bench) {
     auto o = std::make_shared<MotionOptions>();
     CLI::App* c = bench.add_subcommand(
-        "motion", "Moving camera (full frames vs previews) and resting camera (refinement) at the four zoom stages");
+        "motion",
+        "Moving camera (full frames vs previews) and resting camera (refinement) at the four zoom stages");
     c->add_option("--scene", o->scene, kSceneSpecHelp)->capture_default_str();
     c->add_option("--width", o->width, "Image width in pixels")->capture_default_str();
     c->add_option("--height", o->height, "Image height in pixels")->capture_default_str();

@@ -146,11 +146,12 @@ int runPassesBench(const PassesOptions& o) {
                 if (p.pass == "occlusion") occlusionMs[which].push_back(p.deviceMs);
         }
         const double sem = median(occlusionMs[0]), plain = median(occlusionMs[1]);
-        std::printf("  semantic overhead (occlusion semantic / region test off): %.3f  (%.2f / %.2f ms)\n", sem / plain,
-                    sem, plain);
+        std::printf("  semantic overhead (occlusion semantic / region test off): %.3f  (%.2f / %.2f ms)\n",
+                    sem / plain, sem, plain);
         if (blended) {
             const double one = median(occlusionMs[2]);
-            std::printf("    levels %d and %d blended (t = %.2f) in one sample loop; level %d alone: %.3f (%.2f ms)\n",
+            std::printf("    levels %d and %d blended (t = %.2f) in one sample loop; level %d alone: %.3f "
+                        "(%.2f ms)\n",
                         sel.levelK, sel.levelK1, sel.t, sel.levelK, one / plain, one);
         }
         std::printf("\n");

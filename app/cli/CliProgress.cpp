@@ -40,7 +40,8 @@ ProgressSink& progress() {
 
 Scene loadSceneReporting(const std::string& spec) {
     Scene scene = loadScene(spec, &progress());
-    for (const std::string& w : scene.warnings) std::fprintf(stderr, "semshade: warning: %s\n", io::oneLine(w).c_str());
+    for (const std::string& w : scene.warnings)
+        std::fprintf(stderr, "semshade: warning: %s\n", io::oneLine(w).c_str());
     return scene;
 }
 

@@ -36,14 +36,16 @@ std::string withGivenValue(const CLI::App& cmd, const std::string& message) {
 std::string givenValue(const CLI::Option& opt) {
     const std::string delimiter(1, opt.get_delimiter() ? opt.get_delimiter() : ' ');
     std::string given;
-    for (const std::string& r : opt.results()) given += (given.empty() ? "" : delimiter) + r;
+    for (const std::string& r : opt.results())
+        given += (given.empty() ? "" : delimiter) + r;
     return given;
 }
 
 std::string usageMessage(const CLI::App& cmd, const CLI::ParseError& error) {
     // CLI11 leaves what it could not place in the remaining() of the subcommand it was in.
     std::vector<std::string> extras = cmd.remaining();
-    for (const CLI::App* p = cmd.get_parent(); extras.empty() && p; p = p->get_parent()) extras = p->remaining();
+    for (const CLI::App* p = cmd.get_parent(); extras.empty() && p; p = p->get_parent())
+        extras = p->remaining();
     // CLI11's messages and the words quoted here hold what the user typed: escaped and cut, so
     // the error stays one line (fuzz_cli found a control character echoed raw).
     if (extras.empty()) return io::quoteForMessage(withGivenValue(cmd, error.what()), 300);
@@ -53,11 +55,14 @@ std::string usageMessage(const CLI::App& cmd, const CLI::ParseError& error) {
     if (first.rfind('-', 0) == 0) {
         const std::string flag = first.substr(0, first.find('='));
         for (const CLI::Option* o : cmd.get_options()) {
-            for (const auto& n : o->get_lnames()) names.push_back("--" + n);
-            for (const auto& n : o->get_snames()) names.push_back("-" + n);
+            for (const auto& n : o->get_lnames())
+                names.push_back("--" + n);
+            for (const auto& n : o->get_snames())
+                names.push_back("-" + n);
         }
         const std::string near = io::closestName(flag, names);
-        return "unknown option '" + io::quoteForMessage(flag) + "'" + (near.empty() ? "" : " (did you mean " + near + "?)");
+        return "unknown option '" + io::quoteForMessage(flag) + "'" +
+               (near.empty() ? "" : " (did you mean " + near + "?)");
     }
     for (const CLI::App* sub : cmd.get_subcommands({})) {
         names.push_back(sub->get_name());
@@ -65,23 +70,25 @@ std::string usageMessage(const CLI::App& cmd, const CLI::ParseError& error) {
     }
     if (names.empty()) return "unexpected argument '" + io::quoteForMessage(first) + "'";
     const std::string near = io::closestName(first, names);
-    return "unknown command '" + io::quoteForMessage(first) + "'" + (near.empty() ? "" : " (did you mean " + near + "?)") +
-           " (commands: " + listed + ")";
+    return "unknown command '" + io::quoteForMessage(first) + "'" +
+           (near.empty() ? "" : " (did you mean " + near + "?)") + " (commands: " + listed + ")";
 }
 
 void nameTextTypes(CLI::App& app) {
     static const std::map<std::string, std::string> kinds = {
-        {"--scene", "SPEC"},          {"--out", "FILE"},         {"--stats", "FILE"},
-        {"--map", "FILE"},            {"--reference-cache", "FILE"}, {"--device", "INDEX|NAME"},
-        {"--bookmark", "NAME"},       {"--sizes", "WxH,..."},    {"--views", "NAME,..."},
-        {"--quality", "{low|medium|high|ultra}"},
-        {"images", "IMAGE ..."},      {"presets", "NAME|FILE ..."}};
+        {"--scene", "SPEC"},           {"--out", "FILE"},
+        {"--stats", "FILE"},           {"--map", "FILE"},
+        {"--reference-cache", "FILE"}, {"--device", "INDEX|NAME"},
+        {"--bookmark", "NAME"},        {"--sizes", "WxH,..."},
+        {"--views", "NAME,..."},       {"--quality", "{low|medium|high|ultra}"},
+        {"images", "IMAGE ..."},       {"presets", "NAME|FILE ..."}};
     for (CLI::Option* o : app.get_options()) {
         if (o->get_type_name() != "TEXT") continue;
         const auto it = kinds.find(o->get_name());
         if (it != kinds.end()) o->type_name(it->second);
     }
-    for (CLI::App* sub : app.get_subcommands({})) nameTextTypes(*sub);
+    for (CLI::App* sub : app.get_subcommands({}))
+        nameTextTypes(*sub);
 }
 
 namespace {
@@ -94,7 +101,9 @@ std::string boundText(double v) {
     return buf;
 }
 
-std::string quotedItem(const std::string& item) { return "'" + io::quoteForMessage(item, 80) + "'"; }
+std::string quotedItem(const std::string& item) {
+    return "'" + io::quoteForMessage(item, 80) + "'";
+}
 
 // CLI11's own conversions, which the option's value goes through after the validators.
 std::optional<double> numberOf(const std::string& text, bool integer) {
@@ -123,7 +132,8 @@ CLI::Validator numberIn(double lo, double hi, bool integer) {
     return CLI::Validator(
         [=](std::string& item) {
             const std::optional<double> v = numberOf(item, integer);
-            if (!v) return quotedItem(item) + (integer ? " is not a whole number" : " is not a finite number");
+            if (!v)
+                return quotedItem(item) + (integer ? " is not a whole number" : " is not a finite number");
             if (*v < lo || *v > hi) return quotedItem(item) + " is outside " + range;
             return std::string();
         },
@@ -132,7 +142,8 @@ CLI::Validator numberIn(double lo, double hi, bool integer) {
 
 CLI::Validator oneOf(std::vector<std::string> names, const std::string& what) {
     std::string listed;
-    for (const auto& n : names) listed += (listed.empty() ? "" : ",") + n;
+    for (const auto& n : names)
+        listed += (listed.empty() ? "" : ",") + n;
     return CLI::Validator(
         [names = std::move(names), listed, what](std::string& item) {
             if (std::find(names.begin(), names.end(), item) != names.end()) return std::string();
@@ -185,10 +196,11 @@ void addStructureOptions(CLI::App& cmd, StructureFlags& f) {
                                 "Structure files: " + std::string(sceneParamHelp(Kind::Structure, "model")) +
                                     ", as SCENE?model=N")
                      ->check(numberIn(1, 1'000'000, true));
-    f.assemblyOpt = cmd.add_option("--assembly", f.assembly,
-                                   "Structure files: " + std::string(sceneParamHelp(Kind::Structure, "assembly")) +
-                                       ", as SCENE?assembly=N")
-                        ->check(numberIn(0, 1'000'000, true));
+    f.assemblyOpt =
+        cmd.add_option("--assembly", f.assembly,
+                       "Structure files: " + std::string(sceneParamHelp(Kind::Structure, "assembly")) +
+                           ", as SCENE?assembly=N")
+            ->check(numberIn(0, 1'000'000, true));
 }
 
 std::string withStructureFlags(const std::string& scene, const StructureFlags& f) {
@@ -198,16 +210,16 @@ std::string withStructureFlags(const std::string& scene, const StructureFlags& f
     const SceneSpec spec = parseSceneSpec(scene);
     if (!isStructureFilePath(spec.name))
         throw UsageError(std::string(flag) +
-                                    ": only structure files (.pdb, .ent, .cif, .mmcif, optionally "
-                                    ".gz) have models and assemblies, not scene " +
-                                    spec.name);
+                         ": only structure files (.pdb, .ent, .cif, .mmcif, optionally "
+                         ".gz) have models and assemblies, not scene " +
+                         spec.name);
     std::string out = scene;
     // The values passed the flags' ranges (addStructureOptions) when they were parsed.
     const auto add = [&](const char* name, const std::string& key, int value) {
         const auto it = spec.params.find(key);
         if (it != spec.params.end() && it->second != std::to_string(value))
-            throw UsageError(std::string(name) + " " + std::to_string(value) + " disagrees with " +
-                                        key + "=" + it->second + " in --scene " + scene);
+            throw UsageError(std::string(name) + " " + std::to_string(value) + " disagrees with " + key +
+                             "=" + it->second + " in --scene " + scene);
         if (it == spec.params.end())
             out += (out.find('?') == std::string::npos ? "?" : "&") + key + "=" + std::to_string(value);
     };
@@ -235,14 +247,16 @@ void addSettingsOptions(CLI::App& cmd, SettingsFlags& flags) {
     for (const auto& def : parameterTable()) {
         const std::string name(def.name);
         std::string names;
-        for (const auto& n : def.flagNames()) names += (names.empty() ? "" : ",") + n;
+        for (const auto& n : def.flagNames())
+            names += (names.empty() ? "" : ",") + n;
         std::string help(def.description);
         if (!def.unit.empty()) help += " (" + std::string(def.unit) + ")";
         if (def.kind == ParamKind::Color) help += "; #rrggbb is sRGB";
-        CLI::Option* opt = cmd.add_option_function<std::string>(
-                                  names, [&flags, name](const std::string& v) { flags.params[name] = v; }, help)
-                               ->type_name(def.typeName())
-                               ->group("Shading parameters");
+        CLI::Option* opt =
+            cmd.add_option_function<std::string>(
+                   names, [&flags, name](const std::string& v) { flags.params[name] = v; }, help)
+                ->type_name(def.typeName())
+                ->group("Shading parameters");
         // Numbers are range-checked as they are parsed, like every other numeric flag (the type
         // name already shows the range); the table checks again, and the rest, in settingsFrom.
         if (def.kind == ParamKind::Float || def.kind == ParamKind::Int)
@@ -259,8 +273,7 @@ Settings settingsFrom(const SettingsFlags& flags) {
         try {
             def->set(s, text);
         } catch (const std::invalid_argument& e) {
-            throw UsageError(def->flag() + " " + text + ": " +
-                                        std::string(e.what()).substr(name.size() + 2));
+            throw UsageError(def->flag() + " " + text + ": " + std::string(e.what()).substr(name.size() + 2));
         }
     }
     return s;

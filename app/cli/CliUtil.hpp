@@ -49,7 +49,9 @@ std::string givenValue(const CLI::Option& opt);
 /// --NAME x,y,z into `value`: three finite numbers (CLI11 splits at the commas).
 CLI::Option* addVec3Option(CLI::App& cmd, const std::string& name, std::array<double, 3>& value,
                            const std::string& help);
-inline glm::dvec3 toVec3(const std::array<double, 3>& v) { return {v[0], v[1], v[2]}; }
+inline glm::dvec3 toVec3(const std::array<double, 3>& v) {
+    return {v[0], v[1], v[2]};
+}
 
 /// Adds --device to a subcommand (index or name substring; see `semshade devices`).
 void addDeviceOption(CLI::App& cmd, std::string& spec);

@@ -15,14 +15,12 @@
 #include "io/OutputSet.hpp"
 #include "metrics/FeatureCongestion.hpp"
 
-#include <nlohmann/json.hpp>
-
-#include <malloc.h>
-
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <malloc.h>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -36,7 +34,8 @@ struct ClutterOptions {
     std::string map;
 };
 
-std::filesystem::path mapPathFor(const std::filesystem::path& map, const std::filesystem::path& image, bool several) {
+std::filesystem::path mapPathFor(const std::filesystem::path& map, const std::filesystem::path& image,
+                                 bool several) {
     if (!several) return map;
     return map.parent_path() / (map.stem().string() + "_" + image.stem().string() + map.extension().string());
 }
@@ -48,7 +47,8 @@ int runClutter(const ClutterOptions& o) {
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
     const bool several = o.images.size() > 1;
     if (!o.map.empty()) {
-        if (!io::isSupportedImagePath(o.map)) throw std::runtime_error(o.map + ": --map must end in .png or .exr");
+        if (!io::isSupportedImagePath(o.map))
+            throw std::runtime_error(o.map + ": --map must end in .png or .exr");
         // Two images of one file name (a/x.png, b/x.png) would write one map; a map onto an
         // input would replace the image being measured.
         std::vector<io::NamedOutput> maps, inputs;
@@ -81,8 +81,9 @@ int runClutter(const ClutterOptions& o) {
             j["seconds"] = seconds;
             all.push_back(j);
         } else {
-            std::printf("%s  clutter %.6f  (colour %.5f, contrast %.5f, orientation %.5f; %dx%d, %.2f s)\n", path.c_str(),
-                        fc.clutter, fc.colorMean, fc.contrastMean, fc.orientationMean, fc.width, fc.height, seconds);
+            std::printf("%s  clutter %.6f  (colour %.5f, contrast %.5f, orientation %.5f; %dx%d, %.2f s)\n",
+                        path.c_str(), fc.clutter, fc.colorMean, fc.contrastMean, fc.orientationMean, fc.width,
+                        fc.height, seconds);
         }
     }
     staged.commit();
@@ -94,10 +95,13 @@ int runClutter(const ClutterOptions& o) {
 
 Action addClutterCommand(CLI::App& app) {
     auto o = std::make_shared<ClutterOptions>();
-    CLI::App* cmd = app.add_subcommand("clutter", "Feature Congestion visual clutter of images (Rosenholtz et al. 2007)");
-    cmd->add_option("images", o->images, "Images (RGB, display-encoded; PNG, EXR, anything OIIO reads)")->required();
+    CLI::App* cmd =
+        app.add_subcommand("clutter", "Feature Congestion visual clutter of images (Rosenholtz et al. 2007)");
+    cmd->add_option("images", o->images, "Images (RGB, display-encoded; PNG, EXR, anything OIIO reads)")
+        ->required();
     cmd->add_flag("--json", o->json, "Print one JSON array instead of text lines");
-    cmd->add_option("--map", o->map, "Write the clutter map (.png: map/max, .exr: values); several images: FILE_<stem>");
+    cmd->add_option("--map", o->map,
+                    "Write the clutter map (.png: map/max, .exr: values); several images: FILE_<stem>");
     return [o] { return runClutter(*o); };
 }
 

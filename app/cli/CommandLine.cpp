@@ -35,7 +35,8 @@ std::string usageErrorLine(const CLI::App& app, const CLI::ParseError& error) {
         deepest = deepest->get_subcommands().front();
         command += " " + deepest->get_name();
     }
-    return "semshade: error: " + io::oneLine(usageMessage(*deepest, error)) + " (see '" + command + " --help')";
+    return "semshade: error: " + io::oneLine(usageMessage(*deepest, error)) + " (see '" + command +
+           " --help')";
 }
 
 } // namespace semshade::cli

@@ -7,7 +7,8 @@
 namespace semshade::cli {
 
 Action addDevicesCommand(CLI::App& app) {
-    CLI::App* cmd = app.add_subcommand("devices", "List every OpenCL platform and device; * marks the default");
+    CLI::App* cmd =
+        app.add_subcommand("devices", "List every OpenCL platform and device; * marks the default");
     return [cmd] {
         (void)cmd;
         const auto devices = cl::listDevices();

@@ -155,7 +155,8 @@ int textWidth(const std::string& t, int size) {
 const std::string kAngstrom = "\xc3\x85";
 
 std::string withPlainA(std::string t) {
-    for (size_t at; (at = t.find(kAngstrom)) != std::string::npos;) t.replace(at, kAngstrom.size(), "A");
+    for (size_t at; (at = t.find(kAngstrom)) != std::string::npos;)
+        t.replace(at, kAngstrom.size(), "A");
     return t;
 }
 
@@ -167,13 +168,16 @@ void centredLabel(OIIO::ImageBuf& buf, int x, int y, const std::string& t, int s
     const int ring = std::max(6, size / 2), capHeight = int(std::lround(0.73 * size));
     for (size_t from = 0, at; (at = t.find(kAngstrom, from)) != std::string::npos; from = at + 1) {
         const std::string before = withPlainA(t.substr(0, at));
-        const int centre = left + (before.empty() ? 0 : textWidth(before + "A", size) - textWidth("A", size)) +
+        const int centre = left +
+                           (before.empty() ? 0 : textWidth(before + "A", size) - textWidth("A", size)) +
                            textWidth("A", size) / 2;
         text(buf, centre, y - capHeight - 1, "o", ring, grey, OIIO::ImageBufAlgo::TextAlignX::Center);
     }
 }
 
-std::string angstroms(double distance) { return fixed(distance, 0) + " " + kAngstrom; }
+std::string angstroms(double distance) {
+    return fixed(distance, 0) + " " + kAngstrom;
+}
 
 /// Rows = configuration, columns = zoom level; under each thumbnail its clutter value.
 io::Image contactSheet(const std::vector<Measurement>& ms, int w, int h) {
@@ -181,9 +185,10 @@ io::Image contactSheet(const std::vector<Measurement>& ms, int w, int h) {
     const int thumbW = std::min(w, 320), thumbH = std::max(1, int(std::lround(double(h) * thumbW / w)));
     int colW = std::max(thumbW, textWidth("clutter 88.888", font) + 2 * pad), left = 0;
     for (int z = 1; z <= kZoomLevels; ++z)
-        colW =
-            std::max(colW, textWidth(withPlainA("zoom 4 (" + angstroms(find(ms, z, kConfigs[0]).distance) + ")"), font) +
-                               2 * pad);
+        colW = std::max(
+            colW,
+            textWidth(withPlainA("zoom 4 (" + angstroms(find(ms, z, kConfigs[0]).distance) + ")"), font) +
+                2 * pad);
     for (const auto& c : kConfigs)
         left = std::max(left, textWidth(c.label, font) + 2 * pad);
     const int top = font + 2 * pad, label = font + 2 * pad, rowH = thumbH + label;
@@ -194,7 +199,8 @@ io::Image contactSheet(const std::vector<Measurement>& ms, int w, int h) {
     const auto centre = OIIO::ImageBufAlgo::TextAlignX::Center;
     for (int z = 1; z <= kZoomLevels; ++z)
         centredLabel(sheet, left + (z - 1) * colW + colW / 2, top - pad,
-                     "zoom " + std::to_string(z) + " (" + angstroms(find(ms, z, kConfigs[0]).distance) + ")", font, 0.1f);
+                     "zoom " + std::to_string(z) + " (" + angstroms(find(ms, z, kConfigs[0]).distance) + ")",
+                     font, 0.1f);
     for (size_t row = 0; row < std::size(kConfigs); ++row) {
         const Config& c = kConfigs[row];
         const int y0 = top + int(row) * rowH;
@@ -239,7 +245,8 @@ int runClutterZoom(const ExperimentOptions& o) {
     mallopt(M_MMAP_THRESHOLD, 1 << 30); // see ClutterCommand: many image-sized planes
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
     // Both spellings of the size were range-checked when the command line was parsed.
-    const std::array<int, 2> sides = o.size.empty() ? std::array<int, 2>{o.width, o.height} : sideLengths(o.size);
+    const std::array<int, 2> sides =
+        o.size.empty() ? std::array<int, 2>{o.width, o.height} : sideLengths(o.size);
     const int w = sides[0], h = sides[1];
     const fs::path out = o.out;
     std::error_code ec;

@@ -16,11 +16,10 @@
 #include "scene/SceneFile.hpp"
 #include "scene/SceneSource.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -36,7 +35,8 @@ struct NodeCounts {
 
 std::string thousands(uint64_t v) {
     std::string s = std::to_string(v);
-    for (int i = int(s.size()) - 3; i > 0; i -= 3) s.insert(size_t(i), ",");
+    for (int i = int(s.size()) - 3; i > 0; i -= 3)
+        s.insert(size_t(i), ",");
     return s;
 }
 
@@ -86,7 +86,8 @@ int runInfo(const std::string& spec, bool asJson) {
         stack.pop_back();
         order.push_back(i);
         const auto& ch = s.nodes[size_t(i)].children;
-        for (auto it = ch.rbegin(); it != ch.rend(); ++it) stack.push_back(*it);
+        for (auto it = ch.rbegin(); it != ch.rend(); ++it)
+            stack.push_back(*it);
     }
     const Bounds& b = s.bounds();
     const glm::dvec3 c = s.centre();
@@ -112,7 +113,8 @@ int runInfo(const std::string& spec, bool asJson) {
             e["path"] = s.path(i);
             e["name"] = node.name;
             e["depth"] = node.depth;
-            e["parent"] = node.parent < 0 ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(s.path(node.parent));
+            e["parent"] = node.parent < 0 ? nlohmann::ordered_json(nullptr)
+                                          : nlohmann::ordered_json(s.path(node.parent));
             e["color"] = hex(node.color);
             e["templates"] = own[size_t(i)].templates.size();
             e["instances"] = own[size_t(i)].instances;
@@ -128,10 +130,10 @@ int runInfo(const std::string& spec, bool asJson) {
     }
 
     std::printf("scene         %s (loaded in %.2f s)\n", s.name.c_str(), loaded.seconds);
-    std::printf("counts        %zu compartments, %zu templates, %s instances, %s atoms\n", n, s.templates.size(),
-                thousands(s.instances.size()).c_str(), thousands(s.atomCount()).c_str());
-    std::printf("bounds        min (%.1f, %.1f, %.1f)  max (%.1f, %.1f, %.1f) Å\n", b.min.x, b.min.y, b.min.z, b.max.x,
-                b.max.y, b.max.z);
+    std::printf("counts        %zu compartments, %zu templates, %s instances, %s atoms\n", n,
+                s.templates.size(), thousands(s.instances.size()).c_str(), thousands(s.atomCount()).c_str());
+    std::printf("bounds        min (%.1f, %.1f, %.1f)  max (%.1f, %.1f, %.1f) Å\n", b.min.x, b.min.y, b.min.z,
+                b.max.x, b.max.y, b.max.z);
     std::printf("centre        (%.1f, %.1f, %.1f) Å, bounding radius %.1f Å\n", c.x, c.y, c.z, b.radius());
     std::printf("host memory   %.1f MB (templates + instances)\n\n", double(s.hostBytes()) / 1e6);
     std::printf("%-28s %9s %11s %13s   %11s %13s\n", "compartment", "templates", "instances", "atoms",
@@ -162,7 +164,8 @@ int runExport(const std::string& spec, const std::string& out) {
 Action addInfoCommand(CLI::App& app) {
     auto scene = std::make_shared<std::string>("builtin:hiv");
     auto json = std::make_shared<bool>(false);
-    CLI::App* cmd = app.add_subcommand("info", "Validate a scene and print its hierarchy with counts per node");
+    CLI::App* cmd =
+        app.add_subcommand("info", "Validate a scene and print its hierarchy with counts per node");
     cmd->add_option("--scene", *scene, kSceneSpecHelp)->capture_default_str();
     cmd->add_flag("--json", *json, "Print JSON (stable keys, documented in app/cli/InfoCommand.cpp)");
     auto structure = std::make_shared<StructureFlags>();
@@ -174,7 +177,8 @@ Action addInfoCommand(CLI::App& app) {
 Action addExportSceneCommand(CLI::App& app) {
     auto scene = std::make_shared<std::string>("builtin:hiv");
     auto out = std::make_shared<std::string>();
-    CLI::App* cmd = app.add_subcommand("export-scene", "Write any scene (builtin:hiv included) as an editable scene file");
+    CLI::App* cmd = app.add_subcommand("export-scene",
+                                       "Write any scene (builtin:hiv included) as an editable scene file");
     cmd->add_option("--scene", *scene, kSceneSpecHelp)->capture_default_str();
     cmd->add_option("--out", *out, "Scene file to write (.json); written atomically")->required();
     auto structure = std::make_shared<StructureFlags>();

@@ -3,8 +3,8 @@
 // set differently. PRESET is a file or a preset name, as for render --preset.
 #include "CliUtil.hpp"
 #include "Commands.hpp"
-#include "preset/ParameterTable.hpp"
 #include "io/OneLine.hpp"
+#include "preset/ParameterTable.hpp"
 #include "preset/Preset.hpp"
 #include "preset/PresetLibrary.hpp"
 
@@ -21,12 +21,15 @@ std::filesystem::path resolvePresetArg(const std::string& arg) {
     return resolvePresetPath(arg, "");
 }
 
-std::string flagText(const std::optional<bool>& v) { return v ? (*v ? "true" : "false") : "inherit"; }
+std::string flagText(const std::optional<bool>& v) {
+    return v ? (*v ? "true" : "false") : "inherit";
+}
 
 int runList() {
     const auto entries = listPresets();
     size_t width = 4;
-    for (const auto& e : entries) width = std::max(width, e.name.size());
+    for (const auto& e : entries)
+        width = std::max(width, e.name.size());
     for (const auto& e : entries) {
         std::string description;
         try {
@@ -39,7 +42,8 @@ int runList() {
                     e.origin == PresetOrigin::User ? "user" : "shipped", io::oneLine(description).c_str(),
                     e.shadowed ? " (hidden by the user preset of the same name)" : "");
     }
-    std::printf("user presets: %s\nshipped presets: %s\n", userPresetDir().c_str(), shippedPresetDir().c_str());
+    std::printf("user presets: %s\nshipped presets: %s\n", userPresetDir().c_str(),
+                shippedPresetDir().c_str());
     return 0;
 }
 
@@ -53,8 +57,10 @@ int runDiff(const std::string& a, const std::string& b) {
         ++differences;
     }
     std::set<std::string> paths;
-    for (const auto& [p, f] : sa.regionFlags) paths.insert(p);
-    for (const auto& [p, f] : sb.regionFlags) paths.insert(p);
+    for (const auto& [p, f] : sa.regionFlags)
+        paths.insert(p);
+    for (const auto& [p, f] : sb.regionFlags)
+        paths.insert(p);
     for (const auto& p : paths) {
         const RegionFlagOverrides none;
         const auto ia = sa.regionFlags.find(p), ib = sb.regionFlags.find(p);
@@ -74,14 +80,17 @@ int runDiff(const std::string& a, const std::string& b) {
 } // namespace
 
 Action addPresetCommand(CLI::App& app) {
-    CLI::App* cmd = app.add_subcommand("preset", "List presets, check them against the parameter table, or diff two");
+    CLI::App* cmd =
+        app.add_subcommand("preset", "List presets, check them against the parameter table, or diff two");
     cmd->require_subcommand(1);
     auto files = std::make_shared<std::vector<std::string>>();
     auto pair = std::make_shared<std::vector<std::string>>();
-    CLI::App* list = cmd->add_subcommand("list", "User and shipped presets, one line each with its description");
+    CLI::App* list =
+        cmd->add_subcommand("list", "User and shipped presets, one line each with its description");
     CLI::App* check = cmd->add_subcommand("check", "Validate presets; the first error names the JSON path");
     check->add_option("presets", *files, "Preset files or names (see 'preset list')")->required();
-    CLI::App* diff = cmd->add_subcommand("diff", "Parameters and region flags that differ between two presets");
+    CLI::App* diff =
+        cmd->add_subcommand("diff", "Parameters and region flags that differ between two presets");
     diff->add_option("presets", *pair, "Two preset files or names")->required()->expected(2);
     return [list, check, files, pair] {
         if (list->parsed()) return runList();

@@ -47,7 +47,6 @@ struct RenderOptions {
     CLI::Option* upOpt = nullptr;
 };
 
-
 /// The files a render reads that exist (the preset, a scene file): no output may replace one.
 std::vector<io::NamedOutput> readFiles(const RenderOptions& o) {
     std::vector<io::NamedOutput> inputs;
@@ -69,9 +68,8 @@ std::vector<std::string> checkOutputs(const RenderOptions& o) {
             throw UsageError(std::string(flag) + " " + std::to_string(value) + ": must be 1.." +
                              std::to_string(kMaxSide) + " pixels");
     if ((long long)o.width * o.height > kMaxPixels)
-        throw UsageError("--width x --height " + std::to_string(o.width) + "x" +
-                                    std::to_string(o.height) + ": at most " + std::to_string(kMaxPixels) +
-                                    " pixels (8192x8192) per image");
+        throw UsageError("--width x --height " + std::to_string(o.width) + "x" + std::to_string(o.height) +
+                         ": at most " + std::to_string(kMaxPixels) + " pixels (8192x8192) per image");
     const std::filesystem::path out = o.out;
     if (!io::isSupportedImagePath(out))
         throw UsageError("--out " + o.out + ": the extension must be .png or .exr");
@@ -107,8 +105,8 @@ void applyBookmark(const RenderOptions& o, const Settings& settings, CameraSpec&
             std::string names;
             for (const auto& b : settings.bookmarks)
                 names += (names.empty() ? "" : ", ") + b.name;
-            throw UsageError("--bookmark " + o.bookmark + ": the preset has no such view (has: " +
-                                        (names.empty() ? "none" : names) + ")");
+            throw UsageError("--bookmark " + o.bookmark +
+                             ": the preset has no such view (has: " + (names.empty() ? "none" : names) + ")");
         }
         if (!o.distanceOpt->count()) camSpec.distance = it->distance;
         if (!o.viewDirOpt->count())
@@ -119,9 +117,11 @@ void applyBookmark(const RenderOptions& o, const Settings& settings, CameraSpec&
         const Vec3f view{float(camSpec.viewDir.x), float(camSpec.viewDir.y), float(camSpec.viewDir.z)};
         const Vec3f up{float(camSpec.up.x), float(camSpec.up.y), float(camSpec.up.z)};
         if (o.viewDirOpt->count() != o.upOpt->count() && upViewSine(view, up) < kMinUpViewSine)
-            throw UsageError(o.viewDirOpt->count() ? "--view-dir " + givenValue(*o.viewDirOpt) + ": parallel to the up direction of --bookmark " +
+            throw UsageError(o.viewDirOpt->count() ? "--view-dir " + givenValue(*o.viewDirOpt) +
+                                                         ": parallel to the up direction of --bookmark " +
                                                          o.bookmark + " (give --up too)"
-                                                   : "--up " + givenValue(*o.upOpt) + ": parallel to the view direction of --bookmark " +
+                                                   : "--up " + givenValue(*o.upOpt) +
+                                                         ": parallel to the view direction of --bookmark " +
                                                          o.bookmark + " (give --view-dir too)");
     }
 }
@@ -164,9 +164,10 @@ int runRender(const RenderOptions& o) {
     job.statsPath = o.stats;
     job.statsContext = {ctx.device().platformName + " | " + ctx.device().name, &scene, camera, job.size};
     // The total is the most frames; convergence usually stops it sooner.
-    ProgressStep step = o.refine > 1 ? progress().step("refining", uint64_t(o.refine), "frames")
-                                     : progress().step("rendering " + std::to_string(o.width) + "x" +
-                                                       std::to_string(o.height));
+    ProgressStep step =
+        o.refine > 1
+            ? progress().step("refining", uint64_t(o.refine), "frames")
+            : progress().step("rendering " + std::to_string(o.width) + "x" + std::to_string(o.height));
     const FrameJobResult result = renderFrameToFiles(renderer, job, [&](const FrameStats& st) {
         if (o.refine <= 1) return step.done();
         step.set(uint64_t(st.progress.frames));
@@ -221,8 +222,8 @@ Action addRenderCommand(CLI::App& app) {
     cmd->add_option(
            "--refine", o->refine,
            "Progressive refinement: average up to N frames with new sample rotations until the estimated "
-           "error of blurred visibility and shadow is <= " + formatParameterNumber(kRefineTolerance) +
-               " (1: one frame)")
+           "error of blurred visibility and shadow is <= " +
+               formatParameterNumber(kRefineTolerance) + " (1: one frame)")
         ->capture_default_str()
         ->check(numberIn(1, 4096, true));
     cmd->add_option("--stats", o->stats, "Write frame statistics (device, per-pass ms, memory) as JSON");

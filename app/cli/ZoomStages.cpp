@@ -9,7 +9,8 @@
 namespace semshade::cli {
 
 ZoomStage loadZoomStage(int number) {
-    if (number < 1 || number > 4) throw std::invalid_argument("zoom stage " + std::to_string(number) + ": 1..4");
+    if (number < 1 || number > 4)
+        throw std::invalid_argument("zoom stage " + std::to_string(number) + ": 1..4");
     ZoomStage z;
     z.name = "stage" + std::to_string(number);
     z.preset = "hiv-zoom-" + std::to_string(number);

@@ -12,7 +12,9 @@
 namespace semshade::studio {
 namespace {
 
-uint8_t toByte(float v) { return uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); }
+uint8_t toByte(float v) {
+    return uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+}
 
 void put(DisplayImage& d, size_t p, float r, float g, float b) {
     d.rgba[p * 4 + 0] = toByte(r);
@@ -21,7 +23,9 @@ void put(DisplayImage& d, size_t p, float r, float g, float b) {
     d.rgba[p * 4 + 3] = 255;
 }
 
-bool isBackgroundId(uint32_t v) { return v == SEMSHADE_BACKGROUND || v == 0u; }
+bool isBackgroundId(uint32_t v) {
+    return v == SEMSHADE_BACKGROUND || v == 0u;
+}
 
 } // namespace
 
@@ -44,7 +48,8 @@ DisplayImage toDisplay(const std::string& name, const io::Image& img) {
     d.height = img.height;
     const size_t n = img.pixelCount();
     d.rgba.assign(n * 4, 0);
-    for (size_t p = 0; p < n; ++p) d.rgba[p * 4 + 3] = 255;
+    for (size_t p = 0; p < n; ++p)
+        d.rgba[p * 4 + 3] = 255;
     const size_t c = size_t(std::max(img.channelCount(), 1));
     if (img.isUint) {
         // id: colour by instance (first channel); region ids colour directly.
@@ -53,14 +58,16 @@ DisplayImage toDisplay(const std::string& name, const io::Image& img) {
             if (isBackgroundId(v) && name != "id") continue;
             if (v == SEMSHADE_BACKGROUND) continue;
             const uint32_t col = hashColor(v);
-            for (int k = 0; k < 3; ++k) d.rgba[p * 4 + k] = uint8_t(col >> (8 * k) & 255u);
+            for (int k = 0; k < 3; ++k)
+                d.rgba[p * 4 + k] = uint8_t(col >> (8 * k) & 255u);
         }
         return d;
     }
     if (img.floats.size() < n * c) return d;
     const auto f = [&](size_t p, size_t k) { return img.floats[p * c + std::min(k, c - 1)]; };
     if (name == "final") {
-        for (size_t p = 0; p < n; ++p) put(d, p, f(p, 0), f(p, 1), f(p, 2));
+        for (size_t p = 0; p < n; ++p)
+            put(d, p, f(p, 0), f(p, 1), f(p, 2));
         return d;
     }
     if (name == "normal") {
@@ -72,7 +79,8 @@ DisplayImage toDisplay(const std::string& name, const io::Image& img) {
     }
     if (name == "depth" || name == "position") {
         // Normalised over the foreground (depth 0 / position 0 is background): near bright.
-        std::vector<float> lo(c, std::numeric_limits<float>::max()), hi(c, std::numeric_limits<float>::lowest());
+        std::vector<float> lo(c, std::numeric_limits<float>::max()),
+            hi(c, std::numeric_limits<float>::lowest());
         const auto fg = [&](size_t p) {
             for (size_t k = 0; k < c; ++k)
                 if (f(p, k) != 0.0f) return true;
@@ -80,7 +88,8 @@ DisplayImage toDisplay(const std::string& name, const io::Image& img) {
         };
         for (size_t p = 0; p < n; ++p)
             if (fg(p))
-                for (size_t k = 0; k < c; ++k) lo[k] = std::min(lo[k], f(p, k)), hi[k] = std::max(hi[k], f(p, k));
+                for (size_t k = 0; k < c; ++k)
+                    lo[k] = std::min(lo[k], f(p, k)), hi[k] = std::max(hi[k], f(p, k));
         for (size_t p = 0; p < n; ++p) {
             if (!fg(p)) continue;
             float v[3];
@@ -117,8 +126,10 @@ std::string probeText(const io::Image& img, int x, int y) {
         const std::string& ch = img.channels[k];
         if (img.isUint) {
             const uint32_t v = img.uints[p * c + k];
-            if (v == SEMSHADE_BACKGROUND) std::snprintf(buf, sizeof buf, "%s background", ch.c_str());
-            else std::snprintf(buf, sizeof buf, "%s %u", ch.c_str(), v);
+            if (v == SEMSHADE_BACKGROUND)
+                std::snprintf(buf, sizeof buf, "%s background", ch.c_str());
+            else
+                std::snprintf(buf, sizeof buf, "%s %u", ch.c_str(), v);
         } else {
             std::snprintf(buf, sizeof buf, "%s %.5g", ch.c_str(), double(img.floats[p * c + k]));
         }

@@ -4,10 +4,9 @@
 #include "Panels.hpp"
 #include "StudioApp.hpp"
 
+#include <algorithm>
 #include <imgui.h>
 #include <imgui_stdlib.h>
-
-#include <algorithm>
 #include <map>
 #include <string>
 
@@ -28,7 +27,8 @@ ExportState state;
 void drawExportPanel(StudioApp& app) {
     ImGui::SetNextItemWidth(360);
     ImGui::InputText("file base", &state.base);
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("BASE.png (display), BASE.exr (linear composite), BASE.NAME.exr per buffer");
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("BASE.png (display), BASE.exr (linear composite), BASE.NAME.exr per buffer");
     ImGui::SameLine();
     ImGui::Checkbox("PNG", &state.png);
     ImGui::SameLine();
@@ -51,13 +51,18 @@ void drawExportPanel(StudioApp& app) {
         ImGui::Checkbox(n.c_str(), &state.aovs[n]);
         column = (column + 1) % 7;
     }
-    const bool any = state.png || state.exr || std::any_of(state.aovs.begin(), state.aovs.end(), [](auto& p) { return p.second; });
+    const bool any = state.png || state.exr ||
+                     std::any_of(state.aovs.begin(), state.aovs.end(), [](auto& p) { return p.second; });
     ImGui::BeginDisabled(!any || state.base.empty() || app.viewportWidth() <= 0);
     if (ImGui::Button("Export")) {
         ExportRequest e;
         e.view.settings = app.ws().settings();
-        e.view.width = state.viewportSize ? std::max(1, int(app.viewportWidth() * app.ws().view().renderScale)) : state.width;
-        e.view.height = state.viewportSize ? std::max(1, int(app.viewportHeight() * app.ws().view().renderScale)) : state.height;
+        e.view.width = state.viewportSize
+                           ? std::max(1, int(app.viewportWidth() * app.ws().view().renderScale))
+                           : state.width;
+        e.view.height = state.viewportSize
+                            ? std::max(1, int(app.viewportHeight() * app.ws().view().renderScale))
+                            : state.height;
         e.view.device = app.ws().view().device;
         try {
             e.view.camera = app.camera().camera(e.view.width, e.view.height);
@@ -74,7 +79,8 @@ void drawExportPanel(StudioApp& app) {
     }
     ImGui::EndDisabled();
     ImGui::SameLine();
-    if (!app.ws().journal().notes().empty()) ImGui::TextDisabled("%s", app.ws().journal().notes().back().c_str());
+    if (!app.ws().journal().notes().empty())
+        ImGui::TextDisabled("%s", app.ws().journal().notes().back().c_str());
 }
 
 } // namespace semshade::studio

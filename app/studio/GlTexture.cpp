@@ -5,7 +5,9 @@
 
 namespace semshade::studio {
 
-GlTexture::~GlTexture() { release(); }
+GlTexture::~GlTexture() {
+    release();
+}
 
 void GlTexture::release() {
     if (id_) glDeleteTextures(1, &id_);
@@ -42,7 +44,8 @@ std::vector<float> readBackBuffer(int width, int height) {
     std::vector<float> out(raw.size());
     for (int y = 0; y < height; ++y) // GL rows start at the bottom
         for (size_t i = 0; i < size_t(width) * 3; ++i)
-            out[size_t(y) * size_t(width) * 3 + i] = float(raw[size_t(height - 1 - y) * size_t(width) * 3 + i]) / 255.0f;
+            out[size_t(y) * size_t(width) * 3 + i] =
+                float(raw[size_t(height - 1 - y) * size_t(width) * 3 + i]) / 255.0f;
     return out;
 }
 

@@ -17,7 +17,9 @@ class GlTexture {
 
     /// Uploads width × height RGBA8 pixels (top row first), reallocating on a size change.
     void upload(int width, int height, const uint8_t* rgba);
-    void upload(int width, int height, const std::vector<uint8_t>& rgba) { upload(width, height, rgba.data()); }
+    void upload(int width, int height, const std::vector<uint8_t>& rgba) {
+        upload(width, height, rgba.data());
+    }
 
     /// Deletes the texture (call while the GL context is current).
     void release();

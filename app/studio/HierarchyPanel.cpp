@@ -13,7 +13,9 @@
 namespace semshade::studio {
 namespace {
 
-const char* shortFlag(RegionFlag f) { return regionFlagInfo(f).column.data(); }
+const char* shortFlag(RegionFlag f) {
+    return regionFlagInfo(f).column.data();
+}
 
 void setFlag(StudioApp& app, int node, RegionFlag f, std::optional<bool> value) {
     Settings next = app.ws().settings();
@@ -118,13 +120,16 @@ void drawHierarchyPanel(StudioApp& app) {
     }
     if (!app.ws().unknownRegionPaths().empty()) {
         const std::vector<std::string>& unknown = app.ws().unknownRegionPaths();
-        ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1.0f), "Flags for %zu path%s not in this scene (kept):",
-                           unknown.size(), unknown.size() == 1 ? "" : "s");
+        ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1.0f),
+                           "Flags for %zu path%s not in this scene (kept):", unknown.size(),
+                           unknown.size() == 1 ? "" : "s");
         ImGui::SameLine();
         if (ImGui::SmallButton("remove all")) {
             Settings next = app.ws().settings();
-            for (const auto& p : unknown) next.regionFlags.erase(p);
-            app.ws().applyEdit("remove flags of " + std::to_string(unknown.size()) + " paths not in the scene", next);
+            for (const auto& p : unknown)
+                next.regionFlags.erase(p);
+            app.ws().applyEdit(
+                "remove flags of " + std::to_string(unknown.size()) + " paths not in the scene", next);
             return; // the list is gone
         }
         // A preset made for another scene can name tens of thousands of paths: a scrolling

@@ -158,7 +158,8 @@ void qualityAndDevice(StudioApp& app) {
     if (ImGui::IsItemHovered())
         ImGui::SetTooltip("Frame size relative to the viewport (not part of the preset)");
     ProgressiveOptions progressive = app.ws().view().progressive;
-    if (ImGui::SliderInt("refine frames", &progressive.maxFrames, 1, 256)) app.ws().setProgressive(progressive);
+    if (ImGui::SliderInt("refine frames", &progressive.maxFrames, 1, 256))
+        app.ws().setProgressive(progressive);
     if (ImGui::IsItemHovered())
         ImGui::SetTooltip(
             "Progressive refinement: at most this many frames (each with new sample rotations)\n"

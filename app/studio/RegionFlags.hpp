@@ -20,14 +20,24 @@ using semshade::kRegionFlags;
 using semshade::RegionFlag;
 
 /// The preset key ("casts_occlusion", ..., "visible").
-inline const char* flagKey(RegionFlag f) { return regionFlagInfo(f).key.data(); }
+inline const char* flagKey(RegionFlag f) {
+    return regionFlagInfo(f).key.data();
+}
 /// UI label ("casts occlusion", ...).
-inline const char* flagLabel(RegionFlag f) { return regionFlagInfo(f).label.data(); }
+inline const char* flagLabel(RegionFlag f) {
+    return regionFlagInfo(f).label.data();
+}
 /// SEMSHADE_FLAG_* bit of the flag.
-inline uint32_t flagBit(RegionFlag f) { return regionFlagInfo(f).bit; }
+inline uint32_t flagBit(RegionFlag f) {
+    return regionFlagInfo(f).bit;
+}
 
-inline std::optional<bool>& flagField(RegionFlagOverrides& o, RegionFlag f) { return o.*regionFlagInfo(f).field; }
-inline std::optional<bool> flagField(const RegionFlagOverrides& o, RegionFlag f) { return o.*regionFlagInfo(f).field; }
+inline std::optional<bool>& flagField(RegionFlagOverrides& o, RegionFlag f) {
+    return o.*regionFlagInfo(f).field;
+}
+inline std::optional<bool> flagField(const RegionFlagOverrides& o, RegionFlag f) {
+    return o.*regionFlagInfo(f).field;
+}
 
 /// The value set on this node's path itself (nullopt: inherited).
 std::optional<bool> ownFlag(const Settings& s, const std::string& path, RegionFlag f);

@@ -33,7 +33,8 @@ void lowerThreadPriority() {
 
 RenderWorker::RenderWorker(std::shared_ptr<const Scene> scene, std::string deviceSpec,
                            std::function<void()> wake, bool yieldToUi)
-    : scene_(std::move(scene)), wake_(std::move(wake)), initialSpec_(std::move(deviceSpec)), yieldToUi_(yieldToUi) {
+    : scene_(std::move(scene)), wake_(std::move(wake)), initialSpec_(std::move(deviceSpec)),
+      yieldToUi_(yieldToUi) {
     thread_ = std::thread([this] { run(); });
 }
 

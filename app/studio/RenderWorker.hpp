@@ -73,7 +73,6 @@ struct RenderResult {
         thumbnails; ///< with RenderRequest::thumbnailWidth, every buffer in aovNames() order
 };
 
-
 class RenderWorker {
   public:
     /// Starts the thread; it lists devices and builds the context for `deviceSpec` at once

@@ -4,18 +4,17 @@
 #include "Panels.hpp"
 #include "StudioApp.hpp"
 
-#include <imgui.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <imgui.h>
 
 namespace semshade::studio {
 namespace {
 
 struct DragState {
-    int marker = -1;        ///< threshold being dragged
-    double lo = 0, hi = 0;  ///< axis range frozen for the drag
+    int marker = -1;       ///< threshold being dragged
+    double lo = 0, hi = 0; ///< axis range frozen for the drag
 };
 DragState drag;
 
@@ -43,7 +42,9 @@ void drawThresholdBar(StudioApp& app) {
     ImGui::InvisibleButton("##thresholds", size);
     const bool hovered = ImGui::IsItemHovered(), active = ImGui::IsItemActive();
     const double llo = std::log(lo), lhi = std::log(hi);
-    const auto xOf = [&](double v) { return p0.x + float((lhi - std::log(std::max(v, 1e-9))) / (lhi - llo)) * size.x; };
+    const auto xOf = [&](double v) {
+        return p0.x + float((lhi - std::log(std::max(v, 1e-9))) / (lhi - llo)) * size.x;
+    };
     const auto valueOf = [&](float x) { return std::exp(lhi - double((x - p0.x) / size.x) * (lhi - llo)); };
 
     ImDrawList* dl = ImGui::GetWindowDrawList();
@@ -62,18 +63,20 @@ void drawThresholdBar(StudioApp& app) {
     for (size_t i = 0; i < th.size(); ++i) {
         const float x = xOf(th[i]);
         const bool hot = int(i) == hoverMarker || int(i) == drag.marker;
-        dl->AddLine(ImVec2(x, p0.y), ImVec2(x, p0.y + barH), hot ? IM_COL32(255, 255, 255, 255) : IM_COL32(200, 200, 210, 255),
-                    hot ? 3.0f : 2.0f);
+        dl->AddLine(ImVec2(x, p0.y), ImVec2(x, p0.y + barH),
+                    hot ? IM_COL32(255, 255, 255, 255) : IM_COL32(200, 200, 210, 255), hot ? 3.0f : 2.0f);
         const std::string name = shortName(lv, lv.levels()[i]);
         dl->AddText(ImVec2(x + 2, p0.y + barH), IM_COL32(180, 180, 190, 255), name.c_str());
     }
     const float xd = xOf(d);
-    dl->AddTriangleFilled(ImVec2(xd - 5, p0.y - 1), ImVec2(xd + 5, p0.y - 1), ImVec2(xd, p0.y + 6), IM_COL32(255, 70, 60, 255));
+    dl->AddTriangleFilled(ImVec2(xd - 5, p0.y - 1), ImVec2(xd + 5, p0.y - 1), ImVec2(xd, p0.y + 6),
+                          IM_COL32(255, 70, 60, 255));
     dl->AddLine(ImVec2(xd, p0.y), ImVec2(xd, p0.y + barH), IM_COL32(255, 70, 60, 255), 2.0f);
 
     if (hoverMarker >= 0 && drag.marker < 0)
-        ImGui::SetTooltip("threshold %d: %.1f Å (level %s)\ndrag to move; right-click: derive from the scene", hoverMarker,
-                          double(th[size_t(hoverMarker)]), lv.levelName(lv.levels()[size_t(hoverMarker)]).c_str());
+        ImGui::SetTooltip("threshold %d: %.1f Å (level %s)\ndrag to move; right-click: derive from the scene",
+                          hoverMarker, double(th[size_t(hoverMarker)]),
+                          lv.levelName(lv.levels()[size_t(hoverMarker)]).c_str());
     else if (hovered && drag.marker < 0)
         ImGui::SetTooltip("camera distance %.1f Å (red); level thresholds on a log axis, far to near", d);
 
@@ -95,7 +98,8 @@ void drawThresholdBar(StudioApp& app) {
         app.ws().endGesture();
     }
     if (ImGui::BeginPopupContextItem("##thresholdsMenu")) {
-        if (ImGui::MenuItem("Derive thresholds from the scene radius", nullptr, false, !app.ws().settings().thresholds.empty())) {
+        if (ImGui::MenuItem("Derive thresholds from the scene radius", nullptr, false,
+                            !app.ws().settings().thresholds.empty())) {
             Settings next = app.ws().settings();
             next.thresholds.clear();
             app.ws().applyEdit("derive thresholds", next);

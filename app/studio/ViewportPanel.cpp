@@ -81,8 +81,8 @@ void drawToolbar(StudioApp& app) {
         ImGui::ProgressBar(fr, ImVec2(progressW, 0), label);
     } else if (f) {
         if (p->maxFrames > 1)
-            ImGui::TextDisabled("%dx%d %.0f ms  %s %d", f->display.width, f->display.height,
-                                f->renderMs, p->converged ? "converged at" : "stopped at", p->frames);
+            ImGui::TextDisabled("%dx%d %.0f ms  %s %d", f->display.width, f->display.height, f->renderMs,
+                                p->converged ? "converged at" : "stopped at", p->frames);
         else
             ImGui::TextDisabled("%dx%d  %.0f ms", f->display.width, f->display.height, f->renderMs);
     } else {
@@ -119,8 +119,8 @@ void paintAt(StudioApp& app, const RenderResult& f, int x, int y, float framePer
     for (int n : nodes)
         changed |= setOwnFlag(next, scene.path(n), app.tools.paintFlag, value);
     if (!changed) return;
-    std::string label =
-        std::string("paint ") + flagLabel(app.tools.paintFlag) + " " + paintValueName(app.tools.paintValue) + ": ";
+    std::string label = std::string("paint ") + flagLabel(app.tools.paintFlag) + " " +
+                        paintValueName(app.tools.paintValue) + ": ";
     for (size_t i = 0; i < nodes.size(); ++i)
         label += (i ? ", " : "") + scene.path(nodes[i]);
     app.ws().applyEdit(label, next, "paint");
@@ -248,7 +248,8 @@ void drawViewportPanel(StudioApp& app) {
         if (hovered && hoverNode >= 0) {
             const std::string path = app.ws().scene().path(hoverNode);
             const auto own = ownFlag(app.ws().settings(), path, app.tools.paintFlag);
-            const bool eff = resolveFlags(app.ws().scene(), app.ws().settings()).get(hoverNode, app.tools.paintFlag);
+            const bool eff =
+                resolveFlags(app.ws().scene(), app.ws().settings()).get(hoverNode, app.tools.paintFlag);
             ImGui::SetTooltip("%s\n%s: %s (%s)\nclick: %s", path.c_str(), flagLabel(app.tools.paintFlag),
                               eff ? "on" : "off", own ? "set here" : "inherited",
                               paintValueName(app.tools.paintValue));

@@ -13,11 +13,10 @@ int main(int argc, char** argv) {
         "semshade-studio: paint which regions cast occlusion and shadows, tune levels, inspect buffers, "
         "edit presets"};
     app.set_version_flag("--version", "semshade-studio 0.1.0");
-    app.add_option("--scene", o.scene, semshade::kSceneSpecHelp)
-        ->type_name("SPEC")
-        ->capture_default_str();
-    app.add_option("--preset", o.preset,
-                   "Preset JSON file to edit, or the name of a user or shipped preset (see `semshade preset list`)")
+    app.add_option("--scene", o.scene, semshade::kSceneSpecHelp)->type_name("SPEC")->capture_default_str();
+    app.add_option(
+           "--preset", o.preset,
+           "Preset JSON file to edit, or the name of a user or shipped preset (see `semshade preset list`)")
         ->type_name("NAME|FILE");
     app.add_option("--device", o.device, "OpenCL device: index or name part (see `semshade devices`)")
         ->type_name("INDEX|NAME");
@@ -36,7 +35,8 @@ int main(int argc, char** argv) {
         ->capture_default_str()
         ->check(CLI::Range(0.1, 2.0));
     app.add_option("--refine", o.refineFrames,
-                   "Progressive refinement: most frames accumulated while the camera rests (1: off; the Parameters panel sets it too)")
+                   "Progressive refinement: most frames accumulated while the camera rests (1: off; the "
+                   "Parameters panel sets it too)")
         ->capture_default_str()
         ->check(CLI::Range(1, 4096));
     app.add_flag("--paint", o.paint, "Start in paint mode");

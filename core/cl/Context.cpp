@@ -44,18 +44,20 @@ Buffer Context::createBuffer(size_t bytes, cl_mem_flags flags) {
 
 void Context::write(const Buffer& b, const void* data, size_t bytes, size_t offset) {
     if (bytes == 0) return;
-    SEMSHADE_CL(clEnqueueWriteBuffer(queue_.get(), b.get(), CL_TRUE, offset, bytes, data, 0, nullptr, nullptr));
+    SEMSHADE_CL(
+        clEnqueueWriteBuffer(queue_.get(), b.get(), CL_TRUE, offset, bytes, data, 0, nullptr, nullptr));
 }
 
 void Context::read(const Buffer& b, void* data, size_t bytes, size_t offset) {
     if (bytes == 0) return;
-    SEMSHADE_CL(clEnqueueReadBuffer(queue_.get(), b.get(), CL_TRUE, offset, bytes, data, 0, nullptr, nullptr));
+    SEMSHADE_CL(
+        clEnqueueReadBuffer(queue_.get(), b.get(), CL_TRUE, offset, bytes, data, 0, nullptr, nullptr));
 }
 
 void Context::fill(const Buffer& b, uint32_t pattern, size_t bytes) {
     if (bytes == 0) return;
-    SEMSHADE_CL(clEnqueueFillBuffer(queue_.get(), b.get(), &pattern, sizeof pattern, 0, bytes, 0, nullptr,
-                                    nullptr));
+    SEMSHADE_CL(
+        clEnqueueFillBuffer(queue_.get(), b.get(), &pattern, sizeof pattern, 0, bytes, 0, nullptr, nullptr));
 }
 
 void Context::launch(const std::string& pass, cl_kernel kernel, std::array<size_t, 2> global,
@@ -68,7 +70,9 @@ void Context::launch(const std::string& pass, cl_kernel kernel, std::array<size_
     launches_.push_back({pass, name, global, std::make_shared<EventHandle>(event)});
 }
 
-void Context::finish() { SEMSHADE_CL(clFinish(queue_.get())); }
+void Context::finish() {
+    SEMSHADE_CL(clFinish(queue_.get()));
+}
 
 double Context::milliseconds(const LaunchRecord& r) {
     cl_event e = r.event->get();

@@ -108,6 +108,8 @@ template <typename... Args> void setArgs(cl_kernel k, const Args&... args) {
     (setArg(k, i++, args), ...);
 }
 
-inline size_t roundUp(size_t value, size_t multiple) { return (value + multiple - 1) / multiple * multiple; }
+inline size_t roundUp(size_t value, size_t multiple) {
+    return (value + multiple - 1) / multiple * multiple;
+}
 
 } // namespace semshade::cl

@@ -16,7 +16,8 @@ std::string platformString(cl_platform_id p, cl_platform_info what) {
     SEMSHADE_CL(clGetPlatformInfo(p, what, 0, nullptr, &size));
     std::string s(size, '\0');
     SEMSHADE_CL(clGetPlatformInfo(p, what, size, s.data(), nullptr));
-    while (!s.empty() && s.back() == '\0') s.pop_back();
+    while (!s.empty() && s.back() == '\0')
+        s.pop_back();
     return s;
 }
 
@@ -25,7 +26,8 @@ std::string deviceString(cl_device_id d, cl_device_info what) {
     SEMSHADE_CL(clGetDeviceInfo(d, what, 0, nullptr, &size));
     std::string s(size, '\0');
     SEMSHADE_CL(clGetDeviceInfo(d, what, size, s.data(), nullptr));
-    while (!s.empty() && s.back() == '\0') s.pop_back();
+    while (!s.empty() && s.back() == '\0')
+        s.pop_back();
     return s;
 }
 

@@ -8,7 +8,8 @@ namespace semshade::cl {
 std::string errorName(cl_int code) {
     switch (code) {
 #define SEMSHADE_CASE(c)                                                                                     \
-    case c: return #c;
+    case c:                                                                                                  \
+        return #c;
         SEMSHADE_CASE(CL_SUCCESS)
         SEMSHADE_CASE(CL_DEVICE_NOT_FOUND)
         SEMSHADE_CASE(CL_DEVICE_NOT_AVAILABLE)
@@ -73,15 +74,17 @@ std::string errorName(cl_int code) {
         SEMSHADE_CASE(CL_INVALID_SPEC_ID)
         SEMSHADE_CASE(CL_MAX_SIZE_RESTRICTION_EXCEEDED)
 #undef SEMSHADE_CASE
-    case -1001: return "CL_PLATFORM_NOT_FOUND_KHR";
-    default: return "CL error " + std::to_string(code);
+    case -1001:
+        return "CL_PLATFORM_NOT_FOUND_KHR";
+    default:
+        return "CL error " + std::to_string(code);
     }
 }
 
 void throwCallError(const char* call, cl_int code, const char* file, int line) {
     const std::string where = std::filesystem::path(file).filename().string() + ":" + std::to_string(line);
-    std::string message = "OpenCL call " + std::string(call) + " failed with " + errorName(code) + " (" +
-                          where + ")";
+    std::string message =
+        "OpenCL call " + std::string(call) + " failed with " + errorName(code) + " (" + where + ")";
     if (code == -1001)
         message += "; no OpenCL platform is installed: on Debian run 'sudo apt-get install pocl-opencl-icd'";
     throw Error(message, code);

@@ -6,7 +6,6 @@
 #define CL_TARGET_OPENCL_VERSION 300
 #endif
 #include <CL/cl.h>
-
 #include <stdexcept>
 #include <string>
 

@@ -10,7 +10,8 @@ namespace semshade::cl {
 SourceSet::SourceSet() : SourceSet(embeddedKernelSources()) {}
 
 SourceSet::SourceSet(const std::vector<SourceFile>& files) {
-    for (const auto& f : files) files_[f.path] = f.text;
+    for (const auto& f : files)
+        files_[f.path] = f.text;
 }
 
 const std::string& SourceSet::text(const std::string& path) const {

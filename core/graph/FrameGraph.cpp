@@ -11,8 +11,10 @@ namespace semshade {
 size_t elementBytes(Element e) {
     switch (e) {
     case Element::Float:
-    case Element::Uint: return 4;
-    case Element::Uint2: return 8;
+    case Element::Uint:
+        return 4;
+    case Element::Uint2:
+        return 8;
     }
     return 4;
 }
@@ -54,7 +56,9 @@ void FrameGraph::Builder::forward(std::string name, Id of) {
     graph_.resources_.push_back(std::move(r));
 }
 
-void FrameGraph::Builder::sideEffect() { graph_.passes_[size_t(pass_)].sideEffect = true; }
+void FrameGraph::Builder::sideEffect() {
+    graph_.passes_[size_t(pass_)].sideEffect = true;
+}
 
 void FrameGraph::reset(const FrameSize& frame) {
     frame_ = frame;
@@ -74,7 +78,8 @@ void FrameGraph::addPass(std::string name, const std::function<void(Builder&)>& 
 }
 
 FrameGraph::Id FrameGraph::resolve(Id id) const {
-    while (id >= 0 && resources_[size_t(id)].forwardOf >= 0) id = resources_[size_t(id)].forwardOf;
+    while (id >= 0 && resources_[size_t(id)].forwardOf >= 0)
+        id = resources_[size_t(id)].forwardOf;
     return id;
 }
 
@@ -88,7 +93,8 @@ FrameGraph::Id FrameGraph::lookup(std::string_view name) const {
 
 std::vector<bool> FrameGraph::livePasses(const std::vector<Id>& requested) const {
     std::vector<bool> wanted(resources_.size(), false), live(passes_.size(), false);
-    for (const Id r : requested) wanted[size_t(r)] = true;
+    for (const Id r : requested)
+        wanted[size_t(r)] = true;
     // Passes are in topological order: one reverse sweep settles every pass.
     for (size_t i = passes_.size(); i-- > 0;) {
         const Pass& p = passes_[i];
@@ -96,7 +102,8 @@ std::vector<bool> FrameGraph::livePasses(const std::vector<Id>& requested) const
                                                         [&](Id c) { return wanted[size_t(c)]; });
         if (!useful) continue;
         live[i] = true;
-        for (const Id r : p.reads) wanted[size_t(resolve(r))] = true;
+        for (const Id r : p.reads)
+            wanted[size_t(resolve(r))] = true;
     }
     return live;
 }
@@ -136,26 +143,33 @@ int FrameGraph::acquirePersistent(const std::string& name, size_t bytes) {
 }
 
 void FrameGraph::allocate(const std::vector<bool>& live, const std::vector<Id>& requested) {
-    for (Slot& s : pool_) s.inUse = s.touched = false;
-    for (Slot& s : persistent_) s.touched = false;
+    for (Slot& s : pool_)
+        s.inUse = s.touched = false;
+    for (Slot& s : persistent_)
+        s.touched = false;
     // Last pass that uses each resource; INT_MAX keeps it to the end of the frame (and after).
     std::vector<int> last(resources_.size(), -1);
     for (size_t i = 0; i < passes_.size(); ++i) {
         if (!live[i]) continue;
-        for (const Id c : passes_[i].creates) last[size_t(c)] = std::max(last[size_t(c)], int(i));
-        for (const Id r : passes_[i].reads) last[size_t(resolve(r))] = std::max(last[size_t(resolve(r))], int(i));
+        for (const Id c : passes_[i].creates)
+            last[size_t(c)] = std::max(last[size_t(c)], int(i));
+        for (const Id r : passes_[i].reads)
+            last[size_t(resolve(r))] = std::max(last[size_t(resolve(r))], int(i));
     }
-    for (const Id r : requested) last[size_t(r)] = INT_MAX;
+    for (const Id r : requested)
+        last[size_t(r)] = INT_MAX;
     for (size_t i = 0; i < passes_.size(); ++i) {
         if (!live[i]) continue;
         for (const Id c : passes_[i].creates) {
             Resource& r = resources_[size_t(c)];
             const size_t bytes = r.desc.bytes(frame_);
-            r.storage = r.lifetime == Lifetime::Persistent ? acquirePersistent(r.name, bytes) : acquire(bytes);
+            r.storage =
+                r.lifetime == Lifetime::Persistent ? acquirePersistent(r.name, bytes) : acquire(bytes);
         }
         // Buffers whose resource this pass used last go back to the pool for later passes.
         for (size_t c = 0; c < resources_.size(); ++c)
-            if (last[c] == int(i) && resources_[c].lifetime == Lifetime::Transient && resources_[c].storage >= 0)
+            if (last[c] == int(i) && resources_[c].lifetime == Lifetime::Transient &&
+                resources_[c].storage >= 0)
                 pool_[size_t(resources_[c].storage)].inUse = false;
     }
     // Free what this frame did not use: culled passes, and old sizes, hold no device memory.
@@ -187,7 +201,8 @@ FrameGraph::Result FrameGraph::execute(const std::vector<std::string>& requested
 
     Result result;
     for (size_t c = 0; c < resources_.size(); ++c)
-        if (resources_[c].forwardOf < 0 && resources_[c].storage >= 0) result.memory.declaredBytes += resources_[c].desc.bytes(frame_);
+        if (resources_[c].forwardOf < 0 && resources_[c].storage >= 0)
+            result.memory.declaredBytes += resources_[c].desc.bytes(frame_);
     result.memory.heldBytes = heldBytes();
     result.memory.buffers = int(pool_.size() + persistent_.size());
 
@@ -195,7 +210,8 @@ FrameGraph::Result FrameGraph::execute(const std::vector<std::string>& requested
     for (size_t i = 0; i < passes_.size(); ++i) {
         const Pass& p = passes_[i];
         if (!live[i]) {
-            result.culled.push_back({p.name, p.idleReason.empty() ? "no requested output reads it" : p.idleReason});
+            result.culled.push_back(
+                {p.name, p.idleReason.empty() ? "no requested output reads it" : p.idleReason});
             continue;
         }
         p.run(view);
@@ -203,7 +219,8 @@ FrameGraph::Result FrameGraph::execute(const std::vector<std::string>& requested
     }
     // Only what stays to the end keeps its contents: a transient buffer may since hold another.
     std::vector<bool> kept(resources_.size(), false);
-    for (const Id r : wanted) kept[size_t(r)] = true;
+    for (const Id r : wanted)
+        kept[size_t(r)] = true;
     for (size_t c = 0; c < resources_.size(); ++c)
         resources_[c].produced = resources_[c].storage >= 0 && resources_[c].forwardOf < 0 &&
                                  (kept[c] || resources_[c].lifetime == Lifetime::Persistent);
@@ -215,20 +232,24 @@ const cl::Buffer* FrameGraph::find(std::string_view name, ImageDesc* desc) const
     if (id < 0 || !resources_[size_t(id)].produced) return nullptr;
     const Resource& r = resources_[size_t(id)];
     if (desc) *desc = r.desc;
-    return r.lifetime == Lifetime::Persistent ? &persistent_[size_t(r.storage)].buffer : &pool_[size_t(r.storage)].buffer;
+    return r.lifetime == Lifetime::Persistent ? &persistent_[size_t(r.storage)].buffer
+                                              : &pool_[size_t(r.storage)].buffer;
 }
 
 size_t FrameGraph::heldBytes() const {
     size_t n = 0;
-    for (const Slot& s : pool_) n += s.buffer.bytes;
-    for (const Slot& s : persistent_) n += s.buffer.bytes;
+    for (const Slot& s : pool_)
+        n += s.buffer.bytes;
+    for (const Slot& s : persistent_)
+        n += s.buffer.bytes;
     return n;
 }
 
 const cl::Buffer& FrameGraph::Resources::operator[](Id id) const {
     const Id r = graph_.resolve(id);
     const Resource& res = graph_.resources_.at(size_t(r));
-    if (res.storage < 0) throw std::logic_error("frame graph: '" + res.name + "' has no storage (not declared by this pass?)");
+    if (res.storage < 0)
+        throw std::logic_error("frame graph: '" + res.name + "' has no storage (not declared by this pass?)");
     return res.lifetime == Lifetime::Persistent ? graph_.persistent_[size_t(res.storage)].buffer
                                                 : graph_.pool_[size_t(res.storage)].buffer;
 }

@@ -12,6 +12,7 @@ namespace semshade::io {
 size_t editDistance(std::string_view a, std::string_view b);
 /// The candidate nearest to `query`, or "" when none is within `maxEdits` edits (by default
 /// max(2, |query|/3): farther than that is another word, not a typo).
-std::string closestName(std::string_view query, const std::vector<std::string>& candidates, size_t maxEdits = 0);
+std::string closestName(std::string_view query, const std::vector<std::string>& candidates,
+                        size_t maxEdits = 0);
 
 } // namespace semshade::io

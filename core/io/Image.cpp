@@ -178,8 +178,8 @@ Image readImage(const std::filesystem::path& path, bool straightColour, size_t m
         ok = in->read_image(0, 0, 0, spec.nchannels, spec.format, native.data());
         for (size_t at = 0; ok && at < samples; at += size_t(1) << 24) { // convert takes an int count
             const size_t n = std::min(samples - at, size_t(1) << 24);
-            ok = OIIO::convert_pixel_values(spec.format, native.data() + at * spec.format.size(), OIIO::TypeDesc::FLOAT,
-                                            img.floats.data() + at, int(n));
+            ok = OIIO::convert_pixel_values(spec.format, native.data() + at * spec.format.size(),
+                                            OIIO::TypeDesc::FLOAT, img.floats.data() + at, int(n));
         }
     } else {
         img.floats.resize(samples);

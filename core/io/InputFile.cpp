@@ -17,24 +17,35 @@ namespace {
 
 const char* kindOf(fs::file_type t) {
     switch (t) {
-    case fs::file_type::directory: return "a directory";
-    case fs::file_type::fifo: return "a FIFO";
-    case fs::file_type::socket: return "a socket";
-    case fs::file_type::block: return "a block device";
-    case fs::file_type::character: return "a character device";
-    default: return "not a regular file";
+    case fs::file_type::directory:
+        return "a directory";
+    case fs::file_type::fifo:
+        return "a FIFO";
+    case fs::file_type::socket:
+        return "a socket";
+    case fs::file_type::block:
+        return "a block device";
+    case fs::file_type::character:
+        return "a character device";
+    default:
+        return "not a regular file";
     }
 }
 
 // The JSON pointer of the value that opens nesting level `limit + 1`, found by walking the
 // text again with a stack of (array index | object key) frames. Only called on refusal.
 std::string pathAtDepth(const std::string& text, size_t limit) {
-    struct Frame { bool array; size_t index; std::string key; };
+    struct Frame {
+        bool array;
+        size_t index;
+        std::string key;
+    };
     std::vector<Frame> stack;
     std::string lastString;
     const auto pointer = [&] {
         std::string p;
-        for (const Frame& f : stack) p += "/" + (f.array ? std::to_string(f.index) : quoteForMessage(f.key, 40));
+        for (const Frame& f : stack)
+            p += "/" + (f.array ? std::to_string(f.index) : quoteForMessage(f.key, 40));
         return p.empty() ? std::string("/") : p;
     };
     for (size_t i = 0; i < text.size(); ++i) {
@@ -67,7 +78,8 @@ uint64_t checkInputFile(const fs::path& path, const std::string& what, uint64_t 
     std::error_code ec;
     const fs::file_status st = fs::status(path, ec);
     if (ec) {
-        if (ec == std::errc::too_many_symbolic_link_levels) throw std::invalid_argument(label + ": a symbolic link loop");
+        if (ec == std::errc::too_many_symbolic_link_levels)
+            throw std::invalid_argument(label + ": a symbolic link loop");
         if (ec == std::errc::no_such_file_or_directory || ec == std::errc::not_a_directory)
             throw std::invalid_argument(label + ": no such file");
         throw std::invalid_argument(label + ": cannot read (" + ec.message() + ")");
@@ -119,8 +131,8 @@ std::string readMaybeGzippedInputFile(const fs::path& path, const std::string& w
         out.append(buffer, sizeof buffer - z.avail_out);
         if (out.size() > maxInflated) {
             inflateEnd(&z);
-            throw std::invalid_argument(label + ": inflates to more than the limit of " + std::to_string(maxInflated) +
-                                        " bytes");
+            throw std::invalid_argument(label + ": inflates to more than the limit of " +
+                                        std::to_string(maxInflated) + " bytes");
         }
         // Concatenated members (gzip allows them): go on with the next one.
         if (rc == Z_STREAM_END && z.avail_in > 0) {
@@ -138,8 +150,10 @@ void checkJsonDepth(const std::string& text, const std::string& source) {
     for (size_t i = 0; i < text.size(); ++i) {
         const char c = text[i];
         if (inString) {
-            if (c == '\\') ++i;
-            else if (c == '"') inString = false;
+            if (c == '\\')
+                ++i;
+            else if (c == '"')
+                inString = false;
         } else if (c == '"') {
             inString = true;
         } else if (c == '[' || c == '{') {
@@ -147,7 +161,8 @@ void checkJsonDepth(const std::string& text, const std::string& source) {
                 // The pointer to the 64th level can be kilobytes long: its start says where the
                 // nesting begins, its end which key repeats, the middle nothing.
                 std::string where = pathAtDepth(text, size_t(kMaxJsonDepth));
-                if (where.size() > 120) where = where.substr(0, 70) + "/.../" + where.substr(where.size() - 40);
+                if (where.size() > 120)
+                    where = where.substr(0, 70) + "/.../" + where.substr(where.size() - 40);
                 throw std::invalid_argument(source + ": " + oneLine(where) + ": nested deeper than " +
                                             std::to_string(kMaxJsonDepth) + " levels");
             }
@@ -162,7 +177,8 @@ std::string quoteForMessage(const std::string& text, size_t limit) {
     if (escaped.size() <= limit) return escaped;
     // Cut at a character boundary: never inside a UTF-8 sequence or an escape.
     size_t cut = limit;
-    while (cut > 0 && (static_cast<unsigned char>(escaped[cut]) & 0xC0) == 0x80) --cut;
+    while (cut > 0 && (static_cast<unsigned char>(escaped[cut]) & 0xC0) == 0x80)
+        --cut;
     const size_t slash = escaped.rfind('\\', cut);
     if (slash != std::string::npos && cut - slash < 4) cut = slash;
     return escaped.substr(0, cut) + "...";

@@ -16,10 +16,14 @@ inline size_t utf8SequenceLength(const std::string& text, size_t i) {
     if (c < 0x80) return 1;
     size_t n = 0;
     unsigned int min = 0;
-    if ((c & 0xe0) == 0xc0) n = 2, min = 0x80;
-    else if ((c & 0xf0) == 0xe0) n = 3, min = 0x800;
-    else if ((c & 0xf8) == 0xf0) n = 4, min = 0x10000;
-    else return 0;
+    if ((c & 0xe0) == 0xc0)
+        n = 2, min = 0x80;
+    else if ((c & 0xf0) == 0xe0)
+        n = 3, min = 0x800;
+    else if ((c & 0xf8) == 0xf0)
+        n = 4, min = 0x10000;
+    else
+        return 0;
     if (i + n > text.size()) return 0;
     unsigned int code = c & (0x7f >> n);
     for (size_t k = 1; k < n; ++k) {

@@ -17,8 +17,7 @@ namespace semshade::metrics {
 namespace {
 
 /// Runs fn(begin, end) over chunks of rows (or columns) of [0, n): each writes only its own.
-template <class F>
-void parallelFor(int n, F&& fn) {
+template <class F> void parallelFor(int n, F&& fn) {
     task::forChunks(n, 16, fn);
 }
 
@@ -33,28 +32,34 @@ inline int reflect(int i, int n) {
 
 Plane map2(const Plane& a, const Plane& b, double (*f)(double, double)) {
     Plane out(a.width, a.height);
-    for (size_t i = 0; i < a.data.size(); ++i) out.data[i] = f(a.data[i], b.data[i]);
+    for (size_t i = 0; i < a.data.size(); ++i)
+        out.data[i] = f(a.data[i], b.data[i]);
     return out;
 }
 
-Plane poolOverlap(const Plane& in, const std::vector<double>& k) { return fc::overlapCols(fc::overlapRows(in, k), k); }
+Plane poolOverlap(const Plane& in, const std::vector<double>& k) {
+    return fc::overlapCols(fc::overlapRows(in, k), k);
+}
 
 /// Takes every other column / row starting at 0.
 Plane subsample(const Plane& in, bool xs, bool ys) {
     const int w = xs ? (in.width + 1) / 2 : in.width, h = ys ? (in.height + 1) / 2 : in.height;
     Plane out(w, h);
     for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) out.at(x, y) = in.at(xs ? 2 * x : x, ys ? 2 * y : y);
+        for (int x = 0; x < w; ++x)
+            out.at(x, y) = in.at(xs ? 2 * x : x, ys ? 2 * y : y);
     return out;
 }
 
 /// RRoverlapconvexpand: zero insertion to double size, overlap filtering with 2·k per axis.
 Plane overlapExpand(const Plane& in, const std::vector<double>& k) {
     std::vector<double> k2(k);
-    for (double& v : k2) v *= 2.0;
+    for (double& v : k2)
+        v *= 2.0;
     Plane wide(2 * in.width, in.height);
     for (int y = 0; y < in.height; ++y)
-        for (int x = 0; x < in.width; ++x) wide.at(2 * x, y) = in.at(x, y);
+        for (int x = 0; x < in.width; ++x)
+            wide.at(2 * x, y) = in.at(x, y);
     wide = fc::overlapRows(wide, k2);
     Plane tall(wide.width, 2 * in.height);
     for (int y = 0; y < in.height; ++y)
@@ -89,11 +94,13 @@ Plane upsample(const Plane& in) {
     };
     Plane wide(2 * in.width, in.height);
     parallelFor(in.height, [&](int y0, int y1) {
-        for (int y = y0; y < y1; ++y) up1(&in.data[size_t(y) * in.width], in.width, 1, &wide.data[size_t(y) * wide.width], 1);
+        for (int y = y0; y < y1; ++y)
+            up1(&in.data[size_t(y) * in.width], in.width, 1, &wide.data[size_t(y) * wide.width], 1);
     });
     Plane out(wide.width, 2 * in.height);
     parallelFor(wide.width, [&](int x0, int x1) {
-        for (int x = x0; x < x1; ++x) up1(&wide.data[x], wide.height, wide.width, &out.data[x], out.width);
+        for (int x = x0; x < x1; ++x)
+            up1(&wide.data[x], wide.height, wide.width, &out.data[x], out.width);
     });
     return out;
 }
@@ -103,10 +110,12 @@ Plane collapse(const std::vector<Plane>& levels) {
     Plane map = levels[0];
     for (size_t s = 1; s < levels.size(); ++s) {
         Plane here = levels[s];
-        for (size_t k = s; k > 0; --k) here = upsample(here);
+        for (size_t k = s; k > 0; --k)
+            here = upsample(here);
         const int w = std::min(map.width, here.width), h = std::min(map.height, here.height);
         for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) map.at(x, y) = std::max(map.at(x, y), here.at(x, y));
+            for (int x = 0; x < w; ++x)
+                map.at(x, y) = std::max(map.at(x, y), here.at(x, y));
     }
     return map;
 }
@@ -127,7 +136,8 @@ Plane colorClutter(const Plane& L, const Plane& A, const Plane& B) {
         const double c11 = AA.data[i] - mA.data[i] * mA.data[i] + dA;
         const double c12 = AB.data[i] - mA.data[i] * mB.data[i];
         const double c22 = BB.data[i] - mB.data[i] * mB.data[i] + dB;
-        const double det = c00 * (c11 * c22 - c12 * c12) - c01 * (c01 * c22 - c12 * c02) + c02 * (c01 * c12 - c11 * c02);
+        const double det =
+            c00 * (c11 * c22 - c12 * c12) - c01 * (c01 * c22 - c12 * c02) + c02 * (c01 * c12 - c11 * c02);
         out.data[i] = std::cbrt(std::sqrt(std::max(det, 0.0)));
     }
     return out;
@@ -145,7 +155,8 @@ Plane contrastClutter(const Plane& L) {
     const std::vector<double> g = fc::gaussKernel(6, 3.0);
     const Plane m = poolOverlap(c, g), m2 = poolOverlap(c2, g);
     Plane out(L.width, L.height);
-    for (size_t i = 0; i < out.data.size(); ++i) out.data[i] = std::sqrt(std::fabs(m2.data[i] - m.data[i] * m.data[i]));
+    for (size_t i = 0; i < out.data.size(); ++i)
+        out.data[i] = std::sqrt(std::fabs(m2.data[i] - m.data[i] * m.data[i]));
     return out;
 }
 
@@ -164,7 +175,8 @@ const Doog& doogFilters() {
         const auto ga = fc::gaussKernel(half, sigma, sigma), gb = fc::gaussKernel(half, sigma),
                    gc = fc::gaussKernel(half, sigma, -sigma);
         f.hy.resize(ga.size());
-        for (size_t i = 0; i < ga.size(); ++i) f.hy[i] = -ga[i] + 2 * gb[i] - gc[i];
+        for (size_t i = 0; i < ga.size(); ++i)
+            f.hy[i] = -ga[i] + 2 * gb[i] - gc[i];
         f.R = fc::rotatedDoog(sigma, 45.0, f.size);
         f.L = fc::rotatedDoog(sigma, -45.0, f.size);
         return f;
@@ -181,7 +193,8 @@ Plane orientationClutter(const Plane& Lum) {
     e[3] = fc::filter2D(Lum, d.R, d.size, d.size);
     const std::vector<double> pk = fc::gaussKernel(int(std::lround(2 * 1.75)), 1.75);
     for (Plane& p : e) {
-        for (double& v : p.data) v = v * v;
+        for (double& v : p.data)
+            v = v * v;
         p = reduceWith(overlapExpand(p, pk), pk);
     }
     Plane hv(Lum.width, Lum.height), dd(Lum.width, Lum.height);
@@ -207,7 +220,8 @@ Plane orientationClutter(const Plane& Lum) {
 
 double mean(const Plane& p) {
     double s = 0.0;
-    for (double v : p.data) s += v;
+    for (double v : p.data)
+        s += v;
     return p.data.empty() ? 0.0 : s / double(p.data.size());
 }
 
@@ -241,8 +255,10 @@ void rgbToLab(double r, double g, double b, double& L, double& A, double& B) {
 std::vector<double> gaussKernel(int half, double sigma, double centre) {
     std::vector<double> k(size_t(2 * half + 1));
     double s = 0.0;
-    for (int t = -half; t <= half; ++t) s += k[size_t(t + half)] = std::exp(-(t - centre) * (t - centre) / (2 * sigma * sigma));
-    for (double& v : k) v /= s;
+    for (int t = -half; t <= half; ++t)
+        s += k[size_t(t + half)] = std::exp(-(t - centre) * (t - centre) / (2 * sigma * sigma));
+    for (double& v : k)
+        v /= s;
     return k;
 }
 
@@ -253,13 +269,15 @@ Plane filterRows(const Plane& in, const std::vector<double>& k) {
         std::vector<double> pad(size_t(w + 2 * r));
         for (int y = y0; y < y1; ++y) {
             const double* src = &in.data[size_t(y) * w];
-            for (int x = -r; x < w + r; ++x) pad[size_t(x + r)] = src[reflect(x, w)];
+            for (int x = -r; x < w + r; ++x)
+                pad[size_t(x + r)] = src[reflect(x, w)];
             double* dst = &out.data[size_t(y) * w];
             // convolution: out[x] = sum_j k[j] in[x + r - j]
             for (int j = 0; j <= 2 * r; ++j) {
                 const double kj = k[size_t(j)];
                 const double* p = &pad[size_t(2 * r - j)];
-                for (int x = 0; x < w; ++x) dst[x] += kj * p[x];
+                for (int x = 0; x < w; ++x)
+                    dst[x] += kj * p[x];
             }
         }
     });
@@ -275,7 +293,8 @@ Plane filterCols(const Plane& in, const std::vector<double>& k) {
             for (int j = 0; j <= 2 * r; ++j) {
                 const double kj = k[size_t(j)];
                 const double* src = &in.data[size_t(reflect(y + r - j, h)) * w];
-                for (int x = 0; x < w; ++x) dst[x] += kj * src[x];
+                for (int x = 0; x < w; ++x)
+                    dst[x] += kj * src[x];
             }
         }
     });
@@ -291,11 +310,13 @@ Plane filter2D(const Plane& in, const std::vector<double>& k, int kw, int kh) {
             double* dst = &out.data[size_t(y) * w];
             for (int i = 0; i < kh; ++i) {
                 const double* src = &in.data[size_t(reflect(y + ry - i, h)) * w];
-                for (int x = -rx; x < w + rx; ++x) pad[size_t(x + rx)] = src[reflect(x, w)];
+                for (int x = -rx; x < w + rx; ++x)
+                    pad[size_t(x + rx)] = src[reflect(x, w)];
                 for (int j = 0; j < kw; ++j) {
                     const double kij = k[size_t(i) * kw + j];
                     const double* p = &pad[size_t(2 * rx - j)];
-                    for (int x = 0; x < w; ++x) dst[x] += kij * p[x];
+                    for (int x = 0; x < w; ++x)
+                        dst[x] += kij * p[x];
                 }
             }
         }
@@ -308,7 +329,8 @@ namespace {
 std::vector<double> overlapNorm(const std::vector<double>& k, int n) {
     const int r = int(k.size()) / 2;
     double ksum = 0.0;
-    for (double v : k) ksum += v;
+    for (double v : k)
+        ksum += v;
     std::vector<double> norm(static_cast<size_t>(n));
     for (int x = 0; x < n; ++x) {
         double s = 0.0;
@@ -334,9 +356,11 @@ Plane overlapRows(const Plane& in, const std::vector<double>& k) {
             for (int j = 0; j <= 2 * r; ++j) {
                 const double kj = k[size_t(j)];
                 const double* p = &pad[size_t(2 * r - j)];
-                for (int x = 0; x < w; ++x) dst[x] += kj * p[x];
+                for (int x = 0; x < w; ++x)
+                    dst[x] += kj * p[x];
             }
-            for (int x = 0; x < w; ++x) dst[x] *= norm[size_t(x)];
+            for (int x = 0; x < w; ++x)
+                dst[x] *= norm[size_t(x)];
         }
     });
     return out;
@@ -354,9 +378,11 @@ Plane overlapCols(const Plane& in, const std::vector<double>& k) {
                 if (sy < 0 || sy >= h) continue;
                 const double kj = k[size_t(j)];
                 const double* src = &in.data[size_t(sy) * w];
-                for (int x = 0; x < w; ++x) dst[x] += kj * src[x];
+                for (int x = 0; x < w; ++x)
+                    dst[x] += kj * src[x];
             }
-            for (int x = 0; x < w; ++x) dst[x] *= norm[size_t(y)];
+            for (int x = 0; x < w; ++x)
+                dst[x] *= norm[size_t(y)];
         }
     });
     return out;
@@ -395,7 +421,8 @@ std::vector<double> rotatedDoog(double sigma, double degrees, int& size) {
                 rot[size_t(i) * size + j] = v;
                 sum += v;
             }
-        for (size_t n = 0; n < rot.size(); ++n) out[n] += weights[g] * rot[n] / sum;
+        for (size_t n = 0; n < rot.size(); ++n)
+            out[n] += weights[g] * rot[n] / sum;
     }
     return out;
 }
@@ -403,13 +430,16 @@ std::vector<double> rotatedDoog(double sigma, double degrees, int& size) {
 } // namespace fc
 
 FeatureCongestion featureCongestion(int width, int height, int channels, const float* pixels) {
-    if (width <= 0 || height <= 0 || channels <= 0 || !pixels) throw std::invalid_argument("clutter: empty image");
+    if (width <= 0 || height <= 0 || channels <= 0 || !pixels)
+        throw std::invalid_argument("clutter: empty image");
     Plane L(width, height), A(width, height), B(width, height);
     parallelFor(height, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y)
             for (int x = 0; x < width; ++x) {
                 const float* p = pixels + (size_t(y) * width + x) * size_t(channels);
-                const auto c = [&](int ch) { return std::clamp(double(p[channels >= 3 ? ch : 0]), 0.0, 1.0); };
+                const auto c = [&](int ch) {
+                    return std::clamp(double(p[channels >= 3 ? ch : 0]), 0.0, 1.0);
+                };
                 fc::rgbToLab(c(0), c(1), c(2), L.at(x, y), A.at(x, y), B.at(x, y));
             }
     });
@@ -456,17 +486,20 @@ void writeClutterMap(io::OutputSet& outputs, const std::filesystem::path& path,
     img.width = result.width;
     img.height = result.height;
     std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char ch) { return char(std::tolower(ch)); });
     if (ext == ".exr") {
         img.channels = {"Y"};
         img.floats = result.map;
     } else {
         float peak = 0.0f;
-        for (float v : result.map) peak = std::max(peak, v);
+        for (float v : result.map)
+            peak = std::max(peak, v);
         img.channels = {"R", "G", "B"};
         img.floats.resize(result.map.size() * 3);
         for (size_t i = 0; i < result.map.size(); ++i)
-            img.floats[3 * i] = img.floats[3 * i + 1] = img.floats[3 * i + 2] = peak > 0 ? result.map[i] / peak : 0.0f;
+            img.floats[3 * i] = img.floats[3 * i + 1] = img.floats[3 * i + 2] =
+                peak > 0 ? result.map[i] / peak : 0.0f;
     }
     io::writeImage(outputs, path, img);
 }

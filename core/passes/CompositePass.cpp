@@ -2,7 +2,6 @@
 #include "passes/CompositePass.hpp"
 
 #include "io/Srgb.hpp"
-
 #include "shared/composite_types.h"
 
 #include <cmath>
@@ -28,13 +27,15 @@ CompositePass::CompositePass(cl::Context& ctx) : ctx_(ctx) {
     std::vector<float> encode(255);
     // Linear value of the sRGB midpoint between codes k and k+1: exact round-to-nearest in
     // the encoded domain.
-    for (int k = 0; k < 255; ++k) encode[k] = float(io::srgbToLinear((k + 0.5) / 255.0));
+    for (int k = 0; k < 255; ++k)
+        encode[k] = float(io::srgbToLinear((k + 0.5) / 255.0));
     // Code at the lower edge of each √x bucket (see kernels/composite.cl).
     std::vector<uint8_t> bucket(4096);
     for (int b = 0; b < 4096; ++b) {
         const float x = float(b) / 4095.0f * (float(b) / 4095.0f);
         int code = 0;
-        while (code < 255 && x > encode[code]) ++code;
+        while (code < 255 && x > encode[code])
+            ++code;
         bucket[b] = uint8_t(code);
     }
     srgbBucket_ = ctx.createBuffer(bucket.size(), CL_MEM_READ_ONLY);
@@ -68,8 +69,8 @@ void CompositePass::run(const GBuffer& g, const Settings& s, const CompositeInpu
     ensureBuffer(ctx_, display, g.size.plane() * 4);
     cl_kernel k = ctx_.kernel("composite.cl", "composite");
     cl::setArgs(k, P, g.normal, g.albedo, g.instanceId, in.occlusion ? *in.occlusion : dummy_,
-                in.bounce ? *in.bounce : dummy_, in.shadow ? *in.shadow : dummy_, srgbDecode_, srgbEncode_, srgbBucket_, composite,
-                display);
+                in.bounce ? *in.bounce : dummy_, in.shadow ? *in.shadow : dummy_, srgbDecode_, srgbEncode_,
+                srgbBucket_, composite, display);
     ctx_.launch(kName, k, {g.size.plane(), 1}, {64, 1}, 1);
 }
 

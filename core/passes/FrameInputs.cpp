@@ -25,10 +25,10 @@ void ensureBuffer(cl::Context& ctx, cl::Buffer& b, size_t bytes) {
     b = ctx.createBuffer(bytes);
 }
 
-
 std::vector<float> srgbDecodeTable() {
     std::vector<float> decode(256);
-    for (int k = 0; k < 256; ++k) decode[size_t(k)] = float(io::srgbToLinear(k / 255.0));
+    for (int k = 0; k < 256; ++k)
+        decode[size_t(k)] = float(io::srgbToLinear(k / 255.0));
     return decode;
 }
 

@@ -1,9 +1,7 @@
 // GBufferPass: host culling, LOD choice, chunking, and the transform, bin and shade launches of gbuffer.cl.
 #include "passes/GBufferPass.hpp"
-#include "passes/FrameInputs.hpp"
 
 #include "passes/FrameInputs.hpp"
-
 #include "scene/MortonOrder.hpp"
 #include "shared/gbuffer_types.h"
 
@@ -62,7 +60,8 @@ const std::vector<TemplateLod>& GBufferPass::lodLevels() {
     if (!lodBuilt_) {
         const auto t0 = std::chrono::steady_clock::now();
         lodSets_ = buildSceneLod(*scene_, lodBuild_, ctx_.progress());
-        lodBuildMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        lodBuildMs_ =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         lodBuilt_ = true;
         upload();
     }
@@ -95,14 +94,15 @@ void GBufferPass::upload() {
         templateLevels_[t] = std::min<int>(int(levels.size()), kMaxLodLevels);
         for (int l = 0; l < templateLevels_[t]; ++l) {
             const LodLevel& L = levels[size_t(l)];
-            levelRange_[t][size_t(l) + 1] = {uint32_t(atoms.size()), uint32_t(L.spheres.size()), L.typicalRadius};
+            levelRange_[t][size_t(l) + 1] = {uint32_t(atoms.size()), uint32_t(L.spheres.size()),
+                                             L.typicalRadius};
             atoms.insert(atoms.end(), L.spheres.begin(), L.spheres.end());
             colors.insert(colors.end(), L.colors.begin(), L.colors.end());
             sphereAtom.insert(sphereAtom.end(), L.atom.begin(), L.atom.end());
             // A cluster sphere may bulge past the atoms' bounding sphere: culling uses both.
             for (const auto& sp : L.spheres)
-                templateReach_[t] = std::max(templateReach_[t],
-                                             glm::length(glm::vec3(sp) - scene.templates[t].boundsCentre) + sp.w);
+                templateReach_[t] = std::max(
+                    templateReach_[t], glm::length(glm::vec3(sp) - scene.templates[t].boundsCentre) + sp.w);
         }
     }
     // The transform reads whole vectors of SEMSHADE_CHUNK atoms; the last chunk may read past
@@ -160,7 +160,7 @@ void GBufferPass::cull(const Camera& cam, int height, GBufferStats& stats) {
                 level = std::min(lod_.forceLevel, levels);
             } else {
                 const double nearest = c.z - R;
-                const double scale = cam.orthographic ? pixelsPerUnit
+                const double scale = cam.orthographic         ? pixelsPerUnit
                                      : nearest > cam.nearClip ? pixelsPerUnit / nearest
                                                               : std::numeric_limits<double>::infinity();
                 for (int l = levels; l > 0 && level == 0; --l)
@@ -267,7 +267,8 @@ GBufferStats GBufferPass::render(const Camera& cam, const FrameSize& size, GBuff
     P.invSliceDepth = 1.0f / P.sliceDepth;
     makeChunks(cam, P);
     P.chunks = uint32_t(chunks_.size());
-    stats.hostMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - hostStart).count();
+    stats.hostMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - hostStart).count();
 
     const size_t bins = size_t(P.tilesX) * P.tilesY * kSlices;
     ensure(instancesBuf_, sorted_.size() * sizeof(SemshadeVisibleInstance));
@@ -316,17 +317,18 @@ GBufferStats GBufferPass::render(const Camera& cam, const FrameSize& size, GBuff
 
     cl_kernel k = ctx_.kernel("gbuffer.cl", "gbuffer_shade");
     const uint32_t plane = uint32_t(size.plane());
-    cl::setArgs(k, P, binStart_, entries_, chunksBuf_, spheres_, rects_, instancesBuf_, atomColors_, sphereAtom_, plane,
-                out.position, out.normal, out.depth, out.instanceId, out.atomId, out.albedo);
+    cl::setArgs(k, P, binStart_, entries_, chunksBuf_, spheres_, rects_, instancesBuf_, atomColors_,
+                sphereAtom_, plane, out.position, out.normal, out.depth, out.instanceId, out.atomId,
+                out.albedo);
     const size_t lanes = size_t(ctx_.lanes());
     // One work-item per tile on CPUs (16 lanes × 16 rows), per pixel on GPUs: see SHADE_ROWS.
     const size_t rows = lanes == SEMSHADE_TILE ? SEMSHADE_TILE : 1;
     ctx_.launch(kName, k, {size_t(size.pitch) / lanes, size_t(size.paddedHeight) / rows},
                 {SEMSHADE_TILE / lanes, SEMSHADE_TILE / rows}, 2);
 
-    stats.deviceBytes = out.deviceBytes() + atoms_.bytes + atomColors_.bytes + sphereAtom_.bytes + instancesBuf_.bytes +
-                        chunksBuf_.bytes + spheres_.bytes + rects_.bytes + lists_.bytes + binCounts_.bytes +
-                        binStart_.bytes + cursor_.bytes + entries_.bytes;
+    stats.deviceBytes = out.deviceBytes() + atoms_.bytes + atomColors_.bytes + sphereAtom_.bytes +
+                        instancesBuf_.bytes + chunksBuf_.bytes + spheres_.bytes + rects_.bytes +
+                        lists_.bytes + binCounts_.bytes + binStart_.bytes + cursor_.bytes + entries_.bytes;
     return stats;
 }
 

@@ -34,7 +34,8 @@ struct GBufferStats {
 struct LodOptions {
     bool enabled = false;
     float pixels = 1.0f;
-    int forceLevel = -1; ///< when enabled, tests and benchmarks: every instance at this level (or its coarsest)
+    int forceLevel =
+        -1; ///< when enabled, tests and benchmarks: every instance at this level (or its coarsest)
 };
 
 class GBufferPass {
@@ -84,8 +85,8 @@ class GBufferPass {
         float radius = 0.0f;
     };
     std::vector<std::array<LevelRange, kMaxLodLevels + 1>> levelRange_;
-    std::vector<int> templateLevels_;    ///< coarse levels present per template
-    std::vector<float> templateReach_;   ///< bounding radius of every level about boundsCentre
+    std::vector<int> templateLevels_;  ///< coarse levels present per template
+    std::vector<float> templateReach_; ///< bounding radius of every level about boundsCentre
     /// Packed spheres of every level, their colours and the template atom each stands for
     /// (itself at level 0; a cluster's representative member above).
     cl::Buffer atoms_, atomColors_, sphereAtom_;

@@ -4,7 +4,8 @@
 namespace semshade {
 
 void LabelRegionsPass::run(const Scene& scene, const RegionLevels& levels, const LevelSelection& sel,
-                           const std::vector<uint32_t>& nodeFlags, const GBuffer& gbuffer, RegionBuffers& out) {
+                           const std::vector<uint32_t>& nodeFlags, const GBuffer& gbuffer,
+                           RegionBuffers& out) {
     const size_t n = scene.instances.size();
     if (cachedScene_ != &scene || cachedK_ != sel.levelK || cachedK1_ != sel.levelK1 ||
         cachedNodeFlags_ != nodeFlags) {
@@ -27,8 +28,8 @@ void LabelRegionsPass::run(const Scene& scene, const RegionLevels& levels, const
     }
     out.allocate(ctx_, gbuffer.size);
     cl_kernel k = ctx_.kernel("label_regions.cl", "label_regions");
-    cl::setArgs(k, gbuffer.depth, gbuffer.instanceId, gbuffer.atomId, regionK_, regionK1_, flags_, out.depthRegion,
-                out.flags, out.regionK, out.regionK1);
+    cl::setArgs(k, gbuffer.depth, gbuffer.instanceId, gbuffer.atomId, regionK_, regionK1_, flags_,
+                out.depthRegion, out.flags, out.regionK, out.regionK1);
     ctx_.launch(kName, k, {gbuffer.size.plane(), 1}, {64, 1}, 1);
 }
 

@@ -14,7 +14,8 @@ SemshadeShadowParams ShadowMarchPass::params(const FrameInputs& in, const Settin
     P.view = in.view;
     // A zero (or non-finite) direction has no light to block: every step stays at its start.
     const Vec3f d = s.key.unitDirection();
-    for (int c = 0; c < 3; ++c) P.light[c] = d[c];
+    for (int c = 0; c < 3; ++c)
+        P.light[c] = d[c];
     P.steps = uint32_t(std::max(s.shadowSteps, 1));
     P.stepLength = std::max(s.shadowMaxDistance, 0.0f) / float(P.steps);
     P.thickness = std::max(s.shadowThickness, 0.0f);

@@ -6,8 +6,8 @@
 #include "io/Srgb.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -25,7 +25,8 @@ template <class T> ParamField access(T& (*ref)(Settings&), const T& (*read)(cons
 // A row's field: writer and reader of Settings::member, typed by the member's own type.
 #define FIELD(member)                                                                                        \
     access<std::remove_cvref_t<decltype(std::declval<Settings&>().member)>>(                                 \
-        [](Settings& s) -> auto& { return s.member; }, [](const Settings& s) -> const auto& { return s.member; })
+        [](Settings & s) -> auto& { return s.member; },                                                      \
+        [](const Settings& s) -> const auto& { return s.member; })
 
 template <class E> std::vector<std::string_view> namesOf() {
     const auto names = enumNames<E>();
@@ -37,71 +38,261 @@ std::vector<ParamDef> buildTable() {
     static const std::string modeHelp = shadingModeHelp(); // the table holds views of it
     return {
         {"shading.mode", K::Enum, 0, 0, "", modeHelp, namesOf<ShadingMode>(), FIELD(mode), "--shading"},
-        {"levels.thresholds", K::FloatList, 0, 1e9, "Å", "Camera-to-scene-centre distances, descending, one per "
-         "level; between two, both region sets are blended; empty: derived from the scene radius", {},
-         FIELD(thresholds), {}, /*strictlyDescending=*/true},
-        {"levels.list", K::IntList, 0, 64, "", "Explicit level numbers (0..D compartment depth, D+1 molecules, "
-         "D+2 atoms); empty: every level in order", {}, FIELD(levels)},
-        {"lod.enabled", K::Bool, 0, 1, "", "Level of detail: far instances are drawn with coarser k-means sphere "
-         "sets of their template (never while the atom level is active)", {}, FIELD(lodEnabled)},
-        {"lod.pixels", K::Float, 0.01, 64, "px", "Largest projected sphere radius a coarse level may have; larger "
-         "values draw coarser spheres sooner (faster, visible switches)", {}, FIELD(lodPixels)},
-        {"preview.enabled", K::Bool, 0, 1, "", "While the camera moves, render previews (lower resolution, fewer "
-         "samples); full quality and refinement once it rests", {}, FIELD(previewEnabled)},
-        {"preview.scale", K::Float, 0.1, 1, "", "Resolution of previews per axis, relative to the full frame", {},
+        {"levels.thresholds",
+         K::FloatList,
+         0,
+         1e9,
+         "Å",
+         "Camera-to-scene-centre distances, descending, one per "
+         "level; between two, both region sets are blended; empty: derived from the scene radius",
+         {},
+         FIELD(thresholds),
+         {},
+         /*strictlyDescending=*/true},
+        {"levels.list",
+         K::IntList,
+         0,
+         64,
+         "",
+         "Explicit level numbers (0..D compartment depth, D+1 molecules, "
+         "D+2 atoms); empty: every level in order",
+         {},
+         FIELD(levels)},
+        {"lod.enabled",
+         K::Bool,
+         0,
+         1,
+         "",
+         "Level of detail: far instances are drawn with coarser k-means sphere "
+         "sets of their template (never while the atom level is active)",
+         {},
+         FIELD(lodEnabled)},
+        {"lod.pixels",
+         K::Float,
+         0.01,
+         64,
+         "px",
+         "Largest projected sphere radius a coarse level may have; larger "
+         "values draw coarser spheres sooner (faster, visible switches)",
+         {},
+         FIELD(lodPixels)},
+        {"preview.enabled",
+         K::Bool,
+         0,
+         1,
+         "",
+         "While the camera moves, render previews (lower resolution, fewer "
+         "samples); full quality and refinement once it rests",
+         {},
+         FIELD(previewEnabled)},
+        {"preview.scale",
+         K::Float,
+         0.1,
+         1,
+         "",
+         "Resolution of previews per axis, relative to the full frame",
+         {},
          FIELD(previewScale)},
-        {"occlusion.samples", K::Int, 0, 256, "", "Hemisphere samples per radius and pixel", {}, FIELD(samples)},
-        {"occlusion.near_radius", K::Float, 0.01, 1e5, "Å", "Sampling radius for atom-scale occlusion", {},
+        {"occlusion.samples",
+         K::Int,
+         0,
+         256,
+         "",
+         "Hemisphere samples per radius and pixel",
+         {},
+         FIELD(samples)},
+        {"occlusion.near_radius",
+         K::Float,
+         0.01,
+         1e5,
+         "Å",
+         "Sampling radius for atom-scale occlusion",
+         {},
          FIELD(nearRadius)},
-        {"occlusion.far_radius", K::Float, 0.01, 1e6, "Å", "Sampling radius for molecule- and compartment-scale "
-         "occlusion; total visibility is the product of both radii", {}, FIELD(farRadius)},
-        {"occlusion.bias", K::Float, 0, 1e3, "Å", "Depth bias: a surface must be this much in front of a sample "
-         "to occlude it", {}, FIELD(occlusionBias)},
+        {"occlusion.far_radius",
+         K::Float,
+         0.01,
+         1e6,
+         "Å",
+         "Sampling radius for molecule- and compartment-scale "
+         "occlusion; total visibility is the product of both radii",
+         {},
+         FIELD(farRadius)},
+        {"occlusion.bias",
+         K::Float,
+         0,
+         1e3,
+         "Å",
+         "Depth bias: a surface must be this much in front of a sample "
+         "to occlude it",
+         {},
+         FIELD(occlusionBias)},
         {"occlusion.strength", K::Float, 0, 1, "", "0 disables occlusion", {}, FIELD(occlusionStrength)},
-        {"occlusion.halton", K::Bool, 0, 1, "", "Halton sample points (off: hashed random points)", {},
+        {"occlusion.halton",
+         K::Bool,
+         0,
+         1,
+         "",
+         "Halton sample points (off: hashed random points)",
+         {},
          FIELD(halton)},
-        {"occlusion.pixel_rotation", K::Bool, 0, 1, "", "Per-pixel Cranley-Patterson rotation of the samples "
-         "(off: every pixel uses the same points, giving banding)", {}, FIELD(pixelRotation)},
-        {"environment.sky", K::Color, 0, 16, "linear RGB", "Environment light from above (view-space up)", {},
+        {"occlusion.pixel_rotation",
+         K::Bool,
+         0,
+         1,
+         "",
+         "Per-pixel Cranley-Patterson rotation of the samples "
+         "(off: every pixel uses the same points, giving banding)",
+         {},
+         FIELD(pixelRotation)},
+        {"environment.sky",
+         K::Color,
+         0,
+         16,
+         "linear RGB",
+         "Environment light from above (view-space up)",
+         {},
          FIELD(skyColor)},
-        {"environment.ground", K::Color, 0, 16, "linear RGB", "Environment light from below", {},
+        {"environment.ground",
+         K::Color,
+         0,
+         16,
+         "linear RGB",
+         "Environment light from below",
+         {},
          FIELD(groundColor)},
-        {"environment.intensity", K::Float, 0, 16, "", "Scale of the environment (ambient) light", {},
+        {"environment.intensity",
+         K::Float,
+         0,
+         16,
+         "",
+         "Scale of the environment (ambient) light",
+         {},
          FIELD(ambientIntensity)},
-        {"bounce.strength", K::Float, 0, 8, "", "One-bounce indirect light; 0 disables the bounce pass", {},
+        {"bounce.strength",
+         K::Float,
+         0,
+         8,
+         "",
+         "One-bounce indirect light; 0 disables the bounce pass",
+         {},
          FIELD(bounceStrength)},
-        {"bounce.samples", K::Int, 1, 64, "", "Directions searched for senders per pixel", {},
+        {"bounce.samples",
+         K::Int,
+         1,
+         64,
+         "",
+         "Directions searched for senders per pixel",
+         {},
          FIELD(bounceSamples)},
         {"bounce.steps", K::Int, 1, 64, "", "Fixed steps along each direction", {}, FIELD(bounceSteps)},
         {"bounce.radius", K::Float, 0.01, 1e5, "Å", "How far senders are searched", {}, FIELD(bounceRadius)},
-        {"blur.occlusion_radius", K::Int, 0, 32, "px", "Bilateral blur of the occlusion; 0 disables", {},
+        {"blur.occlusion_radius",
+         K::Int,
+         0,
+         32,
+         "px",
+         "Bilateral blur of the occlusion; 0 disables",
+         {},
          FIELD(occlusionBlurRadius)},
-        {"blur.bounce_radius", K::Int, 0, 32, "px", "Bilateral blur of the bounce; 0 disables", {},
+        {"blur.bounce_radius",
+         K::Int,
+         0,
+         32,
+         "px",
+         "Bilateral blur of the bounce; 0 disables",
+         {},
          FIELD(bounceBlurRadius)},
-        {"blur.shadow_radius", K::Int, 0, 32, "px", "Bilateral blur of the shadow (soft shadows); 0 disables", {},
+        {"blur.shadow_radius",
+         K::Int,
+         0,
+         32,
+         "px",
+         "Bilateral blur of the shadow (soft shadows); 0 disables",
+         {},
          FIELD(shadowBlurRadius)},
-        {"blur.depth_sigma", K::Float, 1e-4, 1, "", "Relative depth difference at which blur weights fall to 1/e",
-         {}, FIELD(blurDepthSigma)},
-        {"blur.normal_power", K::Float, 0, 128, "", "Exponent of the normal-similarity weight", {},
+        {"blur.depth_sigma",
+         K::Float,
+         1e-4,
+         1,
+         "",
+         "Relative depth difference at which blur weights fall to 1/e",
+         {},
+         FIELD(blurDepthSigma)},
+        {"blur.normal_power",
+         K::Float,
+         0,
+         128,
+         "",
+         "Exponent of the normal-similarity weight",
+         {},
          FIELD(blurNormalPower)},
-        {"shadow.steps", K::Int, 1, 256, "", "Depth-buffer march steps toward the key light", {},
+        {"shadow.steps",
+         K::Int,
+         1,
+         256,
+         "",
+         "Depth-buffer march steps toward the key light",
+         {},
          FIELD(shadowSteps)},
-        {"shadow.max_distance", K::Float, 0.01, 1e6, "Å", "Length of the shadow march", {},
+        {"shadow.max_distance",
+         K::Float,
+         0.01,
+         1e6,
+         "Å",
+         "Length of the shadow march",
+         {},
          FIELD(shadowMaxDistance)},
-        {"shadow.thickness", K::Float, 0.01, 1e6, "Å", "Assumed thickness of depth-buffer surfaces", {},
+        {"shadow.thickness",
+         K::Float,
+         0.01,
+         1e6,
+         "Å",
+         "Assumed thickness of depth-buffer surfaces",
+         {},
          FIELD(shadowThickness)},
-        {"shadow.strength", K::Float, 0, 1, "", "How much a blocked key light darkens; 0 disables shadows", {},
+        {"shadow.strength",
+         K::Float,
+         0,
+         1,
+         "",
+         "How much a blocked key light darkens; 0 disables shadows",
+         {},
          FIELD(shadowStrength)},
-        {"light.key.direction", K::Direction, -1, 1, "view space", "Toward the key light (the only shadowed one)",
-         {}, FIELD(key.direction)},
+        {"light.key.direction",
+         K::Direction,
+         -1,
+         1,
+         "view space",
+         "Toward the key light (the only shadowed one)",
+         {},
+         FIELD(key.direction)},
         {"light.key.color", K::Color, 0, 16, "linear RGB", "Key light colour", {}, FIELD(key.color)},
-        {"light.key.intensity", K::Float, 0, 64, "", "Key light intensity; 0 also disables shadows", {},
+        {"light.key.intensity",
+         K::Float,
+         0,
+         64,
+         "",
+         "Key light intensity; 0 also disables shadows",
+         {},
          FIELD(key.intensity)},
-        {"light.fill.direction", K::Direction, -1, 1, "view space", "Toward the fill light", {},
+        {"light.fill.direction",
+         K::Direction,
+         -1,
+         1,
+         "view space",
+         "Toward the fill light",
+         {},
          FIELD(fill.direction)},
         {"light.fill.color", K::Color, 0, 16, "linear RGB", "Fill light colour", {}, FIELD(fill.color)},
         {"light.fill.intensity", K::Float, 0, 64, "", "Fill light intensity", {}, FIELD(fill.intensity)},
-        {"light.back.direction", K::Direction, -1, 1, "view space", "Toward the back (rim) light", {},
+        {"light.back.direction",
+         K::Direction,
+         -1,
+         1,
+         "view space",
+         "Toward the back (rim) light",
+         {},
          FIELD(back.direction)},
         {"light.back.color", K::Color, 0, 16, "linear RGB", "Back light colour", {}, FIELD(back.color)},
         {"light.back.intensity", K::Float, 0, 64, "", "Back light intensity", {}, FIELD(back.intensity)},
@@ -129,9 +320,11 @@ double parseDouble(const ParamDef& p, const std::string& text) {
     const char* end = begin + text.size();
     const auto [ptr, ec] = std::from_chars(begin, end, v);
     if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(v))
-        throw std::invalid_argument(std::string(p.name) + ": '" + io::quoteForMessage(text) + "' is not a number");
+        throw std::invalid_argument(std::string(p.name) + ": '" + io::quoteForMessage(text) +
+                                    "' is not a number");
     if (v < p.min || v > p.max)
-        throw std::invalid_argument(std::string(p.name) + ": " + io::quoteForMessage(text) + " is outside " + p.rangeText());
+        throw std::invalid_argument(std::string(p.name) + ": " + io::quoteForMessage(text) + " is outside " +
+                                    p.rangeText());
     return v;
 }
 
@@ -141,10 +334,12 @@ std::array<float, 3> parseHexColor(const ParamDef& p, const std::string& text) {
                              return std::isxdigit(static_cast<unsigned char>(c)) != 0;
                          });
     if (!shapeOk)
-        throw std::invalid_argument(std::string(p.name) + ": '" + io::quoteForMessage(text) + "' is not #rrggbb or r,g,b (linear)");
+        throw std::invalid_argument(std::string(p.name) + ": '" + io::quoteForMessage(text) +
+                                    "' is not #rrggbb or r,g,b (linear)");
     std::array<float, 3> v{};
     for (int i = 0; i < 3; ++i)
-        v[size_t(i)] = float(io::srgbToLinear(std::stoi(text.substr(size_t(1 + 2 * i), 2), nullptr, 16) / 255.0));
+        v[size_t(i)] =
+            float(io::srgbToLinear(std::stoi(text.substr(size_t(1 + 2 * i), 2), nullptr, 16) / 255.0));
     return v;
 }
 
@@ -152,7 +347,8 @@ std::vector<std::string> splitCommas(const std::string& text) {
     std::vector<std::string> parts;
     if (text.empty()) return parts;
     std::stringstream ss(text);
-    for (std::string part; std::getline(ss, part, ',');) parts.push_back(part);
+    for (std::string part; std::getline(ss, part, ',');)
+        parts.push_back(part);
     if (text.back() == ',') parts.push_back("");
     return parts;
 }
@@ -168,9 +364,13 @@ std::string derivedFlag(std::string_view name) {
 }
 } // namespace
 
-std::string formatParameterNumber(double v) { return formatNumber(v); }
+std::string formatParameterNumber(double v) {
+    return formatNumber(v);
+}
 
-std::string ParamDef::flag() const { return shortFlag.empty() ? derivedFlag(name) : std::string(shortFlag); }
+std::string ParamDef::flag() const {
+    return shortFlag.empty() ? derivedFlag(name) : std::string(shortFlag);
+}
 
 std::vector<std::string> ParamDef::flagNames() const {
     if (shortFlag.empty()) return {derivedFlag(name)};
@@ -180,14 +380,22 @@ std::vector<std::string> ParamDef::flagNames() const {
 std::string ParamDef::typeName() const {
     const std::string range = "[" + formatNumber(min) + ", " + formatNumber(max) + "]";
     switch (kind) {
-    case ParamKind::Float: return "FLOAT " + range;
-    case ParamKind::Int: return "INT " + range;
-    case ParamKind::Bool: return "BOOL";
-    case ParamKind::Enum: return rangeText();
-    case ParamKind::Color: return "r,g,b|#rrggbb";
-    case ParamKind::Direction: return "x,y,z";
-    case ParamKind::FloatList: return "FLOAT,... " + range;
-    case ParamKind::IntList: return "INT,... " + range;
+    case ParamKind::Float:
+        return "FLOAT " + range;
+    case ParamKind::Int:
+        return "INT " + range;
+    case ParamKind::Bool:
+        return "BOOL";
+    case ParamKind::Enum:
+        return rangeText();
+    case ParamKind::Color:
+        return "r,g,b|#rrggbb";
+    case ParamKind::Direction:
+        return "x,y,z";
+    case ParamKind::FloatList:
+        return "FLOAT,... " + range;
+    case ParamKind::IntList:
+        return "INT,... " + range;
     }
     return "TEXT";
 }
@@ -195,7 +403,8 @@ std::string ParamDef::typeName() const {
 std::string ParamDef::rangeText() const {
     if (kind == ParamKind::Enum) {
         std::string names;
-        for (auto n : enumNames) names += (names.empty() ? "" : "|") + std::string(n);
+        for (auto n : enumNames)
+            names += (names.empty() ? "" : "|") + std::string(n);
         return "{" + names + "}";
     }
     if (kind == ParamKind::Bool) return "{true|false}";
@@ -208,8 +417,10 @@ int ParamDef::enumIndex(const Settings& s) const {
     return std::visit(
         [&](const auto& access) -> int {
             using T = std::remove_cvref_t<decltype(access.read(s))>;
-            if constexpr (std::is_enum_v<T>) return int(access.read(s));
-            else throw std::logic_error(std::string(name) + " is not an enum parameter");
+            if constexpr (std::is_enum_v<T>)
+                return int(access.read(s));
+            else
+                throw std::logic_error(std::string(name) + " is not an enum parameter");
         },
         field);
 }
@@ -218,46 +429,63 @@ void ParamDef::setEnumIndex(Settings& s, int index) const {
     std::visit(
         [&](const auto& access) {
             using T = std::remove_cvref_t<decltype(access.read(s))>;
-            if constexpr (std::is_enum_v<T>) access.ref(s) = T(index);
-            else throw std::logic_error(std::string(name) + " is not an enum parameter");
+            if constexpr (std::is_enum_v<T>)
+                access.ref(s) = T(index);
+            else
+                throw std::logic_error(std::string(name) + " is not an enum parameter");
         },
         field);
 }
 
 bool ParamDef::fieldMatchesKind() const {
     switch (kind) {
-    case ParamKind::Float: return std::holds_alternative<FieldAccess<float>>(field);
-    case ParamKind::Int: return std::holds_alternative<FieldAccess<int>>(field);
-    case ParamKind::Bool: return std::holds_alternative<FieldAccess<bool>>(field);
+    case ParamKind::Float:
+        return std::holds_alternative<FieldAccess<float>>(field);
+    case ParamKind::Int:
+        return std::holds_alternative<FieldAccess<int>>(field);
+    case ParamKind::Bool:
+        return std::holds_alternative<FieldAccess<bool>>(field);
     case ParamKind::Enum:
         return std::holds_alternative<FieldAccess<ShadingMode>>(field) ||
                std::holds_alternative<FieldAccess<ToneMapping>>(field);
     case ParamKind::Color:
-    case ParamKind::Direction: return std::holds_alternative<FieldAccess<Rgb>>(field);
-    case ParamKind::FloatList: return std::holds_alternative<FieldAccess<std::vector<float>>>(field);
-    case ParamKind::IntList: return std::holds_alternative<FieldAccess<std::vector<int>>>(field);
+    case ParamKind::Direction:
+        return std::holds_alternative<FieldAccess<Rgb>>(field);
+    case ParamKind::FloatList:
+        return std::holds_alternative<FieldAccess<std::vector<float>>>(field);
+    case ParamKind::IntList:
+        return std::holds_alternative<FieldAccess<std::vector<int>>>(field);
     }
     return false;
 }
 
 void ParamDef::set(Settings& s, const std::string& text) const {
     switch (kind) {
-    case ParamKind::Float: ref<float>(s) = float(parseDouble(*this, text)); return;
+    case ParamKind::Float:
+        ref<float>(s) = float(parseDouble(*this, text));
+        return;
     case ParamKind::Int: {
         const double v = parseDouble(*this, text);
-        if (v != std::floor(v)) throw std::invalid_argument(std::string(name) + ": " + io::quoteForMessage(text) + " is not an integer");
+        if (v != std::floor(v))
+            throw std::invalid_argument(std::string(name) + ": " + io::quoteForMessage(text) +
+                                        " is not an integer");
         ref<int>(s) = int(v);
         return;
     }
     case ParamKind::Bool:
-        if (text == "true" || text == "1" || text == "on") ref<bool>(s) = true;
-        else if (text == "false" || text == "0" || text == "off") ref<bool>(s) = false;
-        else throw std::invalid_argument(std::string(name) + ": '" + io::quoteForMessage(text) + "' is not one of " + rangeText());
+        if (text == "true" || text == "1" || text == "on")
+            ref<bool>(s) = true;
+        else if (text == "false" || text == "0" || text == "off")
+            ref<bool>(s) = false;
+        else
+            throw std::invalid_argument(std::string(name) + ": '" + io::quoteForMessage(text) +
+                                        "' is not one of " + rangeText());
         return;
     case ParamKind::Enum: {
         const auto it = std::find(enumNames.begin(), enumNames.end(), text);
         if (it == enumNames.end())
-            throw std::invalid_argument(std::string(name) + ": '" + io::quoteForMessage(text) + "' is not one of " + rangeText());
+            throw std::invalid_argument(std::string(name) + ": '" + io::quoteForMessage(text) +
+                                        "' is not one of " + rangeText());
         setEnumIndex(s, int(it - enumNames.begin()));
         return;
     }
@@ -270,9 +498,11 @@ void ParamDef::set(Settings& s, const std::string& text) const {
     case ParamKind::Direction: {
         const auto parts = splitCommas(text);
         if (parts.size() != 3)
-            throw std::invalid_argument(std::string(name) + ": '" + io::quoteForMessage(text) + "' needs three comma-separated numbers");
+            throw std::invalid_argument(std::string(name) + ": '" + io::quoteForMessage(text) +
+                                        "' needs three comma-separated numbers");
         std::array<float, 3> v{};
-        for (int i = 0; i < 3; ++i) v[i] = float(parseDouble(*this, parts[i]));
+        for (int i = 0; i < 3; ++i)
+            v[i] = float(parseDouble(*this, parts[i]));
         // Directions are stored as given (so presets round-trip) and normalised where used.
         if (kind == ParamKind::Direction &&
             std::sqrt(double(v[0]) * v[0] + double(v[1]) * v[1] + double(v[2]) * v[2]) < 1e-6)
@@ -283,15 +513,16 @@ void ParamDef::set(Settings& s, const std::string& text) const {
     case ParamKind::FloatList: {
         std::vector<float> v;
         const std::vector<std::string> parts = splitCommas(text);
-        for (const auto& part : parts) v.push_back(float(parseDouble(*this, part)));
+        for (const auto& part : parts)
+            v.push_back(float(parseDouble(*this, part)));
         // Checked here, not where the list is used, so that `preset check` refuses what `render`
         // would (and names the file and the element).
         for (size_t i = 1; strictlyDescending && i < v.size(); ++i)
             if (!(v[i] < v[i - 1]))
-                throw std::invalid_argument(std::string(name) + ": must be strictly descending, but element " +
-                                            std::to_string(i) + " (" + io::quoteForMessage(parts[i]) +
-                                            ") is not below element " + std::to_string(i - 1) + " (" +
-                                            io::quoteForMessage(parts[i - 1]) + ")");
+                throw std::invalid_argument(
+                    std::string(name) + ": must be strictly descending, but element " + std::to_string(i) +
+                    " (" + io::quoteForMessage(parts[i]) + ") is not below element " + std::to_string(i - 1) +
+                    " (" + io::quoteForMessage(parts[i - 1]) + ")");
         ref<std::vector<float>>(s) = v;
         return;
     }
@@ -299,7 +530,9 @@ void ParamDef::set(Settings& s, const std::string& text) const {
         std::vector<int> v;
         for (const auto& part : splitCommas(text)) {
             const double d = parseDouble(*this, part);
-            if (d != std::floor(d)) throw std::invalid_argument(std::string(name) + ": " + io::quoteForMessage(part) + " is not an integer");
+            if (d != std::floor(d))
+                throw std::invalid_argument(std::string(name) + ": " + io::quoteForMessage(part) +
+                                            " is not an integer");
             v.push_back(int(d));
         }
         ref<std::vector<int>>(s) = v;
@@ -310,10 +543,14 @@ void ParamDef::set(Settings& s, const std::string& text) const {
 
 std::string ParamDef::get(const Settings& s) const {
     switch (kind) {
-    case ParamKind::Float: return formatNumber(read<float>(s));
-    case ParamKind::Int: return std::to_string(read<int>(s));
-    case ParamKind::Bool: return read<bool>(s) ? "true" : "false";
-    case ParamKind::Enum: return std::string(enumNames.at(size_t(enumIndex(s))));
+    case ParamKind::Float:
+        return formatNumber(read<float>(s));
+    case ParamKind::Int:
+        return std::to_string(read<int>(s));
+    case ParamKind::Bool:
+        return read<bool>(s) ? "true" : "false";
+    case ParamKind::Enum:
+        return std::string(enumNames.at(size_t(enumIndex(s))));
     case ParamKind::Color:
     case ParamKind::Direction: {
         const Rgb& v = read<Rgb>(s);
@@ -321,12 +558,14 @@ std::string ParamDef::get(const Settings& s) const {
     }
     case ParamKind::FloatList: {
         std::string out;
-        for (float x : read<std::vector<float>>(s)) out += (out.empty() ? "" : ",") + formatNumber(x);
+        for (float x : read<std::vector<float>>(s))
+            out += (out.empty() ? "" : ",") + formatNumber(x);
         return out;
     }
     case ParamKind::IntList: {
         std::string out;
-        for (int x : read<std::vector<int>>(s)) out += (out.empty() ? "" : ",") + std::to_string(x);
+        for (int x : read<std::vector<int>>(s))
+            out += (out.empty() ? "" : ",") + std::to_string(x);
         return out;
     }
     }
@@ -346,7 +585,8 @@ const ParamDef* findParameter(std::string_view name) {
 
 std::string closestParameterName(std::string_view name) {
     std::vector<std::string> names;
-    for (const auto& p : parameterTable()) names.emplace_back(p.name);
+    for (const auto& p : parameterTable())
+        names.emplace_back(p.name);
     return io::closestName(name, names, 3);
 }
 
@@ -383,6 +623,8 @@ Quality parseQuality(const std::string& name) {
     throw std::invalid_argument("--quality '" + name + "' is not one of " + enumChoiceText<Quality>());
 }
 
-const char* toString(ShadingMode m) { return enumName(m).data(); } // names are string literals
+const char* toString(ShadingMode m) {
+    return enumName(m).data();
+} // names are string literals
 
 } // namespace semshade

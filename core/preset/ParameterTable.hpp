@@ -22,9 +22,9 @@ template <class T> struct FieldAccess {
     const T& (*read)(const Settings&);
 };
 /// A parameter's field, one alternative per field type the table holds.
-using ParamField = std::variant<FieldAccess<float>, FieldAccess<int>, FieldAccess<bool>, FieldAccess<ShadingMode>,
-                                FieldAccess<ToneMapping>, FieldAccess<Rgb>, FieldAccess<std::vector<float>>,
-                                FieldAccess<std::vector<int>>>;
+using ParamField = std::variant<FieldAccess<float>, FieldAccess<int>, FieldAccess<bool>,
+                                FieldAccess<ShadingMode>, FieldAccess<ToneMapping>, FieldAccess<Rgb>,
+                                FieldAccess<std::vector<float>>, FieldAccess<std::vector<int>>>;
 
 struct ParamDef {
     std::string_view name; ///< JSON path, e.g. "occlusion.samples"
@@ -55,7 +55,9 @@ struct ParamDef {
     /// The field as a T (throws std::bad_variant_access if it is not one: a table bug, which
     /// the parameter-table test would meet first).
     template <class T> T& ref(Settings& s) const { return std::get<FieldAccess<T>>(field).ref(s); }
-    template <class T> const T& read(const Settings& s) const { return std::get<FieldAccess<T>>(field).read(s); }
+    template <class T> const T& read(const Settings& s) const {
+        return std::get<FieldAccess<T>>(field).read(s);
+    }
     /// Enum only: the value's index in enumNames, and setting it by index.
     int enumIndex(const Settings& s) const;
     void setEnumIndex(Settings& s, int index) const;

@@ -6,10 +6,9 @@
 #include "io/OneLine.hpp"
 #include "preset/ParameterTable.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -25,7 +24,8 @@ std::vector<std::string> splitPath(std::string_view name) {
     size_t start = 0;
     while (true) {
         const size_t dot = name.find('.', start);
-        parts.emplace_back(name.substr(start, dot == std::string_view::npos ? std::string_view::npos : dot - start));
+        parts.emplace_back(
+            name.substr(start, dot == std::string_view::npos ? std::string_view::npos : dot - start));
         if (dot == std::string_view::npos) return parts;
         start = dot + 1;
     }
@@ -33,14 +33,16 @@ std::vector<std::string> splitPath(std::string_view name) {
 
 std::string jsonPointer(const std::vector<std::string>& parts) {
     std::string p;
-    for (const auto& s : parts) p += "/" + s;
+    for (const auto& s : parts)
+        p += "/" + s;
     return p;
 }
 
 // The value's text in the form ParamDef::set() parses.
 std::string valueText(const ParamDef& def, const Json& v, const std::string& where) {
     const auto fail = [&](const std::string& expected) -> std::string {
-        throw std::invalid_argument(where + ": expected " + expected + ", got " + io::quoteForMessage(v.dump()));
+        throw std::invalid_argument(where + ": expected " + expected + ", got " +
+                                    io::quoteForMessage(v.dump()));
     };
     const auto number = [&](const Json& x) -> std::string {
         if (!x.is_number()) fail("a number in " + def.rangeText());
@@ -51,7 +53,8 @@ std::string valueText(const ParamDef& def, const Json& v, const std::string& whe
     };
     switch (def.kind) {
     case ParamKind::Float:
-    case ParamKind::Int: return number(v);
+    case ParamKind::Int:
+        return number(v);
     case ParamKind::Bool:
         if (!v.is_boolean()) fail("true or false");
         return v.get<bool>() ? "true" : "false";
@@ -66,7 +69,8 @@ std::string valueText(const ParamDef& def, const Json& v, const std::string& whe
     case ParamKind::IntList: {
         if (!v.is_array()) fail("an array of numbers");
         std::string out;
-        for (const auto& x : v) out += (out.empty() ? "" : ",") + number(x);
+        for (const auto& x : v)
+            out += (out.empty() ? "" : ",") + number(x);
         return out;
     }
     }
@@ -76,16 +80,22 @@ std::string valueText(const ParamDef& def, const Json& v, const std::string& whe
 Json valueJson(const ParamDef& def, const Settings& s) {
     const std::string text = def.get(s);
     switch (def.kind) {
-    case ParamKind::Float: return std::stod(text);
-    case ParamKind::Int: return std::stoi(text);
-    case ParamKind::Bool: return text == "true";
-    case ParamKind::Enum: return text;
+    case ParamKind::Float:
+        return std::stod(text);
+    case ParamKind::Int:
+        return std::stoi(text);
+    case ParamKind::Bool:
+        return text == "true";
+    case ParamKind::Enum:
+        return text;
     default: {
         Json arr = Json::array();
         std::stringstream ss(text);
         for (std::string part; std::getline(ss, part, ',');) {
-            if (def.kind == ParamKind::IntList) arr.push_back(std::stoi(part));
-            else arr.push_back(std::stod(part));
+            if (def.kind == ParamKind::IntList)
+                arr.push_back(std::stoi(part));
+            else
+                arr.push_back(std::stod(part));
         }
         return arr;
     }
@@ -93,7 +103,8 @@ Json valueJson(const ParamDef& def, const Settings& s) {
 }
 
 void parseRegions(const nlohmann::json& regions, const std::string& where, Settings& s) {
-    if (!regions.is_object()) throw std::invalid_argument(where + "/regions: expected an object keyed by hierarchy path");
+    if (!regions.is_object())
+        throw std::invalid_argument(where + "/regions: expected an object keyed by hierarchy path");
     s.regionFlags.clear();
     for (const auto& [path, flags] : regions.items()) {
         const std::string at = where + "/regions/" + io::quoteForMessage(path);
@@ -101,7 +112,9 @@ void parseRegions(const nlohmann::json& regions, const std::string& where, Setti
         RegionFlagOverrides o;
         for (const auto& [key, value] : flags.items()) {
             const std::optional<RegionFlag> flag = regionFlagFromKey(key);
-            if (!flag) throw std::invalid_argument(at + "/" + key + ": unknown flag (known: " + regionFlagKeyList() + ")");
+            if (!flag)
+                throw std::invalid_argument(at + "/" + key + ": unknown flag (known: " + regionFlagKeyList() +
+                                            ")");
             if (!value.is_boolean()) throw std::invalid_argument(at + "/" + key + ": expected true or false");
             o.*regionFlagInfo(*flag).field = value.get<bool>();
         }
@@ -114,7 +127,8 @@ void parseCamera(const Json& camera, const std::string& source, Settings& s) {
     const std::string where = source + ": /camera";
     if (!camera.is_object()) throw std::invalid_argument(where + ": expected an object");
     for (const auto& [key, value] : camera.items())
-        if (key != "bookmarks") throw std::invalid_argument(where + "/" + key + ": unknown key (known: bookmarks)");
+        if (key != "bookmarks")
+            throw std::invalid_argument(where + "/" + key + ": unknown key (known: bookmarks)");
     if (!camera.contains("bookmarks")) return;
     const Json& list = camera["bookmarks"];
     if (!list.is_array()) throw std::invalid_argument(where + "/bookmarks: expected an array");
@@ -141,7 +155,8 @@ void parseCamera(const Json& camera, const std::string& source, Settings& s) {
         };
         for (const auto& [key, value] : b.items())
             if (key != "name" && key != "distance" && key != "view_dir" && key != "up")
-                throw std::invalid_argument(at + "/" + key + ": unknown key (known: name, distance, view_dir, up)");
+                throw std::invalid_argument(at + "/" + key +
+                                            ": unknown key (known: name, distance, view_dir, up)");
         if (!b.contains("name") || !b["name"].is_string() || b["name"].get<std::string>().empty())
             throw std::invalid_argument(at + "/name: expected a non-empty string");
         bm.name = b["name"].get<std::string>();
@@ -153,7 +168,8 @@ void parseCamera(const Json& camera, const std::string& source, Settings& s) {
         vec("up", bm.up);
         // The same test as makeCamera's, so that `preset check` refuses what `render` would.
         if (upViewSine(bm.viewDir, bm.up) < kMinUpViewSine)
-            throw std::invalid_argument(at + "/up: parallel to view_dir (a camera needs an up direction off its view)");
+            throw std::invalid_argument(
+                at + "/up: parallel to view_dir (a camera needs an up direction off its view)");
         s.bookmarks.push_back(bm);
     }
 }
@@ -164,7 +180,8 @@ void parseObject(const Json& obj, std::vector<std::string>& path, const std::str
         path.push_back(key);
         const std::string name = [&] {
             std::string n;
-            for (const auto& p : path) n += (n.empty() ? "" : ".") + p;
+            for (const auto& p : path)
+                n += (n.empty() ? "" : ".") + p;
             return n;
         }();
         const std::string where = source + ": " + jsonPointer(path);
@@ -173,21 +190,25 @@ void parseObject(const Json& obj, std::vector<std::string>& path, const std::str
                 def->set(s, valueText(*def, value, where));
             } catch (const std::invalid_argument& e) {
                 const std::string msg = e.what();
-                throw std::invalid_argument(msg.rfind(where, 0) == 0 ? msg : where + ": " + msg.substr(msg.find(':') + 2));
+                throw std::invalid_argument(
+                    msg.rfind(where, 0) == 0 ? msg : where + ": " + msg.substr(msg.find(':') + 2));
             }
         } else if (value.is_object() && !findParameter(name)) {
             bool prefix = false;
-            for (const auto& p : parameterTable()) prefix = prefix || p.name.rfind(name + ".", 0) == 0;
+            for (const auto& p : parameterTable())
+                prefix = prefix || p.name.rfind(name + ".", 0) == 0;
             if (!prefix) {
                 const std::string near = closestParameterName(name);
-                throw std::invalid_argument(where + ": unknown key" +
-                                            (near.empty() ? "" : " (did you mean " + jsonPointer(splitPath(near)) + "?)"));
+                throw std::invalid_argument(
+                    where + ": unknown key" +
+                    (near.empty() ? "" : " (did you mean " + jsonPointer(splitPath(near)) + "?)"));
             }
             parseObject(value, path, source, s);
         } else {
             const std::string near = closestParameterName(name);
-            throw std::invalid_argument(where + ": unknown key" +
-                                        (near.empty() ? "" : " (did you mean " + jsonPointer(splitPath(near)) + "?)"));
+            throw std::invalid_argument(
+                where + ": unknown key" +
+                (near.empty() ? "" : " (did you mean " + jsonPointer(splitPath(near)) + "?)"));
         }
         path.pop_back();
     }
@@ -217,12 +238,13 @@ static Settings parsePresetText(const std::string& text, const std::string& sour
         throw std::invalid_argument(source + ": invalid JSON: " + io::quoteForMessage(e.what(), 200));
     }
     if (!j.is_object()) throw std::invalid_argument(source + ": a preset must be a JSON object");
-    if (!j.contains("version")) throw std::invalid_argument(source + ": /version: missing (this build writes " +
-                                                            std::to_string(kPresetVersion) + ")");
-    if (!j["version"].is_number_integer() || j["version"].get<int64_t>() != kPresetVersion) // int64: 2^32+1 is not 1
-        throw std::invalid_argument(source + ": /version: " + io::quoteForMessage(j["version"].dump()) +
-                                    " is not supported (expected " +
+    if (!j.contains("version"))
+        throw std::invalid_argument(source + ": /version: missing (this build writes " +
                                     std::to_string(kPresetVersion) + ")");
+    if (!j["version"].is_number_integer() ||
+        j["version"].get<int64_t>() != kPresetVersion) // int64: 2^32+1 is not 1
+        throw std::invalid_argument(source + ": /version: " + io::quoteForMessage(j["version"].dump()) +
+                                    " is not supported (expected " + std::to_string(kPresetVersion) + ")");
     Json rest = j;
     rest.erase("version");
     for (const char* key : {"name", "description"}) {
@@ -246,7 +268,8 @@ Settings parsePreset(const std::string& text, const std::string& source, Setting
 }
 
 Settings loadPreset(const std::filesystem::path& path, Settings base) {
-    const std::string text = io::oneLineErrors([&] { return io::readInputFile(path, "preset", kMaxPresetBytes); });
+    const std::string text =
+        io::oneLineErrors([&] { return io::readInputFile(path, "preset", kMaxPresetBytes); });
     return parsePreset(text, path.string(), std::move(base));
 }
 
@@ -258,13 +281,15 @@ std::string presetToJson(const Settings& s) {
     for (const auto& def : parameterTable()) {
         Json* node = &j;
         const auto parts = splitPath(def.name);
-        for (size_t i = 0; i + 1 < parts.size(); ++i) node = &(*node)[parts[i]];
+        for (size_t i = 0; i + 1 < parts.size(); ++i)
+            node = &(*node)[parts[i]];
         (*node)[parts.back()] = valueJson(def, s);
     }
     Json regions = Json::object();
     // ordered_map's operator[] searches linearly; the keys of a std::map are unique and sorted,
     // so they go straight onto the vector it is made of (linear, not quadratic, in the regions).
-    auto& entries = static_cast<std::vector<std::pair<const std::string, Json>>&>(regions.get_ref<Json::object_t&>());
+    auto& entries =
+        static_cast<std::vector<std::pair<const std::string, Json>>&>(regions.get_ref<Json::object_t&>());
     entries.reserve(s.regionFlags.size());
     for (const auto& [path, o] : s.regionFlags) {
         Json flags = Json::object();

@@ -11,19 +11,29 @@
 namespace semshade {
 namespace fs = std::filesystem;
 
-fs::path shippedPresetDir() { return dataDir() / "presets"; }
+fs::path shippedPresetDir() {
+    return dataDir() / "presets";
+}
 
 fs::path shippedPresetPath(const std::string& name) {
     return PresetSearchPath::shippedOnly().candidate(name, PresetOrigin::Shipped);
 }
 
-fs::path userPresetDir() { return userDataDir() / "presets"; }
+fs::path userPresetDir() {
+    return userDataDir() / "presets";
+}
 
-fs::path userPresetPath(const std::string& name) { return userPresetDir() / (presetStem(name) + ".json"); }
+fs::path userPresetPath(const std::string& name) {
+    return userPresetDir() / (presetStem(name) + ".json");
+}
 
-std::vector<PresetEntry> listPresets() { return PresetSearchPath::standard().list(); }
+std::vector<PresetEntry> listPresets() {
+    return PresetSearchPath::standard().list();
+}
 
-fs::path resolvePreset(const std::string& arg) { return PresetSearchPath::standard().resolve(arg); }
+fs::path resolvePreset(const std::string& arg) {
+    return PresetSearchPath::standard().resolve(arg);
+}
 
 bool isShippedPreset(const fs::path& path) {
     std::error_code ec;

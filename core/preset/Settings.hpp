@@ -28,8 +28,9 @@ struct LightSettings {
     /// `direction` normalised in double; a zero or non-finite direction is no light: (0, 0, 0).
     /// Presets store directions as given, every pass takes them through here.
     Vec3f unitDirection() const {
-        const double len = std::sqrt(double(direction[0]) * direction[0] + double(direction[1]) * direction[1] +
-                                     double(direction[2]) * direction[2]);
+        const double len =
+            std::sqrt(double(direction[0]) * direction[0] + double(direction[1]) * direction[1] +
+                      double(direction[2]) * direction[2]);
         if (!(len > 1e-12) || !std::isfinite(len)) return {0.0f, 0.0f, 0.0f};
         return {float(direction[0] / len), float(direction[1] / len), float(direction[2] / len)};
     }
@@ -43,7 +44,8 @@ inline double upViewSine(const Vec3f& view, const Vec3f& up) {
     const double cx = double(view[1]) * up[2] - double(view[2]) * up[1];
     const double cy = double(view[2]) * up[0] - double(view[0]) * up[2];
     const double cz = double(view[0]) * up[1] - double(view[1]) * up[0];
-    const double lv = std::sqrt(double(view[0]) * view[0] + double(view[1]) * view[1] + double(view[2]) * view[2]);
+    const double lv =
+        std::sqrt(double(view[0]) * view[0] + double(view[1]) * view[1] + double(view[2]) * view[2]);
     const double lu = std::sqrt(double(up[0]) * up[0] + double(up[1]) * up[1] + double(up[2]) * up[2]);
     return std::sqrt(cx * cx + cy * cy + cz * cz) / (lv * lu);
 }

@@ -41,7 +41,8 @@ const AovSpec* findAov(const std::string& name) {
 const std::vector<std::string>& aovNameList() {
     static const std::vector<std::string> names = [] {
         std::vector<std::string> n;
-        for (const AovSpec& a : aovTable()) n.push_back(a.name);
+        for (const AovSpec& a : aovTable())
+            n.push_back(a.name);
         return n;
     }();
     return names;
@@ -58,11 +59,13 @@ void unpad(const std::vector<T>& raw, const FrameSize& fs, int count, std::vecto
     for (int y = 0; y < fs.height; ++y)
         for (int x = 0; x < fs.width; ++x)
             for (int c = 0; c < count; ++c)
-                dst[(size_t(y) * size_t(fs.width) + size_t(x)) * size_t(dstChannels) + size_t(dstOffset + c)] =
+                dst[(size_t(y) * size_t(fs.width) + size_t(x)) * size_t(dstChannels) +
+                    size_t(dstOffset + c)] =
                     raw[size_t(c) * plane + size_t(y) * size_t(fs.pitch) + size_t(x)];
 }
 
-const cl::Buffer& produced(const FrameGraph& graph, const AovSpec& aov, const char* resource, ImageDesc& desc) {
+const cl::Buffer& produced(const FrameGraph& graph, const AovSpec& aov, const char* resource,
+                           ImageDesc& desc) {
     const cl::Buffer* b = graph.find(resource, &desc);
     if (!b)
         throw std::logic_error(std::string("buffer '") + aov.name +
@@ -107,7 +110,8 @@ io::Image readAov(cl::Context& ctx, const FrameGraph& graph, const AovSpec& aov)
     for (size_t i = 0; i < img.pixelCount(); ++i)
         for (int c = 0; c < 3; ++c) {
             const float v = float(packed[i] >> (8 * c) & 255u) / 255.0f;
-            img.floats[i * 3 + size_t(c)] = aov.decode == AovSpec::Decode::SrgbToLinear ? io::srgbToLinear(v) : v;
+            img.floats[i * 3 + size_t(c)] =
+                aov.decode == AovSpec::Decode::SrgbToLinear ? io::srgbToLinear(v) : v;
         }
     return img;
 }

@@ -14,7 +14,7 @@ namespace semshade {
 
 struct AovSpec {
     enum class Decode {
-        None,      ///< the resource's floats or uints as they are
+        None,         ///< the resource's floats or uints as they are
         SrgbToLinear, ///< packed 8-bit sRGB RGBA → linear RGB floats (albedo)
         SrgbCodes,    ///< packed 8-bit sRGB RGBA → the encoded values in [0, 1] (display image)
     };

@@ -23,7 +23,8 @@ double framingDistance(const Scene& scene, const CameraSpec& spec, double aspect
 Camera makeCamera(const Scene& scene, const CameraSpec& spec, int width, int height) {
     if (width <= 0 || height <= 0) throw std::invalid_argument("image size must be positive");
     const double len = glm::length(spec.viewDir);
-    if (!(len > 0.0) || !std::isfinite(len)) throw std::invalid_argument("--view-dir must be a non-zero vector");
+    if (!(len > 0.0) || !std::isfinite(len))
+        throw std::invalid_argument("--view-dir must be a non-zero vector");
     if (!(glm::length(spec.up) > 0.0)) throw std::invalid_argument("--up must be a non-zero vector");
     if (!spec.orthoHeight && !(spec.fovYDegrees > 0.0 && spec.fovYDegrees < 179.0))
         throw std::invalid_argument("--fov must lie in (0, 179) degrees");

@@ -11,25 +11,42 @@ namespace semshade {
 
 EffectState effectState(const Settings& s, const std::vector<uint32_t>& nodeFlags) {
     uint32_t any = 0;
-    for (uint32_t f : nodeFlags) any |= f;
-    const bool castsOcc = any & SEMSHADE_FLAG_CASTS_OCCLUSION, receivesOcc = any & SEMSHADE_FLAG_RECEIVES_OCCLUSION;
-    const bool castsShadow = any & SEMSHADE_FLAG_CASTS_SHADOW, receivesShadow = any & SEMSHADE_FLAG_RECEIVES_SHADOW;
+    for (uint32_t f : nodeFlags)
+        any |= f;
+    const bool castsOcc = any & SEMSHADE_FLAG_CASTS_OCCLUSION,
+               receivesOcc = any & SEMSHADE_FLAG_RECEIVES_OCCLUSION;
+    const bool castsShadow = any & SEMSHADE_FLAG_CASTS_SHADOW,
+               receivesShadow = any & SEMSHADE_FLAG_RECEIVES_SHADOW;
     EffectState e;
     const std::string mode = std::string("shading.mode is ") + toString(s.mode);
-    if (s.mode == ShadingMode::Flat) e.occlusion = mode;
-    else if (!(s.occlusionStrength > 0.0f)) e.occlusion = "occlusion.strength is 0";
-    else if (s.samples == 0) e.occlusion = "occlusion.samples is 0";
-    else if (!castsOcc) e.occlusion = "no region casts occlusion";
-    else if (!receivesOcc) e.occlusion = "no region receives occlusion";
-    if (s.mode == ShadingMode::Flat || s.mode == ShadingMode::Ssao) e.bounce = mode;
-    else if (!(s.bounceStrength > 0.0f)) e.bounce = "bounce.strength is 0";
-    else if (!castsOcc) e.bounce = "no region casts occlusion (bounce senders)";
-    else if (!receivesOcc) e.bounce = "no region receives occlusion";
-    if (s.mode == ShadingMode::Flat) e.shadow = mode;
-    else if (!(s.shadowStrength > 0.0f)) e.shadow = "shadow.strength is 0";
-    else if (!(s.key.intensity > 0.0f)) e.shadow = "light.key.intensity is 0";
-    else if (!castsShadow) e.shadow = "no region casts shadow";
-    else if (!receivesShadow) e.shadow = "no region receives shadow";
+    if (s.mode == ShadingMode::Flat)
+        e.occlusion = mode;
+    else if (!(s.occlusionStrength > 0.0f))
+        e.occlusion = "occlusion.strength is 0";
+    else if (s.samples == 0)
+        e.occlusion = "occlusion.samples is 0";
+    else if (!castsOcc)
+        e.occlusion = "no region casts occlusion";
+    else if (!receivesOcc)
+        e.occlusion = "no region receives occlusion";
+    if (s.mode == ShadingMode::Flat || s.mode == ShadingMode::Ssao)
+        e.bounce = mode;
+    else if (!(s.bounceStrength > 0.0f))
+        e.bounce = "bounce.strength is 0";
+    else if (!castsOcc)
+        e.bounce = "no region casts occlusion (bounce senders)";
+    else if (!receivesOcc)
+        e.bounce = "no region receives occlusion";
+    if (s.mode == ShadingMode::Flat)
+        e.shadow = mode;
+    else if (!(s.shadowStrength > 0.0f))
+        e.shadow = "shadow.strength is 0";
+    else if (!(s.key.intensity > 0.0f))
+        e.shadow = "light.key.intensity is 0";
+    else if (!castsShadow)
+        e.shadow = "no region casts shadow";
+    else if (!receivesShadow)
+        e.shadow = "no region receives shadow";
     return e;
 }
 
@@ -57,7 +74,8 @@ void FrameNodes::declare(FrameGraph& g, FrameSetup& f) {
         declareEffect(g, f, e);
         if (f.accumulate) declareAccumulate(g, f, e);
     }
-    for (int e = 0; e < int(kEffects.size()); ++e) declareBlur(g, f, e);
+    for (int e = 0; e < int(kEffects.size()); ++e)
+        declareBlur(g, f, e);
     declareComposite(g, f);
 }
 
@@ -113,11 +131,13 @@ void FrameNodes::declareRegions(FrameGraph& g, FrameSetup& f) {
 }
 
 void FrameNodes::readGBuffer(FrameGraph::Builder& b) {
-    for (const char* n : {"position", "normal", "depth", "instance-id", "atom-id", "albedo"}) b.read(n);
+    for (const char* n : {"position", "normal", "depth", "instance-id", "atom-id", "albedo"})
+        b.read(n);
 }
 
 void FrameNodes::readRegions(FrameGraph::Builder& b) {
-    for (const char* n : {"depth-region", "flags", "region", "region-next"}) b.read(n);
+    for (const char* n : {"depth-region", "flags", "region", "region-next"})
+        b.read(n);
 }
 
 GBuffer FrameNodes::gbufferView(const FrameGraph::Resources& r, const FrameSize& size) const {
@@ -143,7 +163,8 @@ RegionBuffers FrameNodes::regionsView(const FrameGraph::Resources& r) const {
 
 // --- the screen-space effects ------------------------------------------------------------------
 
-void FrameNodes::runEffect(int effect, const FrameGraph::Resources& r, const FrameSetup& f, FrameGraph::Id out) {
+void FrameNodes::runEffect(int effect, const FrameGraph::Resources& r, const FrameSetup& f,
+                           FrameGraph::Id out) {
     const GBuffer gbuffer = gbufferView(r, f.size);
     const RegionBuffers regions = regionsView(r);
     FrameInputs in{gbuffer, regions};
@@ -153,9 +174,12 @@ void FrameNodes::runEffect(int effect, const FrameGraph::Resources& r, const Fra
     in.t = f.t;
     in.frameIndex = f.frameIndex;
     cl::Buffer dst = r.share(out);
-    if (effect == 0) occlusion_.run(in, f.settings, dst);
-    else if (effect == 1) bounce_.run(in, f.settings, dst);
-    else shadow_.run(in, f.settings, dst);
+    if (effect == 0)
+        occlusion_.run(in, f.settings, dst);
+    else if (effect == 1)
+        bounce_.run(in, f.settings, dst);
+    else
+        shadow_.run(in, f.settings, dst);
 }
 
 void FrameNodes::declareEffect(FrameGraph& g, FrameSetup& f, int effect) {
@@ -202,7 +226,8 @@ void FrameNodes::declareAccumulate(FrameGraph& g, FrameSetup& f, int effect) {
             }
             if (ids->m2 < 0) return;
             cl_kernel kw = ctx_.kernel("accumulate.cl", "accumulate_welford");
-            cl::setArgs(kw, r[ids->mean], r[ids->m2], r[ids->sample], cl_uint(size_t(e.m2Plane) * plane), weight, first);
+            cl::setArgs(kw, r[ids->mean], r[ids->m2], r[ids->sample], cl_uint(size_t(e.m2Plane) * plane),
+                        weight, first);
             ctx_.launch(pass, kw, {plane, 1}, {64, 1}, 1);
         },
         idleReason(f, effect));
@@ -250,10 +275,14 @@ void FrameNodes::declareBlur(FrameGraph& g, FrameSetup& f, int effect) {
 void FrameNodes::declareUpload(FrameGraph& g, FrameSetup& f, const std::string& name, int planes) {
     auto id = std::make_shared<FrameGraph::Id>(-1);
     g.addPass(
-        "upload-" + name, [&, id, name, planes](FrameGraph::Builder& b) { *id = b.create(name, {Element::Float, planes, 1}); },
+        "upload-" + name,
+        [&, id, name, planes](FrameGraph::Builder& b) {
+            *id = b.create(name, {Element::Float, planes, 1});
+        },
         [this, &f = f, id, name, planes](const FrameGraph::Resources& r) {
             const io::Image& img = f.uploads->at(name);
-            if (img.width != f.size.width || img.height != f.size.height || int(img.channels.size()) != planes)
+            if (img.width != f.size.width || img.height != f.size.height ||
+                int(img.channels.size()) != planes)
                 throw std::invalid_argument("upload '" + name + "': image does not match the frame");
             const size_t plane = f.size.plane();
             std::vector<float> planar(plane * size_t(planes), 0.0f);
@@ -261,7 +290,8 @@ void FrameNodes::declareUpload(FrameGraph& g, FrameSetup& f, const std::string& 
                 for (int x = 0; x < f.size.width; ++x)
                     for (int c = 0; c < planes; ++c)
                         planar[size_t(c) * plane + size_t(y) * size_t(f.size.pitch) + size_t(x)] =
-                            img.floats[(size_t(y) * size_t(img.width) + size_t(x)) * size_t(planes) + size_t(c)];
+                            img.floats[(size_t(y) * size_t(img.width) + size_t(x)) * size_t(planes) +
+                                       size_t(c)];
             ctx_.write(r[*id], planar);
         });
 }
@@ -282,8 +312,10 @@ void FrameNodes::declareComposite(FrameGraph& g, FrameSetup& f) {
             for (int e = 0; e < 3; ++e) {
                 const std::string name = kEffects[size_t(e)].name;
                 const bool uploaded = f.uploads && f.uploads->count(name);
-                if (uploaded) ids->effect[size_t(e)] = b.read(name);
-                else if (idleReason(f, e).empty()) ids->effect[size_t(e)] = b.read(name + "-blurred");
+                if (uploaded)
+                    ids->effect[size_t(e)] = b.read(name);
+                else if (idleReason(f, e).empty())
+                    ids->effect[size_t(e)] = b.read(name + "-blurred");
             }
             ids->composite = b.create("composite", {Element::Float, 3, 1});
             ids->display = b.create("display", {Element::Uint, 1, 1});

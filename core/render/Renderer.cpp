@@ -13,14 +13,15 @@
 
 namespace semshade {
 
-
 Renderer::Renderer(cl::Context& ctx, const Scene& scene)
     : ctx_(ctx), scene_(scene), nodes_(std::make_unique<FrameNodes>(ctx)), graph_(ctx) {
     nodes_->gbufferPass().setScene(scene);
     setSettings(Settings{});
 }
 
-GBufferPass& Renderer::gbufferPass() { return nodes_->gbufferPass(); }
+GBufferPass& Renderer::gbufferPass() {
+    return nodes_->gbufferPass();
+}
 
 Renderer::~Renderer() = default;
 
@@ -100,9 +101,9 @@ FrameStats Renderer::refine(const Camera& camera, const FrameSize& size, const s
         p.standardError = raw;
         p.blurredError = blurred;
     }
-    p.converged = !varies || n >= maxFrames ||
-                  (n >= std::max(options.minFrames, 2) && p.blurredError >= 0.0 &&
-                   p.blurredError <= options.tolerance);
+    p.converged =
+        !varies || n >= maxFrames ||
+        (n >= std::max(options.minFrames, 2) && p.blurredError >= 0.0 && p.blurredError <= options.tolerance);
     acc_.last = stats;
     return stats;
 }
@@ -138,7 +139,8 @@ std::pair<double, double> Renderer::accumulatedError(int frames, bool occlusionR
         if (!m2) throw std::logic_error(std::string("refine: no ") + m2Name + " after an accumulated frame");
         const std::vector<float> v = ctx_.read<float>(*m2, plane);
         double sum = 0.0;
-        for (const uint32_t i : acc_.covered) sum += std::max(0.0f, v[i]);
+        for (const uint32_t i : acc_.covered)
+            sum += std::max(0.0f, v[i]);
         const double e = std::sqrt(sum * norm);
         raw = std::max(raw, e);
         blurred = std::max(blurred, e * blurNoiseFactor(blurRadius));
@@ -211,7 +213,9 @@ FrameStats Renderer::renderFrame(const Camera& camera, const FrameSize& size,
     return stats;
 }
 
-const std::vector<std::string>& Renderer::aovNames() { return aovNameList(); }
+const std::vector<std::string>& Renderer::aovNames() {
+    return aovNameList();
+}
 
 io::Image Renderer::readAov(const std::string& name) {
     const AovSpec* spec = findAov(name);

@@ -30,19 +30,19 @@ struct PassTiming {
 
 /// Progressive refinement: when Renderer::refine() stops adding frames to a resting view.
 struct ProgressiveOptions {
-    int maxFrames = 64;       ///< hard stop (64 frames × 16 samples = 1024 per radius and pixel)
-    int minFrames = 4;        ///< frames before the error estimate is trusted
+    int maxFrames = 64;                  ///< hard stop (64 frames × 16 samples = 1024 per radius and pixel)
+    int minFrames = 4;                   ///< frames before the error estimate is trusted
     double tolerance = kRefineTolerance; ///< blurredError at which the estimate counts as converged
 };
 
 /// Where a progressive estimate stands after a frame.
 struct Progress {
-    int frames = 1;    ///< frames in the estimate: frameIndex 0 .. frames − 1
-    int maxFrames = 1; ///< ProgressiveOptions::maxFrames (1 for a plain render())
+    int frames = 1;            ///< frames in the estimate: frameIndex 0 .. frames − 1
+    int maxFrames = 1;         ///< ProgressiveOptions::maxFrames (1 for a plain render())
     double standardError = -1; ///< estimated RMS error of the raw means (see refine()); −1: unknown
     double blurredError = -1;  ///< the same after the effects' blurs: the convergence criterion
-    bool converged = true;  ///< refine() renders nothing more until camera, size or settings change
-    bool restarted = false; ///< this frame began a new estimate
+    bool converged = true;     ///< refine() renders nothing more until camera, size or settings change
+    bool restarted = false;    ///< this frame began a new estimate
 };
 
 struct FrameStats {
@@ -108,7 +108,8 @@ class Renderer {
   private:
     /// accumulate: frame `frameIndex` of the running estimate (see refine()).
     FrameStats renderFrame(const Camera& camera, const FrameSize& size, const std::vector<std::string>& aovs,
-                           uint32_t frameIndex, bool accumulate, const std::map<std::string, io::Image>& uploads);
+                           uint32_t frameIndex, bool accumulate,
+                           const std::map<std::string, io::Image>& uploads);
     /// Raw and blurred error estimates (see refine()) after `frames` frames.
     std::pair<double, double> accumulatedError(int frames, bool occlusionRan, bool shadowRan);
 

@@ -32,7 +32,8 @@ struct SceneParam {
     double min, max;
     std::string_view help;
 };
-#define SEMSHADE_X_SCENE_PARAM(kind, key, placeholder, min, max, help) {Kind::kind, key, placeholder, min, max, help},
+#define SEMSHADE_X_SCENE_PARAM(kind, key, placeholder, min, max, help)                                       \
+    {Kind::kind, key, placeholder, min, max, help},
 constexpr SceneParam kSceneParams[] = {SEMSHADE_SCENE_PARAMS(SEMSHADE_X_SCENE_PARAM)};
 #undef SEMSHADE_X_SCENE_PARAM
 
@@ -69,7 +70,8 @@ template <typename T> T parseParam(const SceneSpec& spec, Kind kind, const std::
 void rejectUnknown(const SceneSpec& spec, Kind kind) {
     for (const auto& [key, value] : spec.params) {
         bool ok = false;
-        for (const SceneParam& p : kSceneParams) ok = ok || (p.kind == kind && key == p.key);
+        for (const SceneParam& p : kSceneParams)
+            ok = ok || (p.kind == kind && key == p.key);
         if (!ok) {
             std::string list;
             for (const SceneParam& p : kSceneParams)
@@ -96,7 +98,8 @@ SceneSpec parseSceneSpec(const std::string& text) {
     size_t start = 0;
     while (start <= rest.size()) {
         const auto amp = rest.find('&', start);
-        const std::string pair = rest.substr(start, amp == std::string::npos ? std::string::npos : amp - start);
+        const std::string pair =
+            rest.substr(start, amp == std::string::npos ? std::string::npos : amp - start);
         const auto eq = pair.find('=');
         if (pair.empty() || eq == std::string::npos || eq == 0)
             throw std::invalid_argument("scene " + io::quoteForMessage(text) + ": expected key=value, got '" +
@@ -136,7 +139,8 @@ Scene makeSpheresScene(int atoms, uint32_t seed) {
     const int cluster = s.addNode("cluster", -1, packColor(90, 150, 220));
     const int core = s.addNode("core", cluster, packColor(235, 170, 60));
     const int satellite = s.addNode("satellite", -1, packColor(120, 200, 120));
-    const PackedColor palette[3] = {packColor(90, 150, 220), packColor(235, 170, 60), packColor(120, 200, 120)};
+    const PackedColor palette[3] = {packColor(90, 150, 220), packColor(235, 170, 60),
+                                    packColor(120, 200, 120)};
 
     // Three molecule shapes: compact blobs of about 12 atoms, carbon-sized spheres.
     for (int k = 0; k < 3; ++k) {
@@ -145,7 +149,8 @@ Scene makeSpheresScene(int atoms, uint32_t seed) {
         const int n = 10 + 2 * k;
         for (int i = 0; i < n; ++i) {
             glm::vec3 p;
-            do p = glm::vec3(unit(rng), unit(rng), unit(rng));
+            do
+                p = glm::vec3(unit(rng), unit(rng), unit(rng));
             while (glm::dot(p, p) > 1.0f);
             t.atoms.push_back(glm::vec4(p * 3.5f, 1.5f + 0.3f * unit(rng)));
             t.colors.push_back(palette[k]);
@@ -162,8 +167,8 @@ Scene makeSpheresScene(int atoms, uint32_t seed) {
         inst.templateIndex = static_cast<uint32_t>(group);
         const double spread = group == 1 ? 6.0 : 13.0;
         glm::dvec3 p(gauss(rng), gauss(rng), gauss(rng));
-        inst.position = p * spread * std::cbrt(molecules / 250.0) + (group == 2 ? glm::dvec3(40.0, 8.0, 0.0)
-                                                                              : glm::dvec3(0.0));
+        inst.position = p * spread * std::cbrt(molecules / 250.0) +
+                        (group == 2 ? glm::dvec3(40.0, 8.0, 0.0) : glm::dvec3(0.0));
         inst.rotation = glm::normalize(glm::dquat(gauss(rng), gauss(rng), gauss(rng), gauss(rng)));
         s.instances.push_back(inst);
     }
@@ -176,7 +181,8 @@ namespace {
 std::string paramSyntax(Kind kind) {
     std::string out;
     for (const SceneParam& p : kSceneParams)
-        if (p.kind == kind) out += (out.empty() ? "[?" : "&") + std::string(p.key) + "=" + std::string(p.placeholder);
+        if (p.kind == kind)
+            out += (out.empty() ? "[?" : "&") + std::string(p.key) + "=" + std::string(p.placeholder);
     return out.empty() ? out : out + "]";
 }
 std::string sceneSpecHelp() {
@@ -189,7 +195,9 @@ std::string sceneSpecHelp() {
 
 const std::string kSceneSpecHelp = sceneSpecHelp();
 
-std::string_view sceneParamHelp(SceneRequest::Kind kind, std::string_view key) { return sceneParam(kind, key).help; }
+std::string_view sceneParamHelp(SceneRequest::Kind kind, std::string_view key) {
+    return sceneParam(kind, key).help;
+}
 
 SceneRequest resolveSceneSpec(const std::string& text) {
     const SceneSpec spec = parseSceneSpec(text);

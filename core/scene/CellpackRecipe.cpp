@@ -2,7 +2,6 @@
 #include "scene/CellpackRecipe.hpp"
 
 #include "io/InputFile.hpp"
-
 #include "io/OneLine.hpp"
 #include "io/Progress.hpp"
 #include "scene/HivScene.hpp"
@@ -39,15 +38,19 @@ struct Ctx {
 std::string key(const std::string& k) {
     std::string out;
     for (const char c : k) {
-        if (c == '~') out += "~0";
-        else if (c == '/') out += "~1";
-        else out += c;
+        if (c == '~')
+            out += "~0";
+        else if (c == '/')
+            out += "~1";
+        else
+            out += c;
     }
     return out;
 }
 
 // An object with its `inherit` chain merged (own fields win).
-json resolveObject(const Ctx& ctx, const json& objects, const std::string& name, std::set<std::string>& seen) {
+json resolveObject(const Ctx& ctx, const json& objects, const std::string& name,
+                   std::set<std::string>& seen) {
     const std::string ptr = "/objects/" + key(name);
     const auto it = objects.find(name);
     if (it == objects.end()) ctx.fail(ptr, "unknown object '" + name + "'");
@@ -56,7 +59,8 @@ json resolveObject(const Ctx& ctx, const json& objects, const std::string& name,
     json merged = json::object();
     if (it->contains("inherit") && (*it)["inherit"].is_string())
         merged = resolveObject(ctx, objects, (*it)["inherit"].get<std::string>(), seen);
-    for (auto f = it->begin(); f != it->end(); ++f) merged[f.key()] = f.value();
+    for (auto f = it->begin(); f != it->end(); ++f)
+        merged[f.key()] = f.value();
     return merged;
 }
 
@@ -66,7 +70,8 @@ PackedColor colorOf(const Ctx& ctx, const json& c, const std::string& ptr, Packe
     uint8_t v[3];
     for (int i = 0; i < 3; ++i) {
         double x = ctx.number(c[size_t(i)], ptr + "/" + std::to_string(i));
-        if (x < 0.0 || x > 1.0) ctx.fail(ptr + "/" + std::to_string(i), "colour components must lie in [0, 1]");
+        if (x < 0.0 || x > 1.0)
+            ctx.fail(ptr + "/" + std::to_string(i), "colour components must lie in [0, 1]");
         v[i] = uint8_t(std::lround(x * 255.0));
     }
     return packColor(v[0], v[1], v[2]);
@@ -119,13 +124,15 @@ class RecipeBuilder {
             if (!surface && r.key() != "interior")
                 ctx_.fail(regionPtr, "region '" + r.key() + "' is not supported (interior, surface)");
             if (surface && comps_[index].radius < 0.0)
-                ctx_.fail(regionPtr, "the bounding box has no surface (surface regions belong to compartments)");
+                ctx_.fail(regionPtr,
+                          "the bounding box has no surface (surface regions belong to compartments)");
             for (size_t i = 0; i < r->size(); ++i) {
                 const json& item = (*r)[i];
                 const std::string ip = regionPtr + "/" + std::to_string(i);
                 if (item.is_string()) {
                     const std::string child = item.get<std::string>();
-                    if (!composition_.contains(child)) ctx_.fail(ip, "unknown composition entry '" + child + "'");
+                    if (!composition_.contains(child))
+                        ctx_.fail(ip, "unknown composition entry '" + child + "'");
                     const json& ce = composition_[child];
                     if (ce.contains("regions")) {
                         if (surface) ctx_.fail(ip, "compartment '" + child + "' cannot sit on a surface");
@@ -159,7 +166,8 @@ class RecipeBuilder {
     std::vector<RecipeIngredient> flatIngredients() const {
         if (comps_.size() > 1) ctx_.fail("/composition", "expected a recipe without compartments");
         std::vector<RecipeIngredient> out;
-        for (const Ingredient& ing : ingredients_) out.push_back({ing.object, ing.count, specOf_.at(ing.object)});
+        for (const Ingredient& ing : ingredients_)
+            out.push_back({ing.object, ing.count, specOf_.at(ing.object)});
         return out;
     }
 
@@ -188,7 +196,8 @@ class RecipeBuilder {
             } else {
                 req.node = uint32_t(c.node);
                 VolumePtr v = c.radius < 0.0 ? boxVolume(lo_, hi_) : sphereVolume(c.centre, c.radius);
-                for (const size_t k : c.children) v = subtractVolume(v, sphereVolume(comps_[k].centre, comps_[k].radius));
+                for (const size_t k : c.children)
+                    v = subtractVolume(v, sphereVolume(comps_[k].centre, comps_[k].radius));
                 req.volume = v;
                 // The bounding box without compartments counts centres, as cellPACK does; a
                 // compartment (or a box holding some) keeps molecules wholly inside, clear of
@@ -219,8 +228,9 @@ class RecipeBuilder {
                                      io::oneLine(scene_.path(int(out[i].node)));
             if (!options_.allowPartial)
                 ctx_.fail(ing.pointer + "/count",
-                          "no room for " + what + ": the packer gave up after " + formatCount(uint64_t(out[i].placed)) +
-                              " of " + formatCount(uint64_t(out[i].requested)) +
+                          "no room for " + what + ": the packer gave up after " +
+                              formatCount(uint64_t(out[i].placed)) + " of " +
+                              formatCount(uint64_t(out[i].requested)) +
                               " (lower the count, or load the recipe as FILE?partial=1 to keep what fits)");
             lines.push_back(what + " " + formatCount(uint64_t(out[i].placed)) + " of " +
                             formatCount(uint64_t(out[i].requested)) + " (" + ing.pointer + "/count)");
@@ -230,7 +240,8 @@ class RecipeBuilder {
 
     std::vector<RecipeCompartment> compartments() const {
         std::vector<RecipeCompartment> out;
-        for (const Compartment& c : comps_) out.push_back({scene_.path(c.node), c.centre, c.radius});
+        for (const Compartment& c : comps_)
+            out.push_back({scene_.path(c.node), c.centre, c.radius});
         return out;
     }
 
@@ -240,7 +251,8 @@ class RecipeBuilder {
         const std::string ep = "/composition/" + key(id);
         if (depth > kMaxRecipeDepth)
             ctx_.fail(ip, "compartments nest deeper than the limit of " + std::to_string(kMaxRecipeDepth));
-        if (!readIds_.insert(id).second) ctx_.fail(ip, "compartment '" + id + "' is listed twice (or inside itself)");
+        if (!readIds_.insert(id).second)
+            ctx_.fail(ip, "compartment '" + id + "' is listed twice (or inside itself)");
         const json& entry = composition_[id];
         if (!entry.contains("object") || !entry["object"].is_string())
             ctx_.fail(ip, "compartment '" + id + "' needs an 'object' naming its geometry");
@@ -250,26 +262,32 @@ class RecipeBuilder {
         const json obj = resolveObject(ctx_, objects_, objName, seen);
         const std::string op = "/objects/" + key(objName);
         if (!obj.contains("radius") || obj["radius"].is_null())
-            ctx_.fail(ip, "compartment '" + id + "': object '" + objName +
-                              "' has no 'radius' (spherical compartments only; mesh geometry is not supported)");
+            ctx_.fail(ip,
+                      "compartment '" + id + "': object '" + objName +
+                          "' has no 'radius' (spherical compartments only; mesh geometry is not supported)");
         const double radius = ctx_.number(obj["radius"], op + "/radius");
-        if (!(radius > 0.0) || radius > 1e6) ctx_.fail(op + "/radius", "a compartment radius must lie in (0, 1e6] Å");
+        if (!(radius > 0.0) || radius > 1e6)
+            ctx_.fail(op + "/radius", "a compartment radius must lie in (0, 1e6] Å");
         long long count = 1;
         if (entry.contains("count")) {
             const json& c = entry["count"];
-            if (!c.is_number_integer() || c.get<long long>() < 1) ctx_.fail(ep + "/count", "expected an integer >= 1");
+            if (!c.is_number_integer() || c.get<long long>() < 1)
+                ctx_.fail(ep + "/count", "expected an integer >= 1");
             count = c.get<long long>();
         }
         if (count > kMaxRecipeCompartments - (long long)comps_.size())
-            ctx_.fail(ep + "/count", "more than the limit of " + std::to_string(kMaxRecipeCompartments) + " compartments");
-        const PackedColor colour = colorOf(ctx_, obj.value("color", json()), op + "/color", packColor(160, 160, 160));
+            ctx_.fail(ep + "/count",
+                      "more than the limit of " + std::to_string(kMaxRecipeCompartments) + " compartments");
+        const PackedColor colour =
+            colorOf(ctx_, obj.value("color", json()), op + "/color", packColor(160, 160, 160));
         for (long long k = 0; k < count; ++k) {
             const Compartment& p = comps_[parent];
             glm::dvec3 centre;
             if (!findPlace(parent, radius, centre))
                 ctx_.fail(ip, "compartment '" + id + "' (radius " + std::to_string(radius) + " Å, copy " +
-                                  std::to_string(k + 1) + " of " + std::to_string(count) + ") does not fit in '" +
-                                  scene_.path(p.node) + "' beside its other compartments");
+                                  std::to_string(k + 1) + " of " + std::to_string(count) +
+                                  ") does not fit in '" + scene_.path(p.node) +
+                                  "' beside its other compartments");
             const std::string name = count == 1 ? id : id + " " + std::to_string(k + 1);
             const int node = scene_.addNode(name, p.node, colour);
             comps_.push_back({node, centre, radius, {}, -1});
@@ -291,7 +309,8 @@ class RecipeBuilder {
                 }
             } else {
                 if (radius > p.radius) return false;
-                centre = p.centre + placeRng_.unitVector() * ((p.radius - radius) * std::cbrt(placeRng_.uniform()));
+                centre = p.centre +
+                         placeRng_.unitVector() * ((p.radius - radius) * std::cbrt(placeRng_.uniform()));
             }
             bool clear = true;
             for (const size_t s : p.children)
@@ -309,12 +328,13 @@ class RecipeBuilder {
         long long count = 0;
         if (item.contains("count")) {
             const json& c = item["count"];
-            if (!c.is_number_integer() || c.get<long long>() < 0) ctx_.fail(ip + "/count", "expected an integer >= 0");
+            if (!c.is_number_integer() || c.get<long long>() < 0)
+                ctx_.fail(ip + "/count", "expected an integer >= 0");
             count = c.get<long long>();
         }
         if (count > options_.maxMolecules - total_) // before adding: no overflow for huge counts
             ctx_.fail(ip + "/count", "the recipe asks for more than the limit of " +
-                                        std::to_string(options_.maxMolecules) + " molecules");
+                                         std::to_string(options_.maxMolecules) + " molecules");
         total_ += count;
         standInFor(name);
         ingredients_.push_back({name, 0, compartment, surface, int(count), ip});
@@ -347,8 +367,10 @@ class RecipeBuilder {
             spec.length = known->length;
             spec.density = known->density;
         } else {
-            ctx_.fail(op, "no size for a stand-in: give 'radius' (Å) or 'stand_in' {mass_da, shape, ...}; its atomic "
-                          "structure is not available locally");
+            ctx_.fail(
+                op,
+                "no size for a stand-in: give 'radius' (Å) or 'stand_in' {mass_da, shape, ...}; its atomic "
+                "structure is not available locally");
         }
         spec.seed = seed_++;
         spec.atomVolume = options_.atomVolume;
@@ -402,10 +424,12 @@ RecipeFrame readFrame(const json& root, const Ctx& ctx) {
         const json& fv = root["format_version"];
         const std::string v = fv.is_string() ? fv.get<std::string>() : fv.dump();
         if (v.empty() || v[0] != '2')
-            ctx.fail("/format_version", "unsupported cellPACK format '" + io::quoteForMessage(v) + "' (this reader knows 2.x)");
+            ctx.fail("/format_version",
+                     "unsupported cellPACK format '" + io::quoteForMessage(v) + "' (this reader knows 2.x)");
     }
     for (const char* k : {"objects", "composition"})
-        if (!root.contains(k) || !root[k].is_object()) ctx.fail("", std::string("a recipe needs an object '") + k + "'");
+        if (!root.contains(k) || !root[k].is_object())
+            ctx.fail("", std::string("a recipe needs an object '") + k + "'");
     const json& composition = root["composition"];
 
     // Bounding box.
@@ -420,7 +444,8 @@ RecipeFrame readFrame(const json& root, const Ctx& ctx) {
         hi[i] = ctx.number(bb[1][size_t(i)], "/bounding_box/1/" + std::to_string(i));
         if (!(hi[i] > lo[i])) ctx.fail("/bounding_box", "max must exceed min on every axis");
         // The packer's hash grid indexes cells with 32-bit integers.
-        if (std::abs(lo[i]) > 1e9 || std::abs(hi[i]) > 1e9) ctx.fail("/bounding_box", "coordinates beyond ±1e9 Å are refused");
+        if (std::abs(lo[i]) > 1e9 || std::abs(hi[i]) > 1e9)
+            ctx.fail("/bounding_box", "coordinates beyond ±1e9 Å are refused");
         if (hi[i] - lo[i] > 1e6) ctx.fail("/bounding_box", "extents beyond 1e6 Å are refused");
     }
 
@@ -440,8 +465,9 @@ RecipeFrame readFrame(const json& root, const Ctx& ctx) {
     for (auto e = composition.begin(); e != composition.end(); ++e)
         if (!referenced.count(e.key())) roots.push_back(e.key());
     if (roots.size() != 1)
-        ctx.fail("/composition", roots.empty() ? "no root entry (every entry is listed by another)"
-                                               : "more than one root entry ('" + roots[0] + "', '" + roots[1] + "')");
+        ctx.fail("/composition", roots.empty()
+                                     ? "no root entry (every entry is listed by another)"
+                                     : "more than one root entry ('" + roots[0] + "', '" + roots[1] + "')");
     return {lo, hi, roots[0]};
 }
 
@@ -452,11 +478,13 @@ RecipeContents readFlatRecipe(const json& root, const std::string& label, const 
         const Ctx ctx{label};
         const RecipeFrame frame = readFrame(root, ctx);
         Scene scratch; // holds the root node only: no molecules are made
-        RecipeBuilder builder(ctx, root["objects"], root["composition"], options, scratch, frame.lo, frame.hi);
+        RecipeBuilder builder(ctx, root["objects"], root["composition"], options, scratch, frame.lo,
+                              frame.hi);
         builder.addRoot(scratch.addNode(frame.rootId, -1, packColor(80, 130, 220)));
         builder.readEntry(frame.rootId, 0, 0);
         RecipeContents out;
-        out.name = root.contains("name") && root["name"].is_string() ? root["name"].get<std::string>() : label;
+        out.name =
+            root.contains("name") && root["name"].is_string() ? root["name"].get<std::string>() : label;
         out.boundsMin = frame.lo;
         out.boundsMax = frame.hi;
         out.ingredients = builder.flatIngredients();

@@ -35,7 +35,6 @@
 #include "scene/Scene.hpp"
 
 #include <nlohmann/json.hpp>
-
 #include <string>
 #include <vector>
 
@@ -63,7 +62,7 @@ struct RecipeCompartment {
 
 struct RecipeOptions {
     uint32_t seed = 1;
-    double atomVolume = 20.0; ///< Å^3 per sphere of the stand-ins (20 = heavy atoms)
+    double atomVolume = 20.0;                     ///< Å^3 per sphere of the stand-ins (20 = heavy atoms)
     long long maxMolecules = kMaxRecipeMolecules; ///< refuse recipes asking for more (fuzzing lowers it)
     ProgressSink* progress = nullptr;             ///< reports "packing recipe NAME" (optional)
     /// A recipe that does not fit its space is an error naming the first ingredient short
@@ -103,11 +102,12 @@ bool isCellpackRecipe(const nlohmann::json& root);
 
 /// Reads and validates a recipe as packCellpackRecipe does, without packing it; a recipe with
 /// compartments is refused. Errors: std::invalid_argument("label: /json/path: what").
-RecipeContents readFlatRecipe(const nlohmann::json& root, const std::string& label, const RecipeOptions& options = {});
+RecipeContents readFlatRecipe(const nlohmann::json& root, const std::string& label,
+                              const RecipeOptions& options = {});
 
 /// Builds and packs the recipe. Errors: std::invalid_argument("label: /json/path: what").
-Scene packCellpackRecipe(const nlohmann::json& root, const std::string& label, const RecipeOptions& options = {},
-                         std::vector<RecipeCount>* counts = nullptr,
+Scene packCellpackRecipe(const nlohmann::json& root, const std::string& label,
+                         const RecipeOptions& options = {}, std::vector<RecipeCount>* counts = nullptr,
                          std::vector<RecipeCompartment>* compartments = nullptr);
 
 } // namespace semshade

@@ -40,7 +40,7 @@ namespace semshade {
 class ProgressSink;
 
 struct HivParams {
-    double scale = 1.0;     ///< [0.2, 2]
+    double scale = 1.0; ///< [0.2, 2]
     uint32_t seed = 1;
     bool cutaway = true;
     double plasmaAtomVolume = 300.0; ///< Å^3 per sphere for plasma stand-ins; 20 = heavy atoms

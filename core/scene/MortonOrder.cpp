@@ -30,7 +30,8 @@ std::vector<uint32_t> mortonOrder(const std::vector<glm::vec4>& points) {
     std::vector<std::pair<uint32_t, uint32_t>> keyed(points.size());
     for (uint32_t i = 0; i < points.size(); ++i) {
         const glm::vec3 q = glm::clamp((glm::vec3(points[i]) - lo) / span, 0.0f, 1.0f) * 1023.0f;
-        keyed[i] = {spreadBits(uint32_t(q.x)) | spreadBits(uint32_t(q.y)) << 1 | spreadBits(uint32_t(q.z)) << 2, i};
+        keyed[i] = {
+            spreadBits(uint32_t(q.x)) | spreadBits(uint32_t(q.y)) << 1 | spreadBits(uint32_t(q.z)) << 2, i};
     }
     std::sort(keyed.begin(), keyed.end()); // (code, index): ties in index order
     std::vector<uint32_t> order(points.size());

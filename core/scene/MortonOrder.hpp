@@ -3,9 +3,8 @@
 // which the k-means start and the G-buffer's 16-atom chunks both rely on.
 #pragma once
 
-#include <glm/glm.hpp>
-
 #include <cstdint>
+#include <glm/glm.hpp>
 #include <vector>
 
 namespace semshade {

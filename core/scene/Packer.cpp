@@ -41,9 +41,12 @@ glm::dquat alignZ(const glm::dvec3& dir, double spin) {
     const glm::dvec3 d = glm::normalize(dir);
     glm::dquat q;
     const double c = glm::dot(z, d);
-    if (c > 1.0 - 1e-12) q = glm::dquat(1, 0, 0, 0);
-    else if (c < -1.0 + 1e-12) q = glm::dquat(0, 1, 0, 0); // 180° about x
-    else q = rotationBetween(z, d);
+    if (c > 1.0 - 1e-12)
+        q = glm::dquat(1, 0, 0, 0);
+    else if (c < -1.0 + 1e-12)
+        q = glm::dquat(0, 1, 0, 0); // 180° about x
+    else
+        q = rotationBetween(z, d);
     return glm::normalize(q * glm::angleAxis(spin, z));
 }
 
@@ -61,7 +64,8 @@ glm::dvec3 Volume::normal(const glm::dvec3& p) const {
 glm::dvec3 Volume::sample(Rng& rng) const {
     const Aabb b = bounds();
     for (int i = 0; i < 100000; ++i) {
-        const glm::dvec3 p(rng.uniform(b.min.x, b.max.x), rng.uniform(b.min.y, b.max.y), rng.uniform(b.min.z, b.max.z));
+        const glm::dvec3 p(rng.uniform(b.min.x, b.max.x), rng.uniform(b.min.y, b.max.y),
+                           rng.uniform(b.min.z, b.max.z));
         if (distance(p) <= 0.0) return p;
     }
     throw std::runtime_error("packer: volume too small to sample (no point inside after 100000 tries)");
@@ -73,7 +77,8 @@ double Volume::volume() const {
     const int n = 200000;
     int inside = 0;
     for (int i = 0; i < n; ++i) {
-        const glm::dvec3 p(rng.uniform(b.min.x, b.max.x), rng.uniform(b.min.y, b.max.y), rng.uniform(b.min.z, b.max.z));
+        const glm::dvec3 p(rng.uniform(b.min.x, b.max.x), rng.uniform(b.min.y, b.max.y),
+                           rng.uniform(b.min.z, b.max.z));
         inside += distance(p) <= 0.0;
     }
     const glm::dvec3 e = b.max - b.min;
@@ -108,7 +113,9 @@ class ShellVol final : public Volume {
         return std::max(rIn_ - d, d - rOut_);
     }
     Aabb bounds() const override { return {c_ - rOut_, c_ + rOut_}; }
-    double volume() const override { return 4.0 / 3.0 * 3.141592653589793 * (std::pow(rOut_, 3) - std::pow(rIn_, 3)); }
+    double volume() const override {
+        return 4.0 / 3.0 * 3.141592653589793 * (std::pow(rOut_, 3) - std::pow(rIn_, 3));
+    }
     glm::dvec3 sample(Rng& rng) const override {
         // Exact inverse-CDF in r³, so thin shells sample without rejection.
         const double r3 = rng.uniform(std::pow(rIn_, 3), std::pow(rOut_, 3));
@@ -142,7 +149,8 @@ class RoundConeVol final : public Volume {
 
 class BinaryVol final : public Volume {
   public:
-    BinaryVol(VolumePtr a, VolumePtr b, bool subtract) : a_(std::move(a)), b_(std::move(b)), subtract_(subtract) {}
+    BinaryVol(VolumePtr a, VolumePtr b, bool subtract)
+        : a_(std::move(a)), b_(std::move(b)), subtract_(subtract) {}
     double distance(const glm::dvec3& p) const override {
         const double da = a_->distance(p), db = b_->distance(p);
         return subtract_ ? std::max(da, -db) : std::max(da, db);
@@ -164,7 +172,8 @@ class BinaryVol final : public Volume {
 
 } // namespace
 
-double roundConeDistance(const glm::dvec3& p, const glm::dvec3& a, double r1, const glm::dvec3& b, double r2) {
+double roundConeDistance(const glm::dvec3& p, const glm::dvec3& a, double r1, const glm::dvec3& b,
+                         double r2) {
     // Inigo Quilez, "sdRoundCone" (exact), in double.
     const glm::dvec3 ba = b - a;
     const double l2 = glm::dot(ba, ba);
@@ -185,8 +194,12 @@ double roundConeDistance(const glm::dvec3& p, const glm::dvec3& a, double r1, co
     return (std::sqrt(x2 * a2 * il2) + y * rr) * il2 - r1;
 }
 
-VolumePtr boxVolume(const glm::dvec3& min, const glm::dvec3& max) { return std::make_shared<BoxVol>(min, max); }
-VolumePtr sphereVolume(const glm::dvec3& c, double r) { return std::make_shared<ShellVol>(c, 0.0, r); }
+VolumePtr boxVolume(const glm::dvec3& min, const glm::dvec3& max) {
+    return std::make_shared<BoxVol>(min, max);
+}
+VolumePtr sphereVolume(const glm::dvec3& c, double r) {
+    return std::make_shared<ShellVol>(c, 0.0, r);
+}
 VolumePtr shellVolume(const glm::dvec3& c, double rIn, double rOut) {
     if (!(rOut >= rIn && rIn >= 0.0)) throw std::invalid_argument("shell volume: need 0 <= rInner <= rOuter");
     return std::make_shared<ShellVol>(c, rIn, rOut);
@@ -194,10 +207,13 @@ VolumePtr shellVolume(const glm::dvec3& c, double rIn, double rOut) {
 VolumePtr roundConeVolume(const glm::dvec3& a, double ra, const glm::dvec3& b, double rb) {
     return std::make_shared<RoundConeVol>(a, ra, b, rb, -std::numeric_limits<double>::infinity(), 0.0);
 }
-VolumePtr roundConeShellVolume(const glm::dvec3& a, double ra, const glm::dvec3& b, double rb, double lo, double hi) {
+VolumePtr roundConeShellVolume(const glm::dvec3& a, double ra, const glm::dvec3& b, double rb, double lo,
+                               double hi) {
     return std::make_shared<RoundConeVol>(a, ra, b, rb, lo, hi);
 }
-VolumePtr subtractVolume(VolumePtr a, VolumePtr b) { return std::make_shared<BinaryVol>(std::move(a), std::move(b), true); }
+VolumePtr subtractVolume(VolumePtr a, VolumePtr b) {
+    return std::make_shared<BinaryVol>(std::move(a), std::move(b), true);
+}
 VolumePtr intersectVolume(VolumePtr a, VolumePtr b) {
     return std::make_shared<BinaryVol>(std::move(a), std::move(b), false);
 }
@@ -211,14 +227,16 @@ std::vector<glm::vec4> makeCollisionProxy(const MoleculeTemplate& t, int maxSphe
     // Molecule volume from its atoms (they roughly tile it): one proxy sphere per ~2000 Å^3,
     // i.e. spheres of ~8 Å radius, or the bounding sphere alone for ball-like molecules.
     double atomVolume = 0.0;
-    for (const auto& a : t.atoms) atomVolume += 4.0 / 3.0 * 3.141592653589793 * double(a.w) * a.w * a.w;
+    for (const auto& a : t.atoms)
+        atomVolume += 4.0 / 3.0 * 3.141592653589793 * double(a.w) * a.w * a.w;
     const double r = t.boundsRadius;
     if (r > 0.0 && atomVolume > 0.5 * 4.0 / 3.0 * 3.141592653589793 * r * r * r)
         return {glm::vec4(t.boundsCentre, r * 1.0001f)};
     const int k = std::clamp(int(std::ceil(atomVolume / 1000.0)), 1, std::max(1, maxSpheres));
     // Farthest-point seeding from the atom nearest the centroid: deterministic and spread out.
     glm::dvec3 mean(0.0);
-    for (const auto& a : t.atoms) mean += glm::dvec3(a);
+    for (const auto& a : t.atoms)
+        mean += glm::dvec3(a);
     mean /= double(n);
     size_t first = 0;
     double best = std::numeric_limits<double>::max();
@@ -260,7 +278,8 @@ std::vector<glm::vec4> makeCollisionProxy(const MoleculeTemplate& t, int maxSphe
     std::vector<double> radius(k, 0.0);
     for (size_t i = 0; i < n; ++i) {
         const auto& a = t.atoms[i];
-        radius[label[i]] = std::max(radius[label[i]], glm::length(glm::dvec3(a) - centres[label[i]]) + double(a.w));
+        radius[label[i]] =
+            std::max(radius[label[i]], glm::length(glm::dvec3(a) - centres[label[i]]) + double(a.w));
     }
     std::vector<glm::vec4> out;
     for (int c = 0; c < k; ++c)
@@ -291,14 +310,17 @@ const std::vector<glm::vec4>& Packer::proxy(uint32_t t) {
 }
 
 Packer::Key Packer::keyOf(const glm::dvec3& p) const {
-    return {int32_t(std::floor(p.x * invCell_)), int32_t(std::floor(p.y * invCell_)), int32_t(std::floor(p.z * invCell_))};
+    return {int32_t(std::floor(p.x * invCell_)), int32_t(std::floor(p.y * invCell_)),
+            int32_t(std::floor(p.z * invCell_))};
 }
 
-void Packer::transformProxy(uint32_t t, const glm::dvec3& pos, const glm::dquat& rot, std::vector<glm::dvec4>& out) {
+void Packer::transformProxy(uint32_t t, const glm::dvec3& pos, const glm::dquat& rot,
+                            std::vector<glm::dvec4>& out) {
     const auto& px = proxy(t);
     out.clear();
     const glm::dmat3 m = glm::mat3_cast(rot);
-    for (const auto& s : px) out.emplace_back(pos + m * glm::dvec3(s), double(s.w));
+    for (const auto& s : px)
+        out.emplace_back(pos + m * glm::dvec3(s), double(s.w));
 }
 
 bool Packer::overlaps(const std::vector<glm::dvec4>& world, double tolerance) const {
@@ -330,7 +352,8 @@ void Packer::insert(const std::vector<glm::dvec4>& world) {
         const Key lo = keyOf(c - s.w), hi = keyOf(c + s.w);
         for (int32_t x = lo.x; x <= hi.x; ++x)
             for (int32_t y = lo.y; y <= hi.y; ++y)
-                for (int32_t z = lo.z; z <= hi.z; ++z) grid_[{x, y, z}].push_back(index);
+                for (int32_t z = lo.z; z <= hi.z; ++z)
+                    grid_[{x, y, z}].push_back(index);
     }
 }
 
@@ -343,8 +366,8 @@ bool Packer::sphereFits(const glm::dvec3& c, double r, double tolerance) const {
     return !overlaps({glm::dvec4(c, r)}, tolerance);
 }
 
-int Packer::tryPlace(uint32_t t, uint32_t node, const glm::dvec3& pos, const glm::dquat& rot, PackedColor color,
-                     double tolerance) {
+int Packer::tryPlace(uint32_t t, uint32_t node, const glm::dvec3& pos, const glm::dquat& rot,
+                     PackedColor color, double tolerance) {
     transformProxy(t, pos, rot, scratch_);
     if (overlaps(scratch_, tolerance)) return -1;
     insert(scratch_);
@@ -368,7 +391,8 @@ std::vector<PackOutcome> Packer::pack(const std::vector<PackRequest>& requests, 
                                       ProgressStep* progress, bool stopAtFirstGiveUp) {
     std::vector<PackOutcome> out(requests.size());
     std::vector<Rng> streams;
-    for (size_t i = 0; i < requests.size(); ++i) streams.push_back(rng.fork(i + 1));
+    for (size_t i = 0; i < requests.size(); ++i)
+        streams.push_back(rng.fork(i + 1));
     std::vector<double> size(requests.size(), 0.0);
     for (size_t i = 0; i < requests.size(); ++i) {
         const auto& r = requests[i];
@@ -379,7 +403,8 @@ std::vector<PackOutcome> Packer::pack(const std::vector<PackRequest>& requests, 
         // Size for ordering: a solid ball (LDL) blocks more than a sparse Y (IgG) of the same
         // bounding radius, so take the larger of the biggest proxy sphere and half the bounds.
         const MoleculeTemplate& t = scene_.templates.at(r.templateIndex);
-        for (const auto& ps : proxy(r.templateIndex)) size[i] = std::max(size[i], double(ps.w));
+        for (const auto& ps : proxy(r.templateIndex))
+            size[i] = std::max(size[i], double(ps.w));
         size[i] = std::max(size[i], 0.5 * double(t.boundsRadius));
         out[i] = {r.templateIndex, r.node, r.count, 0};
     }
@@ -395,7 +420,8 @@ std::vector<PackOutcome> Packer::pack(const std::vector<PackRequest>& requests, 
     Rng order = rng.fork(0);
     for (size_t i = 0; i < requests.size(); ++i) {
         const int cls = size[i] > 0.0 ? int(std::floor(2.0 * std::log2(size[i]))) : 0;
-        for (int c = 0; c < requests[i].count; ++c) copies.push_back({cls, order.next(), uint32_t(i)});
+        for (int c = 0; c < requests[i].count; ++c)
+            copies.push_back({cls, order.next(), uint32_t(i)});
     }
     std::stable_sort(copies.begin(), copies.end(), [](const Copy& a, const Copy& b) {
         return a.sizeClass != b.sizeClass ? a.sizeClass > b.sizeClass : a.key < b.key;
@@ -422,12 +448,21 @@ std::vector<PackOutcome> Packer::pack(const std::vector<PackRequest>& requests, 
             }
             glm::dquat q;
             switch (r.orientation) {
-            case Orientation::Random: q = g.rotation(); break;
-            case Orientation::Normal: q = alignZ(r.volume->normal(p), g.uniform(0.0, 6.283185307179586)); break;
-            case Orientation::Radial: q = alignZ(p - r.centre, g.uniform(0.0, 6.283185307179586)); break;
-            case Orientation::Upright: q = alignZ({0, 0, 1}, g.uniform(0.0, 6.283185307179586)); break;
+            case Orientation::Random:
+                q = g.rotation();
+                break;
+            case Orientation::Normal:
+                q = alignZ(r.volume->normal(p), g.uniform(0.0, 6.283185307179586));
+                break;
+            case Orientation::Radial:
+                q = alignZ(p - r.centre, g.uniform(0.0, 6.283185307179586));
+                break;
+            case Orientation::Upright:
+                q = alignZ({0, 0, 1}, g.uniform(0.0, 6.283185307179586));
+                break;
             }
-            if (r.within && !r.within->containsSphere(p + q * glm::dvec3(tpl.boundsCentre), tpl.boundsRadius)) continue;
+            if (r.within && !r.within->containsSphere(p + q * glm::dvec3(tpl.boundsCentre), tpl.boundsRadius))
+                continue;
             transformProxy(r.templateIndex, p, q, scratch_);
             bool inside = true;
             if (r.containment == Containment::Whole)

@@ -29,7 +29,7 @@ class Rng {
         z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
         return z ^ (z >> 31);
     }
-    double uniform() { return double(next() >> 11) * 0x1.0p-53; }           ///< [0, 1)
+    double uniform() { return double(next() >> 11) * 0x1.0p-53; } ///< [0, 1)
     double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
     uint32_t below(uint32_t n) { return uint32_t((next() >> 32) * n >> 32); } ///< [0, n)
     double normal();                                                          ///< N(0, 1)
@@ -75,7 +75,8 @@ VolumePtr shellVolume(const glm::dvec3& centre, double rInner, double rOuter);
 /// Solid "round cone": the convex hull of a sphere (a, ra) and a sphere (b, rb).
 VolumePtr roundConeVolume(const glm::dvec3& a, double ra, const glm::dvec3& b, double rb);
 /// Shell about a round cone's surface: lo ≤ distance to its surface ≤ hi (lo < 0 is inside).
-VolumePtr roundConeShellVolume(const glm::dvec3& a, double ra, const glm::dvec3& b, double rb, double lo, double hi);
+VolumePtr roundConeShellVolume(const glm::dvec3& a, double ra, const glm::dvec3& b, double rb, double lo,
+                               double hi);
 VolumePtr subtractVolume(VolumePtr a, VolumePtr b);  ///< in a, not in b
 VolumePtr intersectVolume(VolumePtr a, VolumePtr b); ///< in both
 /// Exact signed distance to a round cone (Quilez), shared by the volume and its users.
@@ -139,12 +140,13 @@ class Packer {
 
     /// Whether the template at (position, rotation) overlaps nothing placed so far by more
     /// than `tolerance` Å (proxy sphere interpenetration depth).
-    bool fits(uint32_t templateIndex, const glm::dvec3& position, const glm::dquat& rotation, double tolerance = 0.0);
+    bool fits(uint32_t templateIndex, const glm::dvec3& position, const glm::dquat& rotation,
+              double tolerance = 0.0);
     /// Whether one world-space sphere overlaps nothing placed so far.
     bool sphereFits(const glm::dvec3& centre, double radius, double tolerance = 0.0) const;
     /// Places it if it fits; returns the new instance's index or -1.
-    int tryPlace(uint32_t templateIndex, uint32_t node, const glm::dvec3& position, const glm::dquat& rotation,
-                 PackedColor color = 0, double tolerance = 0.0);
+    int tryPlace(uint32_t templateIndex, uint32_t node, const glm::dvec3& position,
+                 const glm::dquat& rotation, PackedColor color = 0, double tolerance = 0.0);
     /// Registers an instance already in the scene (placed by other means) as an obstacle.
     void addObstacle(size_t instanceIndex);
 
@@ -166,7 +168,8 @@ class Packer {
     };
     struct KeyHash {
         size_t operator()(const Key& k) const {
-            return size_t((uint64_t(uint32_t(k.x)) * 0x9E3779B1u) ^ (uint64_t(uint32_t(k.y)) * 0x85EBCA77u << 1) ^
+            return size_t((uint64_t(uint32_t(k.x)) * 0x9E3779B1u) ^
+                          (uint64_t(uint32_t(k.y)) * 0x85EBCA77u << 1) ^
                           (uint64_t(uint32_t(k.z)) * 0xC2B2AE3Du << 2));
         }
     };

@@ -43,7 +43,8 @@ struct Bumps {
     }
     double operator()(const glm::dvec3& p) const {
         double s = 0.0;
-        for (int i = 0; i < 6; ++i) s += std::sin(glm::dot(k[i], p) + phase[i]);
+        for (int i = 0; i < 6; ++i)
+            s += std::sin(glm::dot(k[i], p) + phase[i]);
         return s / 2.45; // ≈ unit standard deviation × ~1.4
     }
 };
@@ -64,7 +65,9 @@ void checkFinitePositive(const char* field, double v) {
 
 } // namespace
 
-double volumeFromMass(double massDa, double density) { return massDa * kDaltonGrams / density * 1e24; }
+double volumeFromMass(double massDa, double density) {
+    return massDa * kDaltonGrams / density * 1e24;
+}
 double radiusFromMass(double massDa, double density) {
     return std::cbrt(3.0 * volumeFromMass(massDa, density) / (4.0 * kPi));
 }
@@ -80,11 +83,16 @@ MoleculeShape parseMoleculeShape(const std::string& s) {
 
 const char* toString(MoleculeShape s) {
     switch (s) {
-    case MoleculeShape::Globular: return "globular";
-    case MoleculeShape::Sphere: return "sphere";
-    case MoleculeShape::Chain: return "chain";
-    case MoleculeShape::Trinodular: return "trinodular";
-    case MoleculeShape::YShaped: return "y";
+    case MoleculeShape::Globular:
+        return "globular";
+    case MoleculeShape::Sphere:
+        return "sphere";
+    case MoleculeShape::Chain:
+        return "chain";
+    case MoleculeShape::Trinodular:
+        return "trinodular";
+    case MoleculeShape::YShaped:
+        return "y";
     }
     return "globular";
 }
@@ -94,9 +102,11 @@ void validate(const ProceduralSpec& s) {
     if (s.massDa > kMaxProceduralMassDa)
         throw std::invalid_argument("mass_da " + std::to_string(s.massDa) + " exceeds the limit of 1e8 Da");
     checkFinitePositive("density", s.density);
-    if (s.density < 0.1 || s.density > 10.0) throw std::invalid_argument("density must lie in [0.1, 10] g/cm^3");
+    if (s.density < 0.1 || s.density > 10.0)
+        throw std::invalid_argument("density must lie in [0.1, 10] g/cm^3");
     checkFinitePositive("atom_volume", s.atomVolume);
-    if (s.atomVolume < 1.0 || s.atomVolume > 1e6) throw std::invalid_argument("atom_volume must lie in [1, 1e6] Å^3");
+    if (s.atomVolume < 1.0 || s.atomVolume > 1e6)
+        throw std::invalid_argument("atom_volume must lie in [1, 1e6] Å^3");
     if (!std::isfinite(s.roughness) || s.roughness < 0.0 || s.roughness > 100.0)
         throw std::invalid_argument("roughness must lie in [0, 100] Å");
     if (!std::isfinite(s.length) || s.length < 0.0 || s.length > 1e5)
@@ -121,7 +131,8 @@ PackedColor shadeColor(PackedColor c, double f) {
     return ch(0) | ch(8) | ch(16) | (c & 0xff000000u);
 }
 
-MoleculeTemplate makeLobedMolecule(const std::string& name, const std::vector<Lobe>& lobesIn, const ProceduralSpec& spec) {
+MoleculeTemplate makeLobedMolecule(const std::string& name, const std::vector<Lobe>& lobesIn,
+                                   const ProceduralSpec& spec) {
     validate(spec);
     if (lobesIn.empty()) throw std::invalid_argument("procedural molecule " + name + ": no lobes");
     const uint64_t target = proceduralAtomCount(spec);
@@ -142,7 +153,8 @@ MoleculeTemplate makeLobedMolecule(const std::string& name, const std::vector<Lo
             const glm::dmat3 r = glm::mat3_cast(l.rotation);
             inv.push_back(glm::transpose(r));
             scaleA.push_back((l.semiAxes.x + l.semiAxes.y + l.semiAxes.z) / 3.0);
-            const double reach = 1.6 * std::max(l.semiAxes.x, std::max(l.semiAxes.y, l.semiAxes.z)) + spec.roughness;
+            const double reach =
+                1.6 * std::max(l.semiAxes.x, std::max(l.semiAxes.y, l.semiAxes.z)) + spec.roughness;
             lo = glm::min(lo, l.centre - reach);
             hi = glm::max(hi, l.centre + reach);
         }
@@ -161,15 +173,18 @@ MoleculeTemplate makeLobedMolecule(const std::string& name, const std::vector<Lo
         for (int k = 0; k < n.z; ++k)
             for (int j = 0; j < n.y; ++j)
                 for (int i = 0; i < n.x; ++i) {
-                    const glm::dvec3 jitter(hashUnit(spec.seed, i, j, k, 1) - 0.5, hashUnit(spec.seed, i, j, k, 2) - 0.5,
+                    const glm::dvec3 jitter(hashUnit(spec.seed, i, j, k, 1) - 0.5,
+                                            hashUnit(spec.seed, i, j, k, 2) - 0.5,
                                             hashUnit(spec.seed, i, j, k, 3) - 0.5);
                     const glm::dvec3 p = lo + a * (glm::dvec3(i, j, k) + 0.6 * jitter);
                     const double v = f(p);
                     if (v <= fCover) pts.emplace_back(v, p);
                 }
         if (pts.size() >= target) break;
-        for (auto& l : lobes) l.semiAxes *= 1.3; // lobes far too small for the mass: grow, retry
-        if (attempt == 7) throw std::runtime_error("procedural molecule " + name + ": could not fit the atoms");
+        for (auto& l : lobes)
+            l.semiAxes *= 1.3; // lobes far too small for the mass: grow, retry
+        if (attempt == 7)
+            throw std::runtime_error("procedural molecule " + name + ": could not fit the atoms");
     }
     std::nth_element(pts.begin(), pts.begin() + (target - 1), pts.end(),
                      [](const auto& x, const auto& y) { return x.first < y.first; });
@@ -192,7 +207,9 @@ MoleculeTemplate makeLobedMolecule(const std::string& name, const std::vector<Lo
         double shade;
         double upTo;
     };
-    static const El kElements[] = {{"C", 1.70f, 1.00, 0.62}, {"N", 1.55f, 0.90, 0.79}, {"O", 1.52f, 0.95, 0.99},
+    static const El kElements[] = {{"C", 1.70f, 1.00, 0.62},
+                                   {"N", 1.55f, 0.90, 0.79},
+                                   {"O", 1.52f, 0.95, 0.99},
                                    {"S", 1.80f, 1.08, 1.01}};
     for (size_t i = 0; i < pts.size(); ++i) {
         const double u = hashUnit(spec.seed, int64_t(i), 7, 11, 4);
@@ -203,7 +220,8 @@ MoleculeTemplate makeLobedMolecule(const std::string& name, const std::vector<Lo
                 break;
             }
         t.atoms.emplace_back(glm::vec3(pts[i].second), e->radius * float(coarse));
-        t.colors.push_back(shadeColor(spec.color, e->shade * (0.97 + 0.06 * hashUnit(spec.seed, int64_t(i), 3, 5, 6))));
+        t.colors.push_back(
+            shadeColor(spec.color, e->shade * (0.97 + 0.06 * hashUnit(spec.seed, int64_t(i), 3, 5, 6))));
         t.elements.emplace_back(e->name);
     }
     t.computeBounds();
@@ -237,14 +255,16 @@ MoleculeTemplate makeProceduralMolecule(const std::string& name, const Procedura
             ax /= std::cbrt(ax.x * ax.y * ax.z);
             Lobe l;
             const double angle = 2.0 * kPi * i / n;
-            l.centre = n == 1 ? glm::dvec3(0.0) : 0.62 * rs * glm::dvec3(std::cos(angle), std::sin(angle), 0.0);
+            l.centre =
+                n == 1 ? glm::dvec3(0.0) : 0.62 * rs * glm::dvec3(std::cos(angle), std::sin(angle), 0.0);
             if (n == 2) l.centre = glm::dvec3((i == 0 ? -0.62 : 0.62) * rs, 0.0, 0.0);
             l.semiAxes = ax * rs;
             l.rotation = rng.rotation();
             lobes.push_back(l);
         }
         // Two small satellite lobes break the ellipsoid symmetry, as domains do.
-        for (int i = 0; i < 2; ++i) lobes.push_back(sphereLobe(rng.unitVector() * (0.7 * req), 0.42 * req));
+        for (int i = 0; i < 2; ++i)
+            lobes.push_back(sphereLobe(rng.unitVector() * (0.7 * req), 0.42 * req));
         break;
     }
     case MoleculeShape::Chain: {
@@ -310,9 +330,11 @@ MoleculeTemplate makeProceduralMolecule(const std::string& name, const Procedura
     MoleculeTemplate t = makeLobedMolecule(name, lobes, spec);
     // Centre on the atoms' centroid so an instance's position is the molecule's centre.
     glm::dvec3 mean(0.0);
-    for (const auto& at : t.atoms) mean += glm::dvec3(at);
+    for (const auto& at : t.atoms)
+        mean += glm::dvec3(at);
     mean /= double(t.atoms.size());
-    for (auto& at : t.atoms) at = glm::vec4(glm::vec3(glm::dvec3(at) - mean), at.w);
+    for (auto& at : t.atoms)
+        at = glm::vec4(glm::vec3(glm::dvec3(at) - mean), at.w);
     t.computeBounds();
     return t;
 }

@@ -42,11 +42,11 @@ struct ProceduralSpec {
     double massDa = 50000.0;
     uint32_t seed = 1;
     MoleculeShape shape = MoleculeShape::Globular;
-    int subunits = 0;                    ///< 0: the shape's default
-    double length = 0.0;                 ///< Å, Chain/Trinodular; 0: from mass
-    double density = kProteinDensity;    ///< g/cm^3
+    int subunits = 0;                     ///< 0: the shape's default
+    double length = 0.0;                  ///< Å, Chain/Trinodular; 0: from mass
+    double density = kProteinDensity;     ///< g/cm^3
     double atomVolume = kHeavyAtomVolume; ///< Å^3 per sphere
-    double roughness = 2.5;              ///< Å amplitude of the surface bumps
+    double roughness = 2.5;               ///< Å amplitude of the surface bumps
     PackedColor color = packColor(200, 200, 200);
 };
 
@@ -72,7 +72,8 @@ MoleculeTemplate makeProceduralMolecule(const std::string& name, const Procedura
 /// Fills the union of `lobes` (scaled together until exactly round(V / atomVolume) lattice
 /// points are inside) with atoms; the molecule keeps the lobes' coordinates (no recentring).
 /// Colour and radii as makeProceduralMolecule.
-MoleculeTemplate makeLobedMolecule(const std::string& name, const std::vector<Lobe>& lobes, const ProceduralSpec& spec);
+MoleculeTemplate makeLobedMolecule(const std::string& name, const std::vector<Lobe>& lobes,
+                                   const ProceduralSpec& spec);
 
 /// A lipid as two spheres along +z: tail at z = 8 Å, head at z = 16.3 Å, both 3.7 Å radius
 /// (lipids 65 Å^2 apart on a Fibonacci sphere come no closer than ~7.6 Å).

@@ -12,13 +12,15 @@ namespace semshade {
 
 RegionLevels::RegionLevels(const Scene& scene, const Settings& s) : scene_(scene), depth_(scene.maxDepth()) {
     if (s.levels.empty()) {
-        for (int l = 0; l <= depth_ + 2; ++l) levels_.push_back(l);
+        for (int l = 0; l <= depth_ + 2; ++l)
+            levels_.push_back(l);
     } else {
         for (int l : s.levels) {
             if (l < 0 || l > depth_ + 2)
                 throw std::invalid_argument("levels.list: level " + std::to_string(l) + " is outside 0.." +
                                             std::to_string(depth_ + 2) + " for this scene (" +
-                                            std::to_string(depth_ + 1) + " compartment depths, molecules, atoms)");
+                                            std::to_string(depth_ + 1) +
+                                            " compartment depths, molecules, atoms)");
             levels_.push_back(l);
         }
     }
@@ -27,11 +29,13 @@ RegionLevels::RegionLevels(const Scene& scene, const Settings& s) : scene_(scene
         // Derived from the scene: the first level holds until the camera is 3 scene radii
         // away, then each further level arrives at a distance 2.5 times closer.
         const double r = std::max(scene.bounds().radius(), 1.0);
-        for (int i = 0; i < n; ++i) thresholds_.push_back(float(3.0 * r / std::pow(2.5, i)));
+        for (int i = 0; i < n; ++i)
+            thresholds_.push_back(float(3.0 * r / std::pow(2.5, i)));
     } else {
         if (int(s.thresholds.size()) != n)
             throw std::invalid_argument("levels.thresholds: " + std::to_string(s.thresholds.size()) +
-                                        " distances for " + std::to_string(n) + " levels (need one per level)");
+                                        " distances for " + std::to_string(n) +
+                                        " levels (need one per level)");
         for (int i = 1; i < n; ++i)
             if (!(s.thresholds[i] < s.thresholds[i - 1]))
                 throw std::invalid_argument("levels.thresholds[" + std::to_string(i) +
@@ -58,7 +62,8 @@ LevelSelection RegionLevels::select(double d) const {
         sel.indexK = sel.indexK1 = n - 1;
         sel.t = 0.0f;
     } else {
-        while (i + 1 < n && d < thresholds_[i + 1]) ++i;
+        while (i + 1 < n && d < thresholds_[i + 1])
+            ++i;
         // thresholds_[i] > d > thresholds_[i+1] (d == thresholds_[i+1] ends at t = 1).
         const double t = (thresholds_[i] - d) / (double(thresholds_[i]) - thresholds_[i + 1]);
         sel.indexK = i;
@@ -87,7 +92,8 @@ std::vector<uint32_t> resolveRegionFlags(const Scene& scene, const Settings& s,
     std::vector<RegionFlagOverrides> own(scene.nodes.size());
     // Paths once, not per entry: a preset may hold 300,000 region entries.
     std::unordered_map<std::string, int> nodeOf;
-    for (int i = 0; i < int(scene.nodes.size()); ++i) nodeOf.emplace(scene.path(i), i);
+    for (int i = 0; i < int(scene.nodes.size()); ++i)
+        nodeOf.emplace(scene.path(i), i);
     for (const auto& [path, flags] : s.regionFlags) {
         const auto it = nodeOf.find(path);
         const int node = it == nodeOf.end() ? -1 : it->second;

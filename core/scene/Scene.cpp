@@ -21,7 +21,8 @@ void MoleculeTemplate::computeBounds() {
     }
     boundsCentre = 0.5f * (lo + hi);
     float r = 0.0f;
-    for (const auto& a : atoms) r = std::max(r, glm::length(glm::vec3(a) - boundsCentre) + a.w);
+    for (const auto& a : atoms)
+        r = std::max(r, glm::length(glm::vec3(a) - boundsCentre) + a.w);
     boundsRadius = r;
 }
 
@@ -39,12 +40,14 @@ int Scene::addNode(const std::string& nodeName, int parent, PackedColor color) {
 
 std::string Scene::path(int node) const {
     std::string p = nodes.at(node).name;
-    for (int n = nodes[node].parent; n >= 0; n = nodes[n].parent) p = nodes[n].name + "/" + p;
+    for (int n = nodes[node].parent; n >= 0; n = nodes[n].parent)
+        p = nodes[n].name + "/" + p;
     return p;
 }
 
 int Scene::ancestorAtDepth(int node, int depth) const {
-    while (node >= 0 && nodes[size_t(node)].depth > depth) node = nodes[size_t(node)].parent;
+    while (node >= 0 && nodes[size_t(node)].depth > depth)
+        node = nodes[size_t(node)].parent;
     return node;
 }
 
@@ -56,12 +59,14 @@ int Scene::findNode(const std::string& p) const {
 
 int Scene::maxDepth() const {
     int d = 0;
-    for (const auto& n : nodes) d = std::max(d, n.depth);
+    for (const auto& n : nodes)
+        d = std::max(d, n.depth);
     return d;
 }
 
 void Scene::finalize() {
-    for (auto& t : templates) t.computeBounds();
+    for (auto& t : templates)
+        t.computeBounds();
     Bounds b;
     b.min = glm::dvec3(std::numeric_limits<double>::max());
     b.max = glm::dvec3(-std::numeric_limits<double>::max());
@@ -86,7 +91,8 @@ void Scene::finalize() {
 
 uint64_t Scene::atomCount() const {
     uint64_t n = 0;
-    for (const auto& inst : instances) n += templates[inst.templateIndex].atoms.size();
+    for (const auto& inst : instances)
+        n += templates[inst.templateIndex].atoms.size();
     return n;
 }
 
@@ -112,7 +118,8 @@ void Scene::validate() const {
             throw std::invalid_argument("template " + t.name + ": colour count differs from atom count");
         for (const auto& a : t.atoms)
             if (!(a.w > 0.0f) || !std::isfinite(a.x) || !std::isfinite(a.y) || !std::isfinite(a.z))
-                throw std::invalid_argument("template " + t.name + ": atom with non-finite position or radius <= 0");
+                throw std::invalid_argument("template " + t.name +
+                                            ": atom with non-finite position or radius <= 0");
     }
 }
 

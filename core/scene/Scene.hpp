@@ -3,10 +3,9 @@
 // atoms are stored once per template, never per instance.
 #pragma once
 
+#include <cstdint>
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
-
-#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -40,10 +39,10 @@ struct HierarchyNode {
 
 struct Instance {
     uint32_t templateIndex = 0;
-    uint32_t node = 0;           ///< hierarchy node (compartment) holding this molecule
-    glm::dvec3 position{0.0};    ///< Å, double so scenes far from the origin stay exact
+    uint32_t node = 0;        ///< hierarchy node (compartment) holding this molecule
+    glm::dvec3 position{0.0}; ///< Å, double so scenes far from the origin stay exact
     glm::dquat rotation{1, 0, 0, 0};
-    PackedColor color = 0;       ///< alpha 0: use the template's per-atom colours
+    PackedColor color = 0; ///< alpha 0: use the template's per-atom colours
 };
 
 struct Bounds {

@@ -30,8 +30,8 @@ class Reader {
 
     [[noreturn]] void fail(const std::string& ptr, const std::string& what) const {
         // The pointer holds the file's keys, any length (fuzz_scene: a 400-byte key): cut it.
-        throw std::invalid_argument(label_ + ": " + (ptr.empty() ? std::string("/") : io::quoteForMessage(ptr, 120)) +
-                                    ": " + what);
+        throw std::invalid_argument(
+            label_ + ": " + (ptr.empty() ? std::string("/") : io::quoteForMessage(ptr, 120)) + ": " + what);
     }
 
     static std::string typeName(const json& j) {
@@ -55,10 +55,12 @@ class Reader {
     void checkKeys(const json& obj, const std::string& ptr, std::initializer_list<const char*> known) const {
         for (auto it = obj.begin(); it != obj.end(); ++it) {
             bool ok = false;
-            for (const char* k : known) ok = ok || it.key() == k;
+            for (const char* k : known)
+                ok = ok || it.key() == k;
             if (ok) continue;
             std::string list;
-            for (const char* k : known) list += std::string(list.empty() ? "" : ", ") + k;
+            for (const char* k : known)
+                list += std::string(list.empty() ? "" : ", ") + k;
             fail(ptr + "/" + it.key(), "unknown key (known: " + list + ")");
         }
     }
@@ -74,9 +76,11 @@ class Reader {
     }
     int64_t integer(const json& j, const std::string& ptr, int64_t lo, int64_t hi) const {
         if (!j.is_number_integer()) fail(ptr, "expected an integer, got " + typeName(j));
-        const int64_t v = j.is_number_unsigned() ? int64_t(std::min<uint64_t>(j.get<uint64_t>(), uint64_t(INT64_MAX)))
-                                                 : j.get<int64_t>();
-        if (v < lo || v > hi) fail(ptr, "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+        const int64_t v = j.is_number_unsigned()
+                              ? int64_t(std::min<uint64_t>(j.get<uint64_t>(), uint64_t(INT64_MAX)))
+                              : j.get<int64_t>();
+        if (v < lo || v > hi)
+            fail(ptr, "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
         return v;
     }
     glm::dvec3 vec3(const json& j, const std::string& ptr) const {
@@ -86,8 +90,9 @@ class Reader {
     PackedColor color(const json& j, const std::string& ptr) const {
         if (j.is_string()) {
             const std::string s = j.get<std::string>();
-            const bool shapeOk = (s.size() == 7 || s.size() == 9) && s[0] == '#' &&
-                                 std::all_of(s.begin() + 1, s.end(), [](char c) { return std::isxdigit((unsigned char)c); });
+            const bool shapeOk =
+                (s.size() == 7 || s.size() == 9) && s[0] == '#' &&
+                std::all_of(s.begin() + 1, s.end(), [](char c) { return std::isxdigit((unsigned char)c); });
             if (!shapeOk) fail(ptr, "colour '" + s + "' is not #rrggbb or #rrggbbaa");
             const auto byte = [&](size_t at) { return uint8_t(std::stoul(s.substr(at, 2), nullptr, 16)); };
             return packColor(byte(1), byte(3), byte(5), s.size() == 9 ? byte(7) : 255);
@@ -96,7 +101,8 @@ class Reader {
             uint8_t c[4] = {0, 0, 0, 255};
             for (size_t i = 0; i < j.size(); ++i) {
                 const double v = number(j[i], ptr + "/" + std::to_string(i));
-                if (v < 0.0 || v > 1.0) fail(ptr + "/" + std::to_string(i), "colour components must lie in [0, 1]");
+                if (v < 0.0 || v > 1.0)
+                    fail(ptr + "/" + std::to_string(i), "colour components must lie in [0, 1]");
                 c[i] = uint8_t(std::lround(v * 255.0));
             }
             return packColor(c[0], c[1], c[2], c[3]);
@@ -108,8 +114,10 @@ class Reader {
     std::string label_;
 };
 
-void parseCompartments(const Reader& rd, Scene& scene, const json& list, const std::string& ptr, int parent, int depth) {
-    if (depth > kMaxSceneDepth) rd.fail(ptr, "compartments nest deeper than the limit of " + std::to_string(kMaxSceneDepth));
+void parseCompartments(const Reader& rd, Scene& scene, const json& list, const std::string& ptr, int parent,
+                       int depth) {
+    if (depth > kMaxSceneDepth)
+        rd.fail(ptr, "compartments nest deeper than the limit of " + std::to_string(kMaxSceneDepth));
     std::vector<std::string> names;
     for (size_t i = 0; i < list.size(); ++i) {
         const std::string p = ptr + "/" + std::to_string(i);
@@ -120,13 +128,15 @@ void parseCompartments(const Reader& rd, Scene& scene, const json& list, const s
         if (nameIt == c.end()) rd.fail(p, "missing required key 'name'");
         const std::string name = rd.string(*nameIt, p + "/name");
         if (name.empty()) rd.fail(p + "/name", "compartment name is empty");
-        if (name.find('/') != std::string::npos) rd.fail(p + "/name", "compartment name '" + name + "' contains '/'");
+        if (name.find('/') != std::string::npos)
+            rd.fail(p + "/name", "compartment name '" + name + "' contains '/'");
         if (std::find(names.begin(), names.end(), name) != names.end())
             rd.fail(p + "/name", "duplicate compartment name '" + name + "' under the same parent");
         names.push_back(name);
         if (scene.nodes.size() >= kMaxSceneCompartments)
             rd.fail(p, "more than the limit of " + std::to_string(kMaxSceneCompartments) + " compartments");
-        const PackedColor col = c.contains("color") ? rd.color(c["color"], p + "/color") : packColor(200, 200, 200);
+        const PackedColor col =
+            c.contains("color") ? rd.color(c["color"], p + "/color") : packColor(200, 200, 200);
         const int node = scene.addNode(name, parent, col);
         if (c.contains("children")) {
             const json& ch = c["children"];
@@ -136,9 +146,12 @@ void parseCompartments(const Reader& rd, Scene& scene, const json& list, const s
     }
 }
 
-MoleculeTemplate parseProcedural(const Reader& rd, const std::string& name, const json& j, const std::string& p) {
+MoleculeTemplate parseProcedural(const Reader& rd, const std::string& name, const json& j,
+                                 const std::string& p) {
     rd.expectObject(j, p);
-    rd.checkKeys(j, p, {"mass_da", "seed", "shape", "subunits", "length", "density", "atom_volume", "roughness", "color"});
+    rd.checkKeys(
+        j, p,
+        {"mass_da", "seed", "shape", "subunits", "length", "density", "atom_volume", "roughness", "color"});
     ProceduralSpec s;
     if (!j.contains("mass_da")) rd.fail(p, "missing required key 'mass_da'");
     s.massDa = rd.number(j["mass_da"], p + "/mass_da");
@@ -154,8 +167,10 @@ MoleculeTemplate parseProcedural(const Reader& rd, const std::string& name, cons
         }
     }
     if (j.contains("subunits")) s.subunits = int(rd.integer(j["subunits"], p + "/subunits", 0, 64));
-    const std::pair<const char*, double*> fields[] = {
-        {"length", &s.length}, {"density", &s.density}, {"atom_volume", &s.atomVolume}, {"roughness", &s.roughness}};
+    const std::pair<const char*, double*> fields[] = {{"length", &s.length},
+                                                      {"density", &s.density},
+                                                      {"atom_volume", &s.atomVolume},
+                                                      {"roughness", &s.roughness}};
     for (const auto& [key, field] : fields)
         if (j.contains(key)) *field = rd.number(j[key], p + "/" + key);
     if (j.contains("color")) s.color = rd.color(j["color"], p + "/color");
@@ -171,22 +186,26 @@ MoleculeTemplate parseProcedural(const Reader& rd, const std::string& name, cons
 
 /// "structure": {"path": "x.cif", "chains": ["A"], "model": 1}: a PDB/mmCIF file read by
 /// StructureImport (a relative path is taken from the scene file's folder).
-MoleculeTemplate parseStructure(const Reader& rd, const std::string& name, const json& t, const std::string& p,
-                                const std::string& label) {
+MoleculeTemplate parseStructure(const Reader& rd, const std::string& name, const json& t,
+                                const std::string& p, const std::string& label) {
     const json& j = t["structure"];
     const std::string sp = p + "/structure";
     rd.expectObject(j, sp);
     rd.checkKeys(j, sp, {"path", "chains", "model"});
     for (const char* k : {"colors", "element", "elements"})
-        if (t.contains(k)) rd.fail(p + "/" + k, "not used with 'structure' (elements come from the file; 'color' recolours)");
+        if (t.contains(k))
+            rd.fail(p + "/" + k,
+                    "not used with 'structure' (elements come from the file; 'color' recolours)");
     if (!j.contains("path")) rd.fail(sp, "missing required key 'path'");
     std::filesystem::path file = rd.string(j["path"], sp + "/path");
     if (file.empty()) rd.fail(sp + "/path", "empty path");
     if (file.is_relative()) file = std::filesystem::path(label).parent_path() / file;
-    if (!isStructureFilePath(file)) rd.fail(sp + "/path", "not a structure file (.pdb, .ent, .cif, .mmcif, optionally .gz)");
+    if (!isStructureFilePath(file))
+        rd.fail(sp + "/path", "not a structure file (.pdb, .ent, .cif, .mmcif, optionally .gz)");
     std::vector<std::string> chains;
     if (j.contains("chains")) {
-        if (!j["chains"].is_array() || j["chains"].empty()) rd.fail(sp + "/chains", "expected a non-empty array of chain names");
+        if (!j["chains"].is_array() || j["chains"].empty())
+            rd.fail(sp + "/chains", "expected a non-empty array of chain names");
         for (size_t i = 0; i < j["chains"].size(); ++i)
             chains.push_back(rd.string(j["chains"][i], sp + "/chains/" + std::to_string(i)));
     }
@@ -202,7 +221,8 @@ MoleculeTemplate parseStructure(const Reader& rd, const std::string& name, const
                         std::to_string(kMaxTemplateSpheres) + " per template");
     if (t.contains("color")) {
         const PackedColor c = rd.color(t["color"], p + "/color");
-        for (PackedColor& x : m.colors) x = c;
+        for (PackedColor& x : m.colors)
+            x = c;
     }
     return m;
 }
@@ -211,14 +231,16 @@ MoleculeTemplate parseSpheres(const Reader& rd, const std::string& name, const j
                               size_t& totalSpheres) {
     const json& spheres = t["spheres"];
     const std::string sp = p + "/spheres";
-    if (!spheres.is_array()) rd.fail(sp, "expected an array of [x, y, z, r], got " + Reader::typeName(spheres));
+    if (!spheres.is_array())
+        rd.fail(sp, "expected an array of [x, y, z, r], got " + Reader::typeName(spheres));
     if (spheres.empty()) rd.fail(sp, "a template needs at least one sphere");
     if (spheres.size() > kMaxTemplateSpheres)
         rd.fail(sp, std::to_string(spheres.size()) + " spheres, more than the limit of " +
                         std::to_string(kMaxTemplateSpheres) + " per template");
     totalSpheres += spheres.size();
     if (totalSpheres > kMaxSceneTemplateSpheres)
-        rd.fail(sp, "the templates hold more than the limit of " + std::to_string(kMaxSceneTemplateSpheres) + " spheres");
+        rd.fail(sp, "the templates hold more than the limit of " + std::to_string(kMaxSceneTemplateSpheres) +
+                        " spheres");
     MoleculeTemplate m;
     m.name = name;
     m.atoms.reserve(spheres.size());
@@ -228,7 +250,8 @@ MoleculeTemplate parseSpheres(const Reader& rd, const std::string& name, const j
         if (!s.is_array() || s.size() != 4) rd.fail(q, "expected [x, y, z, radius]");
         float v[4];
         for (int k = 0; k < 4; ++k) {
-            if (!s[k].is_number()) rd.fail(q + "/" + std::to_string(k), "expected a number, got " + Reader::typeName(s[k]));
+            if (!s[k].is_number())
+                rd.fail(q + "/" + std::to_string(k), "expected a number, got " + Reader::typeName(s[k]));
             const double d = s[k].get<double>();
             if (!std::isfinite(d) || std::abs(d) > kMaxSceneCoordinate)
                 rd.fail(q + "/" + std::to_string(k), "must be finite (and |value| <= 1e9 Å)");
@@ -243,16 +266,20 @@ MoleculeTemplate parseSpheres(const Reader& rd, const std::string& name, const j
         const json& c = t["colors"];
         if (!c.is_array() || c.size() != n)
             rd.fail(p + "/colors", "expected an array of " + std::to_string(n) + " colours, one per sphere");
-        for (size_t i = 0; i < n; ++i) m.colors.push_back(rd.color(c[i], p + "/colors/" + std::to_string(i)));
+        for (size_t i = 0; i < n; ++i)
+            m.colors.push_back(rd.color(c[i], p + "/colors/" + std::to_string(i)));
     } else {
-        m.colors.assign(n, t.contains("color") ? rd.color(t["color"], p + "/color") : packColor(200, 200, 200));
+        m.colors.assign(n,
+                        t.contains("color") ? rd.color(t["color"], p + "/color") : packColor(200, 200, 200));
     }
     if (t.contains("element") && t.contains("elements")) rd.fail(p, "give 'element' or 'elements', not both");
     if (t.contains("elements")) {
         const json& e = t["elements"];
         if (!e.is_array() || e.size() != n)
-            rd.fail(p + "/elements", "expected an array of " + std::to_string(n) + " element names, one per sphere");
-        for (size_t i = 0; i < n; ++i) m.elements.push_back(rd.string(e[i], p + "/elements/" + std::to_string(i)));
+            rd.fail(p + "/elements",
+                    "expected an array of " + std::to_string(n) + " element names, one per sphere");
+        for (size_t i = 0; i < n; ++i)
+            m.elements.push_back(rd.string(e[i], p + "/elements/" + std::to_string(i)));
     } else if (t.contains("element")) {
         m.elements.assign(n, rd.string(t["element"], p + "/element"));
     }
@@ -263,8 +290,10 @@ MoleculeTemplate parseSpheres(const Reader& rd, const std::string& name, const j
 std::pair<size_t, size_t> lineColumn(const std::string& text, size_t byte) {
     size_t line = 1, col = 1;
     for (size_t i = 0; i < std::min(byte, text.size()); ++i) {
-        if (text[i] == '\n') ++line, col = 1;
-        else ++col;
+        if (text[i] == '\n')
+            ++line, col = 1;
+        else
+            ++col;
     }
     return {line, col};
 }
@@ -284,11 +313,15 @@ std::string numf(float v) {
 std::string hexColor(PackedColor c) {
     char buf[16];
     const unsigned r = c & 0xff, g = (c >> 8) & 0xff, b = (c >> 16) & 0xff, a = c >> 24;
-    if (a == 255) std::snprintf(buf, sizeof buf, "\"#%02x%02x%02x\"", r, g, b);
-    else std::snprintf(buf, sizeof buf, "\"#%02x%02x%02x%02x\"", r, g, b, a);
+    if (a == 255)
+        std::snprintf(buf, sizeof buf, "\"#%02x%02x%02x\"", r, g, b);
+    else
+        std::snprintf(buf, sizeof buf, "\"#%02x%02x%02x%02x\"", r, g, b, a);
     return buf;
 }
-std::string jsonString(const std::string& s) { return json(s).dump(); }
+std::string jsonString(const std::string& s) {
+    return json(s).dump();
+}
 
 void writeCompartments(std::ostringstream& o, const Scene& s, const std::vector<int>& list, int indent) {
     const std::string pad(size_t(indent), ' ');
@@ -313,7 +346,8 @@ static Scene parseSceneText(const std::string& text, const std::string& label, P
 
 bool isSceneFilePath(const std::filesystem::path& path) {
     std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
     return ext == ".json";
 }
 
@@ -368,12 +402,14 @@ static std::unordered_map<std::string, uint32_t> parseTemplates(const Reader& rd
         const std::string p = "/templates/" + std::to_string(i);
         const json& t = templates[i];
         rd.expectObject(t, p);
-        rd.checkKeys(t, p, {"name", "procedural", "spheres", "structure", "color", "colors", "element", "elements"});
+        rd.checkKeys(
+            t, p, {"name", "procedural", "spheres", "structure", "color", "colors", "element", "elements"});
         if (!t.contains("name")) rd.fail(p, "missing required key 'name'");
         const std::string name = rd.string(t["name"], p + "/name");
         if (name.empty()) rd.fail(p + "/name", "template name is empty");
         if (templateByName.count(name)) rd.fail(p + "/name", "duplicate template name '" + name + "'");
-        const int sources = int(t.contains("procedural")) + int(t.contains("spheres")) + int(t.contains("structure"));
+        const int sources =
+            int(t.contains("procedural")) + int(t.contains("spheres")) + int(t.contains("structure"));
         if (sources != 1)
             rd.fail(p, sources == 0 ? "needs one source: 'procedural', 'spheres' or 'structure'"
                                     : "give only one of 'procedural', 'spheres' and 'structure'");
@@ -382,16 +418,17 @@ static std::unordered_map<std::string, uint32_t> parseTemplates(const Reader& rd
             m = parseStructure(rd, name, t, p, label);
             totalSpheres += m.atoms.size();
             if (totalSpheres > kMaxSceneTemplateSpheres)
-                rd.fail(p, "the templates hold more than the limit of " + std::to_string(kMaxSceneTemplateSpheres) +
-                               " spheres");
+                rd.fail(p, "the templates hold more than the limit of " +
+                               std::to_string(kMaxSceneTemplateSpheres) + " spheres");
         } else if (t.contains("procedural")) {
             for (const char* k : {"color", "colors", "element", "elements"})
-                if (t.contains(k)) rd.fail(p + "/" + k, "not used with 'procedural' (give its colour inside 'procedural')");
+                if (t.contains(k))
+                    rd.fail(p + "/" + k, "not used with 'procedural' (give its colour inside 'procedural')");
             m = parseProcedural(rd, name, t["procedural"], p + "/procedural");
             totalSpheres += m.atoms.size();
             if (totalSpheres > kMaxSceneTemplateSpheres)
-                rd.fail(p, "the templates hold more than the limit of " + std::to_string(kMaxSceneTemplateSpheres) +
-                               " spheres");
+                rd.fail(p, "the templates hold more than the limit of " +
+                               std::to_string(kMaxSceneTemplateSpheres) + " spheres");
         } else {
             m = parseSpheres(rd, name, t, p, totalSpheres);
         }
@@ -434,7 +471,8 @@ static void parseInstances(const Reader& rd, const json& root, Scene& scene,
                 rd.fail(p + "/position/" + std::to_string(k), "|value| must be <= 1e9 Å");
         if (j.contains("rotation")) {
             const json& q = j["rotation"];
-            if (!q.is_array() || q.size() != 4) rd.fail(p + "/rotation", "expected a quaternion [w, x, y, z]");
+            if (!q.is_array() || q.size() != 4)
+                rd.fail(p + "/rotation", "expected a quaternion [w, x, y, z]");
             glm::dquat r(rd.number(q[0], p + "/rotation/0"), rd.number(q[1], p + "/rotation/1"),
                          rd.number(q[2], p + "/rotation/2"), rd.number(q[3], p + "/rotation/3"));
             const double len = std::sqrt(r.w * r.w + r.x * r.x + r.y * r.y + r.z * r.z);
@@ -445,7 +483,8 @@ static void parseInstances(const Reader& rd, const json& root, Scene& scene,
         if (j.contains("color")) inst.color = rd.color(j["color"], p + "/color");
         atoms += scene.templates[inst.templateIndex].atoms.size();
         if (atoms > kMaxSceneAtoms)
-            rd.fail(p, "the instances hold more than the limit of " + std::to_string(kMaxSceneAtoms) + " atoms");
+            rd.fail(p,
+                    "the instances hold more than the limit of " + std::to_string(kMaxSceneAtoms) + " atoms");
         scene.instances.push_back(inst);
     }
 }
@@ -465,18 +504,22 @@ Scene parseSceneText(const std::string& text, const std::string& label, Progress
         return packCellpackRecipe(root, label, recipe);
     }
     if (allowPartialRecipe)
-        throw std::invalid_argument(label + ": partial=1 applies to cellPACK recipes, and this is a scene file");
+        throw std::invalid_argument(label +
+                                    ": partial=1 applies to cellPACK recipes, and this is a scene file");
     rd.checkKeys(root, "", {"version", "name", "compartments", "templates", "instances"});
-    if (!root.contains("version")) rd.fail("", "missing required key 'version' (this reader knows version 1)");
+    if (!root.contains("version"))
+        rd.fail("", "missing required key 'version' (this reader knows version 1)");
     if (!root["version"].is_number_integer() || root["version"].get<int64_t>() != kSceneFileVersion)
-        rd.fail("/version", "unsupported version " + io::quoteForMessage(root["version"].dump()) + " (this reader knows version 1)");
+        rd.fail("/version", "unsupported version " + io::quoteForMessage(root["version"].dump()) +
+                                " (this reader knows version 1)");
 
     Scene scene;
     scene.name = root.contains("name") ? rd.string(root["name"], "/name") : label;
     parseCompartments(rd, scene, rd.requireArray(root, "compartments", ""), "/compartments", -1, 0);
     if (scene.nodes.empty()) rd.fail("/compartments", "a scene needs at least one compartment");
     std::unordered_map<std::string, uint32_t> nodeByPath;
-    for (size_t i = 0; i < scene.nodes.size(); ++i) nodeByPath[scene.path(int(i))] = uint32_t(i);
+    for (size_t i = 0; i < scene.nodes.size(); ++i)
+        nodeByPath[scene.path(int(i))] = uint32_t(i);
 
     const auto templateByName = parseTemplates(rd, root, label, scene);
     parseInstances(rd, root, scene, templateByName, nodeByPath);
@@ -506,8 +549,10 @@ std::string sceneToJson(const Scene& s) {
     {
         std::unordered_map<std::string, int> seen;
         for (size_t i = 0; i < s.templates.size(); ++i) {
-            std::string n = s.templates[i].name.empty() ? "template_" + std::to_string(i) : s.templates[i].name;
-            while (seen.count(n)) n += "_" + std::to_string(++seen[n]);
+            std::string n =
+                s.templates[i].name.empty() ? "template_" + std::to_string(i) : s.templates[i].name;
+            while (seen.count(n))
+                n += "_" + std::to_string(++seen[n]);
             seen[n] = 0;
             names[i] = jsonString(n);
         }
@@ -518,12 +563,14 @@ std::string sceneToJson(const Scene& s) {
         o << "    {\"name\": " << names[ti] << ",\n     \"spheres\": [";
         for (size_t i = 0; i < t.atoms.size(); ++i) {
             const auto& a = t.atoms[i];
-            o << (i ? "," : "") << (i % 8 == 0 ? "\n      " : " ") << "[" << numf(a.x) << "," << numf(a.y) << ","
-              << numf(a.z) << "," << numf(a.w) << "]";
+            o << (i ? "," : "") << (i % 8 == 0 ? "\n      " : " ") << "[" << numf(a.x) << "," << numf(a.y)
+              << "," << numf(a.z) << "," << numf(a.w) << "]";
         }
         o << "]";
-        const bool oneColor = std::all_of(t.colors.begin(), t.colors.end(), [&](PackedColor c) { return c == t.colors[0]; });
-        if (!t.colors.empty() && oneColor) o << ",\n     \"color\": " << hexColor(t.colors[0]);
+        const bool oneColor =
+            std::all_of(t.colors.begin(), t.colors.end(), [&](PackedColor c) { return c == t.colors[0]; });
+        if (!t.colors.empty() && oneColor)
+            o << ",\n     \"color\": " << hexColor(t.colors[0]);
         else if (!t.colors.empty()) {
             o << ",\n     \"colors\": [";
             for (size_t i = 0; i < t.colors.size(); ++i)
@@ -533,7 +580,8 @@ std::string sceneToJson(const Scene& s) {
         if (t.elements.size() == t.atoms.size() && !t.elements.empty()) {
             const bool oneEl = std::all_of(t.elements.begin(), t.elements.end(),
                                            [&](const std::string& e) { return e == t.elements[0]; });
-            if (oneEl) o << ",\n     \"element\": " << jsonString(t.elements[0]);
+            if (oneEl)
+                o << ",\n     \"element\": " << jsonString(t.elements[0]);
             else {
                 o << ",\n     \"elements\": [";
                 for (size_t i = 0; i < t.elements.size(); ++i)
@@ -545,13 +593,15 @@ std::string sceneToJson(const Scene& s) {
     }
     o << "  ],\n  \"instances\": [\n";
     std::vector<std::string> paths(s.nodes.size());
-    for (size_t i = 0; i < s.nodes.size(); ++i) paths[i] = jsonString(s.path(int(i)));
+    for (size_t i = 0; i < s.nodes.size(); ++i)
+        paths[i] = jsonString(s.path(int(i)));
     for (size_t i = 0; i < s.instances.size(); ++i) {
         const Instance& inst = s.instances[i];
         const auto& q = inst.rotation;
-        o << "    {\"template\": " << names.at(inst.templateIndex) << ", \"compartment\": " << paths.at(inst.node)
-          << ", \"position\": [" << num(inst.position.x) << ", " << num(inst.position.y) << ", " << num(inst.position.z)
-          << "], \"rotation\": [" << num(q.w) << ", " << num(q.x) << ", " << num(q.y) << ", " << num(q.z) << "]";
+        o << "    {\"template\": " << names.at(inst.templateIndex)
+          << ", \"compartment\": " << paths.at(inst.node) << ", \"position\": [" << num(inst.position.x)
+          << ", " << num(inst.position.y) << ", " << num(inst.position.z) << "], \"rotation\": [" << num(q.w)
+          << ", " << num(q.x) << ", " << num(q.y) << ", " << num(q.z) << "]";
         if (inst.color != 0) o << ", \"color\": " << hexColor(inst.color);
         o << "}" << (i + 1 < s.instances.size() ? "," : "") << "\n";
     }

@@ -23,21 +23,22 @@
 //           "roughness": 2.5,                         optional: Å of surface bumps
 //           "color": "#dbc494" } },                   optional
 //       { "name": "lipid",
-//         "spheres": [[0, 0, 6.5, 4], ...],           explicit atoms: x, y, z, radius in Å (radius > 0, finite)
-//         "color": "#a3db75"  or  "colors": [...],    one colour, or one per sphere; default grey
+//         "spheres": [[0, 0, 6.5, 4], ...],           explicit atoms: x, y, z, radius in Å (radius > 0,
+//         finite) "color": "#a3db75"  or  "colors": [...],    one colour, or one per sphere; default grey
 //         "element": "C"      or  "elements": [...] },optional, one or one per sphere
 //       { "name": "ubq",
-//         "structure": { "path": "1ubq.pdb",          required: .pdb/.ent/.cif/.mmcif (+.gz), relative to this file
-//                        "chains": ["A"],             optional: chains to keep (default: every chain of the model)
-//                        "model": 1 },                optional: 1-based model (StructureImport.hpp)
+//         "structure": { "path": "1ubq.pdb",          required: .pdb/.ent/.cif/.mmcif (+.gz), relative to
+//         this file
+//                        "chains": ["A"],             optional: chains to keep (default: every chain of the
+//                        model) "model": 1 },                optional: 1-based model (StructureImport.hpp)
 //         "color": "#rrggbb" },                       optional: recolours every atom (default: chain palette)
 //     ],
 //     "instances": [                                  required (may be empty)
 //       { "template": "albumin",                      required: a template name
 //         "compartment": "plasma",                    required: a compartment path, e.g. "virion/capsid"
 //         "position": [x, y, z],                      required, Å, finite
-//         "rotation": [w, x, y, z],                   optional unit quaternion (normalised on load), default identity
-//         "color": "#rrggbb" }                        optional: overrides the template's colours
+//         "rotation": [w, x, y, z],                   optional unit quaternion (normalised on load), default
+//         identity "color": "#rrggbb" }                        optional: overrides the template's colours
 //     ]
 //   }
 //

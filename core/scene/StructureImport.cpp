@@ -21,7 +21,8 @@ namespace semshade {
 namespace {
 
 std::string lower(std::string s) {
-    for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+    for (char& c : s)
+        c = char(std::tolower(static_cast<unsigned char>(c)));
     return s;
 }
 
@@ -58,15 +59,16 @@ std::string stem(const std::filesystem::path& path) {
 
 /// Fixed palette for chains, in file order (colour-blind-friendly Tableau-like colours).
 constexpr PackedColor kChainPalette[] = {
-    packColor(78, 121, 167),  packColor(242, 142, 43), packColor(225, 87, 89),   packColor(118, 183, 178),
-    packColor(89, 161, 79),   packColor(237, 201, 72), packColor(176, 122, 161), packColor(255, 157, 167),
-    packColor(156, 117, 95),  packColor(186, 176, 172), packColor(148, 103, 189), packColor(23, 190, 207),
+    packColor(78, 121, 167), packColor(242, 142, 43),  packColor(225, 87, 89),   packColor(118, 183, 178),
+    packColor(89, 161, 79),  packColor(237, 201, 72),  packColor(176, 122, 161), packColor(255, 157, 167),
+    packColor(156, 117, 95), packColor(186, 176, 172), packColor(148, 103, 189), packColor(23, 190, 207),
 };
 constexpr size_t kPaletteSize = sizeof(kChainPalette) / sizeof(kChainPalette[0]);
 
 /// One line: gemmi's messages may hold newlines.
 std::string oneLine(std::string s) {
-    while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+    while (!s.empty() && (s.back() == '\n' || s.back() == ' '))
+        s.pop_back();
     return io::oneLine(s);
 }
 
@@ -74,7 +76,8 @@ std::string oneLine(std::string s) {
 /// (the scene-file limit, SceneFile.hpp). PDB's 8 columns fit "99999e99".
 constexpr double kMaxCoordinate = 1e9;
 bool finite(const gemmi::Vec3& p) {
-    return std::abs(p.x) <= kMaxCoordinate && std::abs(p.y) <= kMaxCoordinate && std::abs(p.z) <= kMaxCoordinate;
+    return std::abs(p.x) <= kMaxCoordinate && std::abs(p.y) <= kMaxCoordinate &&
+           std::abs(p.z) <= kMaxCoordinate;
 }
 
 /// Compartment name of an entity: "entity NAME" (gemmi's entity id; for PDB files the chain of
@@ -95,7 +98,8 @@ const gemmi::Entity* chainEntity(const gemmi::Structure& st, const gemmi::Chain&
                                  const std::vector<std::string>* subchains) {
     const gemmi::Residue* first = nullptr;
     for (const gemmi::Residue& r : chain.residues) {
-        if (subchains && std::find(subchains->begin(), subchains->end(), r.subchain) == subchains->end()) continue;
+        if (subchains && std::find(subchains->begin(), subchains->end(), r.subchain) == subchains->end())
+            continue;
         if (r.entity_type == gemmi::EntityType::Polymer) {
             first = &r;
             break;
@@ -112,7 +116,7 @@ struct Builder {
     const gemmi::Structure& st;
     const gemmi::Model& model;
     std::string entry;
-    uint32_t node = 0; ///< the structure's compartment
+    uint32_t node = 0;                             ///< the structure's compartment
     std::map<std::string, uint32_t> templateByKey; ///< "chainIndex|subchain,subchain" -> template
     std::map<std::string, uint32_t> nodeByEntity;  ///< compartment name -> node under `node`
 
@@ -122,7 +126,8 @@ struct Builder {
 
     /// Template for the chain's residues (all, or those whose subchain is listed); returns the
     /// index and the template's origin (the atoms' centroid, in file coordinates).
-    std::pair<uint32_t, glm::dvec3> chainTemplate(size_t chainIndex, const std::vector<std::string>* subchains) {
+    std::pair<uint32_t, glm::dvec3> chainTemplate(size_t chainIndex,
+                                                  const std::vector<std::string>* subchains) {
         const gemmi::Chain& chain = model.chains[chainIndex];
         std::string key = std::to_string(chainIndex) + "|";
         if (subchains) {
@@ -131,7 +136,8 @@ struct Builder {
                 if (std::find(subchains->begin(), subchains->end(), r.subchain) != subchains->end() &&
                     std::find(used.begin(), used.end(), r.subchain) == used.end())
                     used.push_back(r.subchain);
-            for (const std::string& s : used) key += s + ",";
+            for (const std::string& s : used)
+                key += s + ",";
         } else {
             key += "*";
         }
@@ -140,16 +146,18 @@ struct Builder {
 
         MoleculeTemplate t;
         t.name = entry + "/" + chain.name;
-        if (subchains && key.back() == ',') t.name += "[" + key.substr(key.find('|') + 1, key.size() - key.find('|') - 2) + "]";
+        if (subchains && key.back() == ',')
+            t.name += "[" + key.substr(key.find('|') + 1, key.size() - key.find('|') - 2) + "]";
         const PackedColor colour = kChainPalette[chainIndex % kPaletteSize];
         glm::dvec3 sum(0.0);
         std::vector<glm::dvec3> positions;
         for (const gemmi::Residue& r : chain.residues) {
-            if (subchains && std::find(subchains->begin(), subchains->end(), r.subchain) == subchains->end()) continue;
+            if (subchains && std::find(subchains->begin(), subchains->end(), r.subchain) == subchains->end())
+                continue;
             for (const gemmi::Atom& a : r.atoms) {
                 if (!finite(a.pos))
-                    fail("non-finite coordinates (or beyond ±1e9 Å) for atom " + a.name + " of residue " + r.name +
-                         " " + r.seqid.str() + " in chain " + chain.name);
+                    fail("non-finite coordinates (or beyond ±1e9 Å) for atom " + a.name + " of residue " +
+                         r.name + " " + r.seqid.str() + " in chain " + chain.name);
                 const glm::dvec3 p(a.pos.x, a.pos.y, a.pos.z);
                 positions.push_back(p);
                 sum += p;
@@ -204,7 +212,9 @@ bool anySubchainMatches(const gemmi::Chain& chain, const std::vector<std::string
 
 } // namespace
 
-bool isStructureFilePath(const std::filesystem::path& path) { return formatOf(path) != Format::None; }
+bool isStructureFilePath(const std::filesystem::path& path) {
+    return formatOf(path) != Format::None;
+}
 
 namespace {
 
@@ -227,13 +237,15 @@ void checkPdbCoordinates(const std::string& path, const std::string& text) {
         for (int axis = 0; axis < 3; ++axis) {
             const size_t from = 30 + size_t(axis) * 8;
             std::string_view field = from < line.size() ? line.substr(from, 8) : std::string_view();
-            while (!field.empty() && (field.front() == ' ')) field.remove_prefix(1);
-            while (!field.empty() && (field.back() == ' ' || field.back() == '\r')) field.remove_suffix(1);
+            while (!field.empty() && (field.front() == ' '))
+                field.remove_prefix(1);
+            while (!field.empty() && (field.back() == ' ' || field.back() == '\r'))
+                field.remove_suffix(1);
             double value = 0.0;
             const auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), value);
             if (field.empty() || ec != std::errc() || ptr != field.data() + field.size())
-                failFile(path, "line " + std::to_string(lineNo) + ", columns " + std::to_string(from + 1) + "-" +
-                                   std::to_string(from + 8) + ": " + "xyz"[axis] + " coordinate '" +
+                failFile(path, "line " + std::to_string(lineNo) + ", columns " + std::to_string(from + 1) +
+                                   "-" + std::to_string(from + 8) + ": " + "xyz"[axis] + " coordinate '" +
                                    io::quoteForMessage(std::string(field)) + "' is not a number");
         }
     }
@@ -248,7 +260,8 @@ gemmi::Structure structureFromCif(const std::string& path, const std::string& te
 }
 
 void checkOptions(const std::string& path, const StructureImportOptions& options) {
-    if (options.model < 1) failFile(path, "model=" + std::to_string(options.model) + " is not a model number (from 1)");
+    if (options.model < 1)
+        failFile(path, "model=" + std::to_string(options.model) + " is not a model number (from 1)");
     if (options.assembly < 0) failFile(path, "assembly=" + std::to_string(options.assembly) + " is negative");
 }
 
@@ -257,11 +270,13 @@ void checkOptions(const std::string& path, const StructureImportOptions& options
 [[noreturn]] void failParse(const std::string& path, const std::exception& e) {
     std::string msg = oneLine(e.what());
     if (msg.rfind(path + ":", 0) == 0) msg = msg.substr(path.size() + 1);
-    while (!msg.empty() && msg.front() == ' ') msg.erase(msg.begin());
+    while (!msg.empty() && msg.front() == ' ')
+        msg.erase(msg.begin());
     size_t line = 0, column = 0;
     int used = 0;
     if (std::sscanf(msg.c_str(), "%zu:%zu:%n", &line, &column, &used) >= 2 && used > 0)
-        msg = "line " + std::to_string(line) + ", column " + std::to_string(column) + ":" + msg.substr(size_t(used));
+        msg = "line " + std::to_string(line) + ", column " + std::to_string(column) + ":" +
+              msg.substr(size_t(used));
     // gemmi quotes the offending text whole (fuzz_mmcif: a 300-byte "Not a single character"): cut it.
     failFile(path, msg.empty() ? std::string("unreadable") : io::quoteForMessage(msg, 200));
 }
@@ -278,7 +293,8 @@ Scene buildScene(const std::string& path, gemmi::Structure& st, const StructureI
     const gemmi::Model& model = st.models[size_t(options.model - 1)];
     size_t atomCount = 0;
     for (const gemmi::Chain& c : model.chains)
-        for (const gemmi::Residue& r : c.residues) atomCount += r.atoms.size();
+        for (const gemmi::Residue& r : c.residues)
+            atomCount += r.atoms.size();
     if (atomCount == 0) failWith("model " + std::to_string(options.model) + " is empty (no atoms)");
 
     Scene scene;
@@ -296,7 +312,8 @@ Scene buildScene(const std::string& path, gemmi::Structure& st, const StructureI
         const gemmi::Assembly* assembly = st.find_assembly(id);
         if (!assembly) {
             std::string ids;
-            for (const gemmi::Assembly& a : st.assemblies) ids += (ids.empty() ? "" : ", ") + a.name;
+            for (const gemmi::Assembly& a : st.assemblies)
+                ids += (ids.empty() ? "" : ", ") + a.name;
             failWith("no assembly " + id + " (assemblies: " + (ids.empty() ? "none" : ids) + ")");
         }
         for (const gemmi::Assembly::Gen& gen : assembly->generators)
@@ -304,30 +321,36 @@ Scene buildScene(const std::string& path, gemmi::Structure& st, const StructureI
                 const gemmi::Mat33& m = op.transform.mat;
                 glm::dmat3 rot; // glm is column-major: rot[col][row]
                 for (int r = 0; r < 3; ++r)
-                    for (int c = 0; c < 3; ++c) rot[c][r] = m.a[r][c];
+                    for (int c = 0; c < 3; ++c)
+                        rot[c][r] = m.a[r][c];
                 const double det = glm::determinant(rot);
                 const glm::dmat3 rtr = glm::transpose(rot) * rot;
                 double offIdentity = 0.0;
                 for (int r = 0; r < 3; ++r)
-                    for (int c = 0; c < 3; ++c) offIdentity = std::max(offIdentity, std::abs(rtr[c][r] - (r == c)));
+                    for (int c = 0; c < 3; ++c)
+                        offIdentity = std::max(offIdentity, std::abs(rtr[c][r] - (r == c)));
                 if (!(std::abs(det - 1.0) < 1e-3 && offIdentity < 1e-3))
                     failWith("assembly " + id + " operator '" + op.name +
                              "' is not a rotation plus translation (instances are rigid copies)");
                 const glm::dquat q = glm::normalize(glm::quat_cast(rot));
                 const glm::dvec3 shift(op.transform.vec.x, op.transform.vec.y, op.transform.vec.z);
                 if (!finite(op.transform.vec))
-                    failWith("assembly " + id + " operator '" + op.name + "' translates by a non-finite vector (or beyond ±1e9 Å)");
+                    failWith("assembly " + id + " operator '" + op.name +
+                             "' translates by a non-finite vector (or beyond ±1e9 Å)");
                 const bool all = !gen.chains.empty() && gen.chains[0] == "(all)";
                 for (size_t c = 0; c < model.chains.size(); ++c) {
                     const gemmi::Chain& chain = model.chains[c];
-                    const bool whole = all || std::find(gen.chains.begin(), gen.chains.end(), chain.name) != gen.chains.end();
-                    if (!whole && (gen.subchains.empty() || !anySubchainMatches(chain, gen.subchains))) continue;
+                    const bool whole = all || std::find(gen.chains.begin(), gen.chains.end(), chain.name) !=
+                                                  gen.chains.end();
+                    if (!whole && (gen.subchains.empty() || !anySubchainMatches(chain, gen.subchains)))
+                        continue;
                     const std::vector<std::string>* subset = whole ? nullptr : &gen.subchains;
                     const auto [t, origin] = b.chainTemplate(c, subset);
                     b.addInstance(t, b.entityNode(c, subset), rot * origin + shift, q);
                 }
             }
-        if (scene.instances.empty()) failWith("assembly " + id + " selects no atoms of model " + std::to_string(options.model));
+        if (scene.instances.empty())
+            failWith("assembly " + id + " selects no atoms of model " + std::to_string(options.model));
     }
     // Templates created for empty subsets are harmless but useless: none are referenced then.
     scene.finalize();
@@ -348,7 +371,8 @@ Scene importStructure(const std::string& path, const StructureImportOptions& opt
     // gets the column checks gemmi does not make.
     std::string text;
     try {
-        text = io::readMaybeGzippedInputFile(path, "structure file", kMaxStructureFileBytes, kMaxStructureTextBytes);
+        text = io::readMaybeGzippedInputFile(path, "structure file", kMaxStructureFileBytes,
+                                             kMaxStructureTextBytes);
     } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(oneLine(e.what()));
     }
@@ -375,7 +399,8 @@ Scene importStructureText(const std::string& text, const std::string& label, boo
     if (!mmcif) checkPdbCoordinates(label, text);
     gemmi::Structure st;
     try {
-        st = mmcif ? structureFromCif(label, text) : gemmi::read_pdb_from_memory(text.data(), text.size(), label);
+        st = mmcif ? structureFromCif(label, text)
+                   : gemmi::read_pdb_from_memory(text.data(), text.size(), label);
     } catch (const std::exception& e) {
         failParse(label, e);
     }
@@ -415,9 +440,11 @@ MoleculeTemplate importStructureTemplate(const std::string& path, const std::str
             throw std::invalid_argument("structure file " + path + ": no chain '" + c + "' in model " +
                                         std::to_string(model) + " (chains: " + available + ")");
     glm::dvec3 centre(0.0);
-    for (const glm::dvec3& p : world) centre += p;
+    for (const glm::dvec3& p : world)
+        centre += p;
     centre /= double(world.size());
-    for (size_t i = 0; i < world.size(); ++i) out.atoms[i] = glm::vec4(glm::vec3(world[i] - centre), out.atoms[i].w);
+    for (size_t i = 0; i < world.size(); ++i)
+        out.atoms[i] = glm::vec4(glm::vec3(world[i] - centre), out.atoms[i].w);
     out.computeBounds();
     return out;
 }

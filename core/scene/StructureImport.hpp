@@ -46,12 +46,11 @@ namespace semshade {
 constexpr uint64_t kMaxStructureFileBytes = 1ull << 30;
 constexpr uint64_t kMaxStructureTextBytes = 2ull << 30;
 
-
 class ProgressSink;
 
 struct StructureImportOptions {
-    int model = 1;    ///< 1-based index of the model in the file
-    int assembly = 0; ///< 0: asymmetric unit; N: gemmi's assembly named "N"
+    int model = 1;                    ///< 1-based index of the model in the file
+    int assembly = 0;                 ///< 0: asymmetric unit; N: gemmi's assembly named "N"
     ProgressSink* progress = nullptr; ///< reports "reading structure PATH" (large mmCIF files take seconds)
 };
 

@@ -18,7 +18,7 @@
 /* A visible instance, transformed on the host in double precision into camera space:
  * view = rot * local + trans. */
 typedef struct {
-    ss_float rot[9];   /* row-major 3×3 */
+    ss_float rot[9]; /* row-major 3×3 */
     ss_float trans[3];
     ss_uint atomOffset; /* first sphere of its level of detail in the packed sphere array */
     ss_uint instanceId; /* index into Scene::instances */
@@ -51,14 +51,14 @@ typedef struct {
 SEMSHADE_STATIC_ASSERT(sizeof(SemshadeBinList) == 48, "BinList layout");
 
 typedef struct {
-    SemshadeView view;       /* image size, pitch = tilesX * TILE, projection; view.nearZ clips hits */
+    SemshadeView view; /* image size, pitch = tilesX * TILE, projection; view.nearZ clips hits */
     ss_uint tilesX, tilesY;
-    ss_uint slices;          /* depth slices per tile for front-to-back early-out */
-    ss_uint sphereSlots;     /* visible atoms: one dense slot each */
-    ss_float sliceZ0;        /* near depth of slice 0 */
-    ss_float sliceDepth;     /* depth extent of one slice */
+    ss_uint slices;      /* depth slices per tile for front-to-back early-out */
+    ss_uint sphereSlots; /* visible atoms: one dense slot each */
+    ss_float sliceZ0;    /* near depth of slice 0 */
+    ss_float sliceDepth; /* depth extent of one slice */
     ss_float invSliceDepth;
-    ss_uint chunks;          /* work-items of the transform and fill kernels */
+    ss_uint chunks; /* work-items of the transform and fill kernels */
 } SemshadeGBufferParams;
 SEMSHADE_STATIC_ASSERT(sizeof(SemshadeGBufferParams) == 64, "GBufferParams layout");
 

@@ -8,10 +8,9 @@
 #include "shared/gbuffer_types.h"
 #include "shared/regions.h"
 
-#include <glm/glm.hpp>
-
 #include <cmath>
 #include <cstring>
+#include <glm/glm.hpp>
 #include <limits>
 #include <vector>
 
@@ -19,9 +18,9 @@ namespace semshade::test {
 
 struct Primitive {
     enum Kind { Sphere, Plane } kind = Sphere;
-    glm::dvec3 centre{0.0}; ///< sphere centre, or a point on the plane (view space, Å)
-    double radius = 1.0;    ///< sphere only
-    glm::dvec3 normal{0.0, 0.0, -1.0}; ///< plane only (towards the viewer)
+    glm::dvec3 centre{0.0};              ///< sphere centre, or a point on the plane (view space, Å)
+    double radius = 1.0;                 ///< sphere only
+    glm::dvec3 normal{0.0, 0.0, -1.0};   ///< plane only (towards the viewer)
     uint32_t region = 1, regionNext = 1; ///< full ids at level k and k+1
     uint32_t flags = 15;                 ///< SEMSHADE_FLAG_*
     uint32_t albedo = 0xffb0b0b0u;       ///< 0xAABBGGRR sRGB
@@ -42,18 +41,21 @@ struct HostFrame {
         const size_t o = size_t(y) * size.pitch + x, p = size.plane();
         return {normal[o], normal[o + p], normal[o + 2 * p]};
     }
-    bool background(int x, int y) const { return instance[size_t(y) * size.pitch + x] == SEMSHADE_BACKGROUND; }
+    bool background(int x, int y) const {
+        return instance[size_t(y) * size.pitch + x] == SEMSHADE_BACKGROUND;
+    }
 };
 
 /// Perspective view (fovY degrees) or orthographic (orthoHeight > 0) of `prims`.
-inline HostFrame raycast(int width, int height, const std::vector<Primitive>& prims, double fovYDegrees = 40.0,
-                         double orthoHeight = 0.0) {
+inline HostFrame raycast(int width, int height, const std::vector<Primitive>& prims,
+                         double fovYDegrees = 40.0, double orthoHeight = 0.0) {
     HostFrame f;
     f.size = FrameSize::of(width, height);
     const double aspect = double(width) / height;
-    const double sy = orthoHeight > 0 ? 0.5 * orthoHeight : std::tan(0.5 * fovYDegrees * 3.14159265358979 / 180);
-    f.view = {uint32_t(width), uint32_t(height), uint32_t(f.size.pitch), orthoHeight > 0 ? 1u : 0u,
-              float(sy * aspect), float(sy), orthoHeight > 0 ? 0.0f : 0.1f, 0.0f};
+    const double sy =
+        orthoHeight > 0 ? 0.5 * orthoHeight : std::tan(0.5 * fovYDegrees * 3.14159265358979 / 180);
+    f.view = {uint32_t(width),    uint32_t(height), uint32_t(f.size.pitch),        orthoHeight > 0 ? 1u : 0u,
+              float(sy * aspect), float(sy),        orthoHeight > 0 ? 0.0f : 0.1f, 0.0f};
     const size_t plane = f.size.plane();
     f.depth.assign(plane, 0.0f);
     f.position.assign(3 * plane, 0.0f);
@@ -83,7 +85,8 @@ inline HostFrame raycast(int width, int height, const std::vector<Primitive>& pr
                     ni = den < 0 ? p.normal : -p.normal;
                 } else {
                     const glm::dvec3 oc = o - p.centre;
-                    const double a = glm::dot(d, d), b = glm::dot(oc, d), c = glm::dot(oc, oc) - p.radius * p.radius;
+                    const double a = glm::dot(d, d), b = glm::dot(oc, d),
+                                 c = glm::dot(oc, oc) - p.radius * p.radius;
                     const double disc = b * b - a * c;
                     if (disc < 0) continue;
                     t = (-b - std::sqrt(disc)) / a;
@@ -124,7 +127,8 @@ inline void upload(cl::Context& ctx, const HostFrame& f, GBuffer& g, RegionBuffe
         std::memcpy(&bits, &f.depth[i], 4);
         packed[2 * i] = bg ? SEMSHADE_FAR_DEPTH_BITS : bits;
         const bool casts = !bg && (f.flags[i] & SEMSHADE_FLAG_CASTS_OCCLUSION);
-        packed[2 * i + 1] = casts ? semshade_pack_region(f.region[i]) | semshade_pack_region(f.regionNext[i]) << 16 : 0u;
+        packed[2 * i + 1] =
+            casts ? semshade_pack_region(f.region[i]) | semshade_pack_region(f.regionNext[i]) << 16 : 0u;
     }
     ctx.write(g.depth, f.depth);
     ctx.write(g.position, f.position);
