@@ -45,6 +45,7 @@ add_library(semshade_core STATIC
   passes/GBufferPass.cpp
   passes/OcclusionPass.cpp
   passes/ShadowMarchPass.cpp
+  preset/ParameterRows.cpp
   preset/ParameterTable.cpp
   reference/Bvh.cpp
   reference/ReferenceTracer.cpp

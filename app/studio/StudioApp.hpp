@@ -89,7 +89,6 @@ class StudioApp {
     };
     const std::vector<ThumbnailTexture>& thumbnails() const { return thumbnails_; }
     /// Compartment holding the molecule of every pixel of the last frame (-1: background).
-    const std::vector<int>& pixelNodes() const { return pixelNodes_; }
     /// Semantic level paint mode works at (from the last frame).
     int paintLevel() const { return paintLevel_; }
     /// Level used for painting: the dominant one of k, k+1 at the last frame's distance.
@@ -97,7 +96,6 @@ class StudioApp {
     /// Highlights `node` in the viewport texture (-1: none): with its descendants (a hierarchy
     /// selection), or only where it is the region at the paint level (paint hover).
     void setHighlight(int node, bool withDescendants);
-    int highlighted() const { return highlighted_; }
 
     // ---- what panels report each UI frame -----------------------------------------------
     /// Size of the image area in window pixels (0, 0: no viewport this frame).

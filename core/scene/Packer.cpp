@@ -214,9 +214,6 @@ VolumePtr roundConeShellVolume(const glm::dvec3& a, double ra, const glm::dvec3&
 VolumePtr subtractVolume(VolumePtr a, VolumePtr b) {
     return std::make_shared<BinaryVol>(std::move(a), std::move(b), true);
 }
-VolumePtr intersectVolume(VolumePtr a, VolumePtr b) {
-    return std::make_shared<BinaryVol>(std::move(a), std::move(b), false);
-}
 
 // ---- collision proxies ----
 
@@ -379,12 +376,6 @@ int Packer::tryPlace(uint32_t t, uint32_t node, const glm::dvec3& pos, const glm
     inst.color = color;
     scene_.instances.push_back(inst);
     return int(scene_.instances.size()) - 1;
-}
-
-void Packer::addObstacle(size_t i) {
-    const Instance& inst = scene_.instances.at(i);
-    transformProxy(inst.templateIndex, inst.position, inst.rotation, scratch_);
-    insert(scratch_);
 }
 
 std::vector<PackOutcome> Packer::pack(const std::vector<PackRequest>& requests, Rng& rng,

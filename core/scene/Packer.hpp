@@ -78,7 +78,6 @@ VolumePtr roundConeVolume(const glm::dvec3& a, double ra, const glm::dvec3& b, d
 VolumePtr roundConeShellVolume(const glm::dvec3& a, double ra, const glm::dvec3& b, double rb, double lo,
                                double hi);
 VolumePtr subtractVolume(VolumePtr a, VolumePtr b);  ///< in a, not in b
-VolumePtr intersectVolume(VolumePtr a, VolumePtr b); ///< in both
 /// Exact signed distance to a round cone (Quilez), shared by the volume and its users.
 double roundConeDistance(const glm::dvec3& p, const glm::dvec3& a, double ra, const glm::dvec3& b, double rb);
 
@@ -147,8 +146,6 @@ class Packer {
     /// Places it if it fits; returns the new instance's index or -1.
     int tryPlace(uint32_t templateIndex, uint32_t node, const glm::dvec3& position,
                  const glm::dquat& rotation, PackedColor color = 0, double tolerance = 0.0);
-    /// Registers an instance already in the scene (placed by other means) as an obstacle.
-    void addObstacle(size_t instanceIndex);
 
     /// Random sequential placement: size classes largest first, copies of one class
     /// interleaved at random (as cellPACK's priority-weighted picking); each request draws
@@ -159,7 +156,6 @@ class Packer {
     std::vector<PackOutcome> pack(const std::vector<PackRequest>& requests, Rng& rng,
                                   ProgressStep* progress = nullptr, bool stopAtFirstGiveUp = false);
 
-    size_t sphereCount() const { return spheres_.size(); }
 
   private:
     struct Key {
