@@ -190,7 +190,8 @@ FrameStats Renderer::renderFrame(const Camera& camera, const FrameSize& size,
 
     graph_.reset(size);
     nodes_->declare(graph_, f);
-    std::vector<std::string> requested = {"display"};
+    // The display image and the linear composite are always readable (PNG and EXR outputs).
+    std::vector<std::string> requested = {"display", "composite"};
     for (const auto& a : aovs) {
         const AovSpec* spec = findAov(a);
         if (!spec) throw std::invalid_argument("unknown buffer '" + a + "'");
