@@ -42,25 +42,24 @@ template <typename T> void checkList(const ParamDef& def, const std::vector<T>& 
                           numberText(v[i - 1]) + ")");
 }
 
-// One parameter of `scratch` (a copy: the table's field accessor hands out mutable storage).
-void checkParameter(const ParamDef& def, Settings& scratch) {
-    void* f = def.field(scratch);
+// One parameter of `settings`, read through the table's typed accessor.
+void checkParameter(const ParamDef& def, const Settings& settings) {
     switch (def.kind) {
     case ParamKind::Float:
-        return checkNumber(def, *static_cast<const float*>(f));
+        return checkNumber(def, def.read<float>(settings));
     case ParamKind::Int:
-        return checkNumber(def, *static_cast<const int*>(f));
+        return checkNumber(def, def.read<int>(settings));
     case ParamKind::Bool:
         return;
     case ParamKind::Enum: {
-        const int v = *static_cast<const int*>(f); // every Enum field is an int-sized scoped enum
+        const int v = def.enumIndex(settings);
         if (v < 0 || size_t(v) >= def.enumNames.size())
             fail(def, std::to_string(v) + " is not one of " + def.rangeText());
         return;
     }
     case ParamKind::Color:
     case ParamKind::Direction: {
-        const auto& v = *static_cast<const std::array<float, 3>*>(f);
+        const auto& v = def.read<std::array<float, 3>>(settings);
         for (float c : v)
             checkNumber(def, c);
         if (def.kind == ParamKind::Direction &&
@@ -69,18 +68,17 @@ void checkParameter(const ParamDef& def, Settings& scratch) {
         return;
     }
     case ParamKind::FloatList:
-        return checkList(def, *static_cast<const std::vector<float>*>(f));
+        return checkList(def, def.read<std::vector<float>>(settings));
     case ParamKind::IntList:
-        return checkList(def, *static_cast<const std::vector<int>*>(f));
+        return checkList(def, def.read<std::vector<int>>(settings));
     }
 }
 
 } // namespace
 
 void validateParameters(const Settings& settings) {
-    Settings scratch = settings;
     for (const ParamDef& def : parameterTable())
-        checkParameter(def, scratch);
+        checkParameter(def, settings);
 }
 
 std::unique_ptr<RegionLevels> validateSettings(const Scene& scene, const Settings& settings) {
