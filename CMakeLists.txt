@@ -19,11 +19,14 @@ if(SEMSHADE_WERROR)
   add_compile_options(-Werror)
 endif()
 # Sanitizer builds of the unit tests (.ci/run, tests/sanitize.sh): "address,undefined" or
-# "thread", compiled into every target and linked into every executable. UBSan findings abort
-# (-fno-sanitize-recover) so that a test run with one fails instead of printing and passing.
+# "thread", compiled into every target and linked into every executable. UBSan is left
+# recoverable at compile time (GCC's default) so that its suppression file is consulted;
+# tests/sanitize.sh makes it abort on the first unsuppressed finding (UBSAN_OPTIONS
+# halt_on_error=1), so a test run with one fails instead of printing and passing. ASan and TSan
+# stop on their first report anyway.
 set(SEMSHADE_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined or thread (empty: none)")
 if(SEMSHADE_SANITIZE)
-  add_compile_options(-fsanitize=${SEMSHADE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_compile_options(-fsanitize=${SEMSHADE_SANITIZE} -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${SEMSHADE_SANITIZE})
 endif()
 # __FILE__ in diagnostics as a repository path ("core/cl/Context.cpp:42"): binaries carry no

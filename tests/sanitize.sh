@@ -41,15 +41,29 @@ esac
 jobs=$(nproc 2>/dev/null || echo 2)
 start=$SECONDS
 mkdir -p "$build"
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" \
+launcher=()
+! command -v ccache >/dev/null 2>&1 || launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+cmake -S . -B "$build" "${launcher[@]}" -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" \
     -DSEMSHADE_SANITIZE="$sanitize" -DSEMSHADE_WARM_KERNELS=OFF >"$build/configure.log" ||
     { cat "$build/configure.log" >&2; exit 1; }
-cmake --build "$build" -j"$jobs" --target "${targets[@]}"
+TIMEFORMAT="sanitize: $kind build: %0R s wall, %0U s user + %0S s sys CPU"
+time cmake --build "$build" -j"$jobs" --target "${targets[@]}"
 echo "sanitize: $kind build took $((SECONDS - start)) s"
 
-export POCL_CACHE_DIR="$PWD/$build/pocl-cache"
-export SEMSHADE_CACHE_DIR="$PWD/$build/kernel-cache"
+# Kernel binaries: the sanitizers instrument host code only, so the Release build's caches
+# (build/, filled by ./setup.sh --test, which .ci/run runs first) serve these runs as they are:
+# both caches are keyed by the expanded kernel source, the build options and the device
+# (core/cl/ProgramCache.cpp; PoCL hashes source and options), and entries are only added. Without
+# them the first run compiles every kernel into $build/.
+if [ -z "${POCL_CACHE_DIR:-}" ] && [ -z "${SEMSHADE_CACHE_DIR:-}" ] && [ -d build/pocl-cache ] &&
+    [ -d build/kernel-cache ]; then
+    export POCL_CACHE_DIR="$PWD/build/pocl-cache" SEMSHADE_CACHE_DIR="$PWD/build/kernel-cache"
+else
+    export POCL_CACHE_DIR="${POCL_CACHE_DIR:-$PWD/$build/pocl-cache}"
+    export SEMSHADE_CACHE_DIR="${SEMSHADE_CACHE_DIR:-$PWD/$build/kernel-cache}"
+fi
 mkdir -p "$POCL_CACHE_DIR" "$SEMSHADE_CACHE_DIR"
+echo "sanitize: kernel caches $POCL_CACHE_DIR, $SEMSHADE_CACHE_DIR"
 supp=$src/tests/sanitizers
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1"
 export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
@@ -60,7 +74,8 @@ status=0
 for t in "${targets[@]}"; do
     run_start=$SECONDS
     echo "sanitize: $build/bin/$t --gtest_filter='$filter'"
-    "$build/bin/$t" --gtest_filter="$filter" --gtest_brief=1 || status=$?
+    TIMEFORMAT="sanitize: $t under $kind: %0R s wall, %0U s user + %0S s sys CPU"
+    time "$build/bin/$t" --gtest_filter="$filter" --gtest_brief=1 || status=$?
     echo "sanitize: $t under $kind took $((SECONDS - run_start)) s, exit status $status"
     [ "$status" -eq 0 ] || break
 done
