@@ -40,6 +40,9 @@ EffectState effectState(const Settings& s, const std::vector<uint32_t>& nodeFlag
 
 /// Everything a frame's nodes need to know, and what they report back.
 struct FrameSetup {
+    FrameSetup(const Scene& scene, const Settings& settings, const RegionLevels& levels,
+               const std::vector<uint32_t>& nodeFlags)
+        : scene(scene), settings(settings), levels(levels), nodeFlags(nodeFlags) {}
     const Scene& scene;
     const Settings& settings;
     const RegionLevels& levels;

@@ -160,7 +160,7 @@ FrameStats Renderer::renderFrame(const Camera& camera, const FrameSize& size,
     stats.levels = levels_->select(camera.distance);
     const Settings& s = settings_;
 
-    FrameSetup f{scene_, s, *levels_, nodeFlags_};
+    FrameSetup f(scene_, s, *levels_, nodeFlags_);
     f.camera = camera;
     f.size = size;
     f.selection = stats.levels;
