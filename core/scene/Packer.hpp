@@ -77,7 +77,7 @@ VolumePtr roundConeVolume(const glm::dvec3& a, double ra, const glm::dvec3& b, d
 /// Shell about a round cone's surface: lo ≤ distance to its surface ≤ hi (lo < 0 is inside).
 VolumePtr roundConeShellVolume(const glm::dvec3& a, double ra, const glm::dvec3& b, double rb, double lo,
                                double hi);
-VolumePtr subtractVolume(VolumePtr a, VolumePtr b);  ///< in a, not in b
+VolumePtr subtractVolume(VolumePtr a, VolumePtr b); ///< in a, not in b
 /// Exact signed distance to a round cone (Quilez), shared by the volume and its users.
 double roundConeDistance(const glm::dvec3& p, const glm::dvec3& a, double ra, const glm::dvec3& b, double rb);
 
@@ -155,7 +155,6 @@ class Packer {
     /// to refuse the result anyway); otherwise only that request stops.
     std::vector<PackOutcome> pack(const std::vector<PackRequest>& requests, Rng& rng,
                                   ProgressStep* progress = nullptr, bool stopAtFirstGiveUp = false);
-
 
   private:
     struct Key {
