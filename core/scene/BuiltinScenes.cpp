@@ -28,12 +28,12 @@ using Kind = SceneRequest::Kind;
 
 struct SceneParam {
     Kind kind;
-    std::string_view key, placeholder;
+    std::string_view key, valueName; ///< the value's name in help: "F" in scale=F
     double min, max;
     std::string_view help;
 };
-#define SEMSHADE_X_SCENE_PARAM(kind, key, placeholder, min, max, help)                                       \
-    {Kind::kind, key, placeholder, min, max, help},
+#define SEMSHADE_X_SCENE_PARAM(kind, key, valueName, min, max, help)                                         \
+    {Kind::kind, key, valueName, min, max, help},
 constexpr SceneParam kSceneParams[] = {SEMSHADE_SCENE_PARAMS(SEMSHADE_X_SCENE_PARAM)};
 #undef SEMSHADE_X_SCENE_PARAM
 
@@ -182,7 +182,7 @@ std::string paramSyntax(Kind kind) {
     std::string out;
     for (const SceneParam& p : kSceneParams)
         if (p.kind == kind)
-            out += (out.empty() ? "[?" : "&") + std::string(p.key) + "=" + std::string(p.placeholder);
+            out += (out.empty() ? "[?" : "&") + std::string(p.key) + "=" + std::string(p.valueName);
     return out.empty() ? out : out + "]";
 }
 std::string sceneSpecHelp() {

@@ -71,8 +71,9 @@ SEMSHADE_CONSTANTS{SEMSHADE_ALL_REGION_FLAGS = 0u SEMSHADE_REGION_FLAGS(SEMSHADE
 #undef SEMSHADE_X_FLAG_OR
 
 /* Scene-spec parameters (host only: core/scene/BuiltinScenes.cpp), per kind of scene, in the
- * order `--scene` help lists them: X(SceneRequest kind, "key", "placeholder", min, max, "help").
- * The kinds' order is the help's: built-in scenes, scene files, structure files. */
+ * order `--scene` help lists them: X(SceneRequest kind, "key", "value name", min, max, "help"); the value
+ * name is what help shows after key= ("F", "N"). The kinds' order is the help's: built-in scenes, scene
+ * files, structure files. */
 #define SEMSHADE_SCENE_PARAMS(X)                                                                             \
     X(Hiv, "scale", "F", 0.2, 2.0, "size relative to the paper's virion")                                    \
     X(Hiv, "seed", "N", 0, 4294967295.0, "packing seed")                                                     \
