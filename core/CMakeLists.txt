@@ -8,6 +8,7 @@ add_custom_command(
   COMMAND ${CMAKE_COMMAND} -DSOURCE_ROOT=${CMAKE_SOURCE_DIR} -DOUTPUT=${SEMSHADE_EMBEDDED_KERNELS}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedKernels.cmake
   DEPENDS ${SEMSHADE_KERNEL_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedKernels.cmake
+          ${CMAKE_CURRENT_SOURCE_DIR}/cmake/RawStringLiteral.cmake
   COMMENT "Embedding OpenCL kernel sources")
 # builtin:hiv's plasma recipe, embedded the same way so the scene builds from any directory.
 set(SEMSHADE_PLASMA_RECIPE ${CMAKE_CURRENT_SOURCE_DIR}/scene/recipes/blood-plasma.json)
@@ -18,6 +19,7 @@ add_custom_command(
           -DFUNCTION=builtinPlasmaRecipeText -DOUTPUT=${SEMSHADE_EMBEDDED_RECIPE}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedText.cmake
   DEPENDS ${SEMSHADE_PLASMA_RECIPE} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedText.cmake
+          ${CMAKE_CURRENT_SOURCE_DIR}/cmake/RawStringLiteral.cmake
   COMMENT "Embedding the built-in plasma recipe")
 
 add_library(semshade_core STATIC
