@@ -1,12 +1,16 @@
 // All-or-nothing outputs (io/OutputSet.hpp) and their temporaries (io/TemporaryFiles.hpp):
 // commit and rollback, the destination checks, collisions, stale-temporary recognition with
 // real dead and live PIDs, and removal on SIGTERM in a child process.
+#include "TestDevice.hpp"
 #include "io/AtomicFile.hpp"
 #include "io/OutputSet.hpp"
 #include "io/TemporaryFiles.hpp"
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <fcntl.h>
 #include <fstream>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -305,4 +309,83 @@ TEST_F(OutputSetTest, SigtermRemovesRegisteredTemporariesAndStillKills) {
     io::releaseOnSignal(slot);
     EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << "status " << status;
     EXPECT_FALSE(fs::exists(temp));
+}
+
+// A handler installed before ours is chained, not skipped: PoCL installs SIGINT, SIGTERM and
+// SIGHUP handlers with its first OpenCL context, and the studio (or any command that touches the
+// device before it writes) makes one before its first temporary. Each case runs in a fresh
+// process (a threadsafe-style death test re-executes the binary), so ours is installed there
+// after the other one whatever this process ran before. The child finds the temporary's path in
+// the environment, which the re-executed binary inherits.
+namespace {
+
+const char* const kChainTempVariable = "SEMSHADE_TEST_SIGNAL_CHAIN_TEMP";
+char g_marker[512];
+
+extern "C" void markThenDie(int sig) {
+    const int fd = ::open(g_marker, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    if (fd >= 0) {
+        (void)!::write(fd, "m", 1);
+        ::close(fd);
+    }
+    ::signal(sig, SIG_DFL);
+    ::raise(sig);
+}
+
+/// The temporary both processes use: made (with content) by the parent, inherited by the child.
+fs::path chainTemporary(const std::string& label) {
+    if (const char* inherited = std::getenv(kChainTempVariable)) return inherited;
+    const fs::path temp = fs::temp_directory_path() /
+                          (".semshade-chain-" + label + ".tmp" + std::to_string(::getpid()) + "-0.png");
+    std::ofstream(temp, std::ios::binary) << "half written";
+    ::setenv(kChainTempVariable, temp.c_str(), 1);
+    return temp;
+}
+
+bool sigtermHasAHandler() {
+    struct sigaction current {};
+    ::sigaction(SIGTERM, nullptr, &current);
+    return (current.sa_flags & SA_SIGINFO) ||
+           (current.sa_handler != SIG_DFL && current.sa_handler != SIG_IGN);
+}
+
+} // namespace
+
+TEST(SignalChain, SigtermAfterPoclsOwnHandlerStillRemovesTheTemporaryAndKills) {
+    GTEST_FLAG_SET(death_test_style, "threadsafe");
+    const fs::path temp = chainTemporary("pocl");
+    EXPECT_EXIT(
+        {
+            test::device();                        // PoCL installs its handlers here
+            if (!sigtermHasAHandler()) ::_exit(3); // nothing to chain: the case is not tested
+            if (io::removeOnSignal(temp) < 0) ::_exit(4);
+            ::raise(SIGTERM);
+            ::_exit(5);
+        },
+        ::testing::KilledBySignal(SIGTERM), "");
+    ::unsetenv(kChainTempVariable);
+    EXPECT_FALSE(fs::exists(temp)) << temp;
+    fs::remove(temp);
+}
+
+TEST(SignalChain, AHandlerInstalledBeforeOursStillRuns) {
+    GTEST_FLAG_SET(death_test_style, "threadsafe");
+    const fs::path temp = chainTemporary("marker");
+    const std::string marker = temp.string() + ".marker";
+    ASSERT_LT(marker.size(), sizeof g_marker);
+    fs::remove(marker);
+    EXPECT_EXIT(
+        {
+            std::strcpy(g_marker, marker.c_str());
+            ::signal(SIGTERM, markThenDie);
+            if (io::removeOnSignal(temp) < 0) ::_exit(4);
+            ::raise(SIGTERM);
+            ::_exit(5);
+        },
+        ::testing::KilledBySignal(SIGTERM), "");
+    ::unsetenv(kChainTempVariable);
+    EXPECT_FALSE(fs::exists(temp)) << temp;
+    EXPECT_TRUE(fs::exists(marker)) << "the handler installed before ours did not run";
+    fs::remove(temp);
+    fs::remove(marker);
 }

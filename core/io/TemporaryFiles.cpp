@@ -143,27 +143,30 @@ Slot g_slots[kSlots];
 static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs lock-free atomics");
 constexpr std::array kCleanupSignals{SIGINT, SIGTERM, SIGHUP};
 
+// The action each signal had before ours, put back by the handler before it re-raises: the
+// default action, or a handler installed before ours (see removeOnSignal).
+struct sigaction g_previous[kCleanupSignals.size()];
+
 extern "C" void removeTemporariesThenDie(int sig) {
     const int savedErrno = errno;
     for (Slot& s : g_slots)
         if (s.state.load(std::memory_order_acquire) == kArmed) ::unlink(s.path);
-    struct sigaction dfl {};
-    dfl.sa_handler = SIG_DFL;
-    sigemptyset(&dfl.sa_mask);
-    ::sigaction(sig, &dfl, nullptr);
+    for (size_t i = 0; i < kCleanupSignals.size(); ++i)
+        if (kCleanupSignals[i] == sig) ::sigaction(sig, &g_previous[i], nullptr);
     errno = savedErrno;
-    // `sig` is blocked while this handler runs: the re-raised signal is delivered, with its
-    // default action (termination), as the handler returns.
+    // `sig` is blocked while this handler runs: the re-raised signal is delivered to the previous
+    // action (termination, or the handler we chained) as this handler returns.
     ::raise(sig);
 }
 
 void installHandlers() {
-    for (int sig : kCleanupSignals) {
+    for (size_t i = 0; i < kCleanupSignals.size(); ++i) {
+        const int sig = kCleanupSignals[i];
         struct sigaction old {};
         if (::sigaction(sig, nullptr, &old) != 0) continue;
-        // Ignored (nohup, background jobs of a shell without job control) stays ignored; a
-        // handler someone else installed stays theirs.
-        if ((old.sa_flags & SA_SIGINFO) || old.sa_handler != SIG_DFL) continue;
+        // Ignored (nohup, background jobs of a shell without job control) stays ignored.
+        if (!(old.sa_flags & SA_SIGINFO) && old.sa_handler == SIG_IGN) continue;
+        g_previous[i] = old;
         struct sigaction sa {};
         sa.sa_handler = removeTemporariesThenDie;
         sigemptyset(&sa.sa_mask);

@@ -39,11 +39,14 @@ bool isStaleTemporary(const std::filesystem::path& temp, pid_t pid,
 int removeStaleTemporaries(const std::filesystem::path& target);
 
 /// Registers `temp` to be unlinked if the process gets SIGINT, SIGTERM or SIGHUP before
-/// releaseOnSignal(slot); installs the handler on first use (not over a signal the process
-/// ignores, as under nohup, nor over a handler of someone else's). The handler unlinks every
-/// registered path, restores the default action and re-raises the signal, so the exit status
-/// still says "killed by signal". Returns the slot, or -1 when the table (1024 paths) is full
-/// or the path too long: that temporary is then left to removeStaleTemporaries.
+/// releaseOnSignal(slot); installs the handler on first use. A signal the process ignores (as
+/// under nohup) stays ignored. A handler someone else installed first (PoCL installs one for
+/// each of the three when its first OpenCL context is made) is chained: ours unlinks every
+/// registered path, puts the previous action back and re-raises, so the previous handler, or the
+/// default action, runs as if ours were not there and the exit status still says "killed by
+/// signal". Handlers installed after ours chain to ours the same way (PoCL does). Returns the
+/// slot, or -1 when the table (1024 paths) is full or the path too long: that temporary is then
+/// left to removeStaleTemporaries.
 int removeOnSignal(const std::filesystem::path& temp);
 /// Forgets a slot of removeOnSignal (-1 is ignored). Call after the temporary is renamed or removed.
 void releaseOnSignal(int slot);
