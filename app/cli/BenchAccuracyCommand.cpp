@@ -30,7 +30,6 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 namespace semshade::cli {
 namespace {
@@ -38,7 +37,7 @@ namespace {
 struct AccuracyOptions {
     std::string device;
     std::string scene = "builtin:hiv";
-    std::string views = "stage1,stage2,stage3,stage4,hard";
+    std::vector<std::string> views = {"stage1", "stage2", "stage3", "stage4", "hard"}; ///< checked by oneOf
     int width = 480, height = 270;
     int runs = 5;
     int referenceRays = 1024;
@@ -56,10 +55,9 @@ struct View {
     CameraSpec camera;
 };
 
-std::vector<View> parseViews(const std::string& list) {
+std::vector<View> parseViews(const std::vector<std::string>& names) {
     std::vector<View> out;
-    std::stringstream ss(list);
-    for (std::string name; std::getline(ss, name, ',');) {
+    for (const std::string& name : names) {
         if (name.size() == 6 && name.rfind("stage", 0) == 0 && name[5] >= '1' && name[5] <= '4') {
             const ZoomStage z = loadZoomStage(name[5] - '0');
             out.push_back(View{z.name, z.preset, z.camera});
@@ -71,7 +69,7 @@ std::vector<View> parseViews(const std::string& list) {
             v.camera.viewDir = glm::normalize(glm::dvec3(1.0, -0.12, -0.18));
             out.push_back(v);
         } else {
-            throw UsageError("--views: '" + name + "' is not one of stage1..stage4, hard");
+            throw std::logic_error("parseViews: '" + name + "' did not pass --views' validator");
         }
     }
     if (out.empty()) throw UsageError("--views: no view given");
@@ -428,7 +426,10 @@ Action addAccuracyBenchCommand(CLI::App& bench) {
         bench.add_subcommand("accuracy", "Error vs time: knob sweep against an object-space ground truth");
     a->add_option("--scene", o->scene, kSceneSpecHelp)->capture_default_str();
     a->add_option("--views", o->views, "Comma-separated views: stage1..stage4 (hiv-zoom-N bookmarks), hard")
-        ->capture_default_str();
+        ->delimiter(',')
+        ->check(oneOf({"stage1", "stage2", "stage3", "stage4", "hard"}, "view"))
+        ->type_name("VIEW,...")
+        ->default_str("stage1,stage2,stage3,stage4,hard");
     a->add_option("--width", o->width, "Image width (reference and scale-1 renders)")->capture_default_str();
     a->add_option("--height", o->height, "Image height")->capture_default_str();
     a->add_option("--runs", o->runs, "Timed frames per configuration (>= 5)")->capture_default_str();

@@ -16,7 +16,6 @@
 #include <cstdio>
 #include <map>
 #include <memory>
-#include <sstream>
 
 namespace semshade::cli {
 namespace {
@@ -24,7 +23,7 @@ namespace {
 struct PassesOptions {
     std::string device;
     std::string scene = "builtin:spheres?atoms=300000";
-    std::string sizes = "1280x720,1920x1080";
+    std::vector<std::string> sizes = {"1280x720", "1920x1080"}; ///< WxH, checked by sizeWxH
     int runs = 7;
     double distance = 0.0;
     SettingsFlags shading; ///< --preset, --quality, --shading, parameter flags
@@ -73,11 +72,8 @@ int runPassesBench(const PassesOptions& o) {
     std::printf("roofline: copy %.1f GB/s, FP32 FMA %.0f GFLOP/s (medians of 7)\n\n", roof.copyGBs,
                 roof.fmaGflops);
     Renderer r(ctx, scene);
-    std::stringstream ss(o.sizes);
-    for (std::string item; std::getline(ss, item, ',');) {
-        int w = 0, h = 0;
-        if (std::sscanf(item.c_str(), "%dx%d", &w, &h) != 2 || w < 1 || h < 1 || w > 16384 || h > 16384)
-            throw UsageError("--sizes: '" + item + "' is not WIDTHxHEIGHT");
+    for (const std::string& item : o.sizes) {
+        const auto [w, h] = sideLengths(item);
         CameraSpec spec;
         if (o.distance > 0) spec.distance = o.distance;
         const Camera cam = makeCamera(scene, spec, w, h);
@@ -167,7 +163,11 @@ Action addPassesBenchCommand(CLI::App& bench) {
     CLI::App* p =
         bench.add_subcommand("passes", "Per-pass median ms of full frames, roofline, semantic overhead");
     p->add_option("--scene", o->scene, kSceneSpecHelp)->capture_default_str();
-    p->add_option("--sizes", o->sizes, "Comma-separated WIDTHxHEIGHT list")->capture_default_str();
+    p->add_option("--sizes", o->sizes, "Comma-separated WIDTHxHEIGHT list")
+        ->delimiter(',')
+        ->check(sizeWxH(1, 16384))
+        ->type_name("WxH,...")
+        ->default_str("1280x720,1920x1080");
     p->add_option("--runs", o->runs, "Timed frames per size (>= 5)")->capture_default_str();
     p->add_option("--distance", o->distance, "Camera distance in Å (default: frame the scene)");
     addSettingsOptions(*p, o->shading);
