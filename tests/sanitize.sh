@@ -65,7 +65,12 @@ fi
 mkdir -p "$POCL_CACHE_DIR" "$SEMSHADE_CACHE_DIR"
 echo "sanitize: kernel caches $POCL_CACHE_DIR, $SEMSHADE_CACHE_DIR"
 supp=$src/tests/sanitizers
-export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1"
+# use_sigaltstack=0: a thread of the studio tests' process exits with an alternate signal stack
+# that is not ASan's (heap memory; none of our code calls sigaltstack), and ASan, which unmaps the
+# alternate stack of every exiting thread as if it were its own, stops with "CHECK failed:
+# unable to unmap" (deterministic in semshade_studio_tests, 2026-12-17). Without its own
+# alternate stack ASan leaves them alone; it then reports a stack overflow with less detail.
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:use_sigaltstack=0"
 export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$src/tests/fuzz/ubsan.supp"
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp/tsan.supp"
