@@ -58,11 +58,14 @@ add_library(semshade_core STATIC
   render/Renderer.cpp
   scene/BuiltinScenes.cpp
   scene/CellpackRecipe.cpp
+  scene/ColorSchemes.cpp
   scene/HivCapsid.cpp
   scene/HivScene.cpp
   scene/LodSpheres.cpp
   scene/MortonOrder.cpp
+  scene/MultiscaleColors.cpp
   scene/Packer.cpp
+  scene/Palettes.cpp
   scene/ProceduralMolecule.cpp
   scene/RecipeStandIns.cpp
   scene/RegionLevels.cpp

@@ -222,15 +222,37 @@ __kernel void gbuffer_bin_fill(const SemshadeGBufferParams P, __global const Sem
  * vector-typed store is aligned: one 64-byte store, where vstore16 became four. */
 #define ROW_STORE(T, v, o, p) (*(__global T*)((p) + (o)) = (v))
 
+/* The multiscale scheme's atom level: a packed sRGB colour with Oklab L, a and b scaled by s,
+ * which is its linear RGB scaled by s³ (Oklab is the cube root of a linear map): the hue is
+ * kept. A result brighter than the gamut is scaled back as a whole, never clipped per channel. */
+static uint scale_oklab(uint c, float s) {
+    float rgb[3];
+    for (int k = 0; k < 3; ++k) {
+        const float e = (float)((c >> (8 * k)) & 0xffu) / 255.0f;
+        rgb[k] = e <= 0.04045f ? e / 12.92f : pow((e + 0.055f) / 1.055f, 2.4f);
+    }
+    float m = s * s * s;
+    const float top = fmax(fmax(rgb[0], rgb[1]), rgb[2]) * m;
+    if (top > 1.0f) m /= top;
+    uint out = c & 0xff000000u;
+    for (int k = 0; k < 3; ++k) {
+        const float v = clamp(rgb[k] * m, 0.0f, 1.0f);
+        const float e = v <= 0.0031308f ? 12.92f * v : 1.055f * pow(v, 1.0f / 2.4f) - 0.055f;
+        out |= (uint)clamp((int)rint(e * 255.0f), 0, 255) << (8 * k);
+    }
+    return out;
+}
+
 /* Writes one row's LANES pixels from their nearest hits (sphere indices, BACKGROUND if none):
  * per-lane gathers of the winners, then whole-vector math and one vector store per plane
  * (scalar stores into ten planes were a fifth of the shade time). */
 static void write_row(const SemshadeGBufferParams* P, __global const SemshadeChunk* chunks,
                       __global const float4* spheres, __global const SemshadeVisibleInstance* instances,
-                      __global const uint* atomColors, __global const uint* sphereAtom, uint plane, int x0,
-                      int y, floatL u, float v, floatL bestT, uintL bestIdx, __global float* position,
-                      __global float* normal, __global float* depth, __global uint* instanceId,
-                      __global uint* atomId, __global uint* albedo) {
+                      __global const uint* atomColors, __global const uint* sphereAtom,
+                      __global const float* atomShade, uint plane, int x0, int y, floatL u, float v,
+                      floatL bestT, uintL bestIdx, __global float* position, __global float* normal,
+                      __global float* depth, __global uint* instanceId, __global uint* atomId,
+                      __global uint* albedo) {
     const uint o = (uint)y * P->view.pitch + (uint)x0;
     const floatL zero = (floatL)(0.0f);
     const uintL bg = (uintL)(SEMSHADE_BACKGROUND);
@@ -269,7 +291,10 @@ static void write_row(const SemshadeGBufferParams* P, __global const SemshadeChu
          * stands for (a cluster's representative member). */
         const uint sphere = vi.atomOffset + ch.firstAtom + idx % SEMSHADE_CHUNK;
         atom[l] = sphereAtom[sphere];
-        col[l] = (vi.color >> 24) != 0u ? vi.color : atomColors[sphere];
+        const bool own = (vi.color >> 24) != 0u;
+        col[l] = own ? vi.color : atomColors[sphere];
+        if (own && P->atomShadeWeight > 0.0f)
+            col[l] = scale_oklab(vi.color, 1.0f + P->atomShadeWeight * (atomShade[sphere] - 1.0f));
     }
     const floatL t = bestT;
     const floatL px = P->view.orthographic ? u : u * t, py = P->view.orthographic ? (floatL)(v) : v * t;
@@ -315,9 +340,9 @@ __kernel void gbuffer_shade(const SemshadeGBufferParams P, __global const uint* 
                             __global const float4* spheres, __global const uint2* rects,
                             __global const SemshadeVisibleInstance* instances,
                             __global const uint* atomColors, __global const uint* sphereAtom,
-                            const uint plane, __global float* position, __global float* normal,
-                            __global float* depth, __global uint* instanceId, __global uint* atomId,
-                            __global uint* albedo) {
+                            __global const float* atomShade, const uint plane, __global float* position,
+                            __global float* normal, __global float* depth, __global uint* instanceId,
+                            __global uint* atomId, __global uint* albedo) {
     const int x0 = (int)get_global_id(0) * SEMSHADE_LANES;
     const int y0 = (int)get_global_id(1) * SHADE_ROWS;
     const int tile = (y0 / SEMSHADE_TILE) * (int)P.tilesX + x0 / SEMSHADE_TILE;
@@ -428,6 +453,6 @@ __kernel void gbuffer_shade(const SemshadeGBufferParams P, __global const uint* 
     }
 
     for (int row = 0; row < SHADE_ROWS; ++row)
-        write_row(&P, chunks, spheres, instances, atomColors, sphereAtom, plane, x0, y0 + row, u, vRow[row],
-                  bestT[row], bestEntry[row], position, normal, depth, instanceId, atomId, albedo);
+        write_row(&P, chunks, spheres, instances, atomColors, sphereAtom, atomShade, plane, x0, y0 + row, u,
+                  vRow[row], bestT[row], bestEntry[row], position, normal, depth, instanceId, atomId, albedo);
 }

@@ -4,6 +4,7 @@ add_executable(semshade_tests
   blur_test.cpp
   bounce_test.cpp
   cache_location_test.cpp
+  color_test.cpp
   cli_options_test.cpp
   clutter_test.cpp
   gbuffer_test.cpp

@@ -10,6 +10,7 @@
 #include "preset/ParameterTable.hpp"
 #include "preset/Preset.hpp"
 #include "render/Renderer.hpp"
+#include "scene/ColorSchemes.hpp"
 #include "scene/SceneSource.hpp"
 #include "workspace/FrameOutput.hpp"
 
@@ -146,6 +147,20 @@ int runRender(const RenderOptions& o) {
     const Scene scene = loadSceneReporting(withStructureFlags(o.scene, o.structure));
     scene.validate();
     const Camera camera = makeCamera(scene, camSpec, o.width, o.height);
+    // A colour for a compartment the scene lacks would silently colour nothing: an error,
+    // before anything is rendered or written.
+    std::vector<std::string> unknown;
+    resolveRegionColors(scene, settings, &unknown);
+    if (!unknown.empty()) {
+        std::string known;
+        for (int n = 0; n < int(scene.nodes.size()) && n < 8; ++n)
+            known += (n ? ", " : "") + scene.path(n);
+        if (scene.nodes.size() > 8) known += ", ...";
+        const std::string& path = unknown.front();
+        throw std::invalid_argument((o.shading.preset.empty() ? std::string("settings") : o.shading.preset) +
+                                    ": /regions/" + path + "/color: '" + path + "' names no compartment of " +
+                                    scene.name + " (compartments: " + known + ")");
+    }
 
     cl::Context ctx(device);
     ctx.setProgress(&progress());

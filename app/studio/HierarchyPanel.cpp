@@ -5,6 +5,7 @@
 // the compartment in the viewport.
 #include "Panels.hpp"
 #include "StudioApp.hpp"
+#include "io/Srgb.hpp"
 
 #include <algorithm>
 #include <imgui.h>
@@ -55,6 +56,31 @@ void flagCell(StudioApp& app, const ResolvedFlags& resolved, int node, RegionFla
     ImGui::PopID();
 }
 
+// Right-click on a compartment's name: its region colour (presets' "regions" PATH "color"),
+// which its descendants inherit; edited in display (sRGB) values, stored linear.
+void regionColorMenu(StudioApp& app, int node) {
+    const std::string path = app.ws().scene().path(node);
+    const auto& colors = app.ws().settings().regionColors;
+    const auto it = colors.find(path);
+    const Rgb linear = it != colors.end() ? it->second : Settings{}.uniformColor;
+    float srgb[3] = {float(io::linearToSrgb(double(linear[0]))), float(io::linearToSrgb(double(linear[1]))),
+                     float(io::linearToSrgb(double(linear[2])))};
+    ImGui::TextDisabled("colour of %s (inherited by its children)", path.c_str());
+    if (ImGui::ColorPicker3("##colour", srgb, ImGuiColorEditFlags_NoSidePreview)) {
+        Settings next = app.ws().settings();
+        next.regionColors[path] = {float(io::srgbToLinear(double(srgb[0]))),
+                                   float(io::srgbToLinear(double(srgb[1]))),
+                                   float(io::srgbToLinear(double(srgb[2])))};
+        app.ws().applyEdit("colour: " + path, next, "colour " + path);
+    }
+    if (ImGui::IsItemDeactivatedAfterEdit()) app.ws().endGesture();
+    if (ImGui::MenuItem("Inherit the colour", nullptr, false, it != colors.end())) {
+        Settings next = app.ws().settings();
+        next.regionColors.erase(path);
+        app.ws().applyEdit("colour inherit: " + path, next);
+    }
+}
+
 void nodeRow(StudioApp& app, const ResolvedFlags& resolved, const std::vector<size_t>& counts, int node) {
     const Scene& scene = app.ws().scene();
     const HierarchyNode& n = scene.nodes[size_t(node)];
@@ -68,7 +94,12 @@ void nodeRow(StudioApp& app, const ResolvedFlags& resolved, const std::vector<si
     const bool open = ImGui::TreeNodeEx("##node", tf, "%s", n.name.c_str());
     if (ImGui::IsItemClicked() && !ImGui::IsItemToggledOpen())
         app.tools.selectedNode = app.tools.selectedNode == node ? -1 : node;
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s (depth %d)", scene.path(node).c_str(), n.depth);
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("%s (depth %d)\nright-click: region colour", scene.path(node).c_str(), n.depth);
+    if (ImGui::BeginPopupContextItem("##colourmenu")) {
+        regionColorMenu(app, node);
+        ImGui::EndPopup();
+    }
     ImGui::TableNextColumn();
     ImGui::Text("%zu", counts[size_t(node)]);
     for (RegionFlag f : kRegionFlags) {

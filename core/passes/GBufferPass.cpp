@@ -1,8 +1,10 @@
 // GBufferPass: host culling, LOD choice, chunking, and the transform, bin and shade launches of gbuffer.cl.
 #include "passes/GBufferPass.hpp"
 
+#include "io/Srgb.hpp"
 #include "passes/FrameInputs.hpp"
 #include "scene/MortonOrder.hpp"
+#include "scene/MultiscaleColors.hpp"
 #include "shared/gbuffer_types.h"
 
 #include <algorithm>
@@ -68,10 +70,58 @@ const std::vector<TemplateLod>& GBufferPass::lodLevels() {
     return lodSets_;
 }
 
+void GBufferPass::setAtomColors(std::vector<std::vector<PackedColor>> colors) {
+    if (colors == atomColorOverride_) return;
+    atomColorOverride_ = std::move(colors);
+    if (scene_) upload();
+}
+
+void GBufferPass::setAtomShade(float weight) {
+    atomShadeWeight_ = weight;
+    if (weight > 0.0f && !atomShadeWanted_) {
+        atomShadeWanted_ = true;
+        if (scene_) upload();
+    }
+}
+
+namespace {
+
+/// Colours of a coarse level from per-atom colours: each sphere the mean of its members in
+/// linear light (LodSpheres' own averaging), alpha the mean alpha.
+std::vector<uint32_t> clusterColors(const LodLevel& L, const std::vector<PackedColor>& atomColors) {
+    std::vector<std::array<double, 4>> sum(L.spheres.size(), {0.0, 0.0, 0.0, 0.0});
+    std::vector<uint32_t> count(L.spheres.size(), 0);
+    for (size_t a = 0; a < L.clusterOf.size() && a < atomColors.size(); ++a) {
+        const uint32_t c = atomColors[a], k = L.clusterOf[a];
+        for (int ch = 0; ch < 3; ++ch)
+            sum[k][size_t(ch)] += io::srgbToLinear(double(c >> (8 * ch) & 0xffu) / 255.0);
+        sum[k][3] += double(c >> 24);
+        count[k]++;
+    }
+    std::vector<uint32_t> out(L.spheres.size());
+    for (size_t k = 0; k < out.size(); ++k) {
+        const double n = std::max<uint32_t>(count[k], 1);
+        uint32_t c = uint32_t(std::lround(sum[k][3] / n)) << 24;
+        for (int ch = 0; ch < 3; ++ch)
+            c |= uint32_t(std::lround(io::linearToSrgb(sum[k][size_t(ch)] / n) * 255.0)) << (8 * ch);
+        out[k] = c;
+    }
+    return out;
+}
+
+} // namespace
+
 void GBufferPass::upload() {
     const Scene& scene = *scene_;
     std::vector<glm::vec4> atoms;
     std::vector<uint32_t> colors, sphereAtom;
+    std::vector<float> shade; // per sphere: the multiscale atom level's Oklab scale
+    const auto scaleOf = [&](const MoleculeTemplate& m, uint32_t a) {
+        return MultiscaleColors::elementScale(a < m.elements.size() ? m.elements[a] : std::string());
+    };
+    const auto colorsOf = [&](size_t t) -> const std::vector<PackedColor>& {
+        return t < atomColorOverride_.size() ? atomColorOverride_[t] : scene.templates[t].colors;
+    };
     levelRange_.assign(scene.templates.size(), {});
     templateLevels_.assign(scene.templates.size(), 0);
     templateReach_.assign(scene.templates.size(), 0.0f);
@@ -83,8 +133,9 @@ void GBufferPass::upload() {
         // each tile tested all 16 spheres). sphereAtom keeps the template's own atom ids.
         for (const uint32_t a : mortonOrder(m.atoms)) {
             atoms.push_back(m.atoms[a]);
-            colors.push_back(m.colors[a]);
+            colors.push_back(colorsOf(t)[a]);
             sphereAtom.push_back(a);
+            if (atomShadeWanted_) shade.push_back(scaleOf(m, a));
         }
         templateReach_[t] = m.boundsRadius;
     }
@@ -97,8 +148,16 @@ void GBufferPass::upload() {
             levelRange_[t][size_t(l) + 1] = {uint32_t(atoms.size()), uint32_t(L.spheres.size()),
                                              L.typicalRadius};
             atoms.insert(atoms.end(), L.spheres.begin(), L.spheres.end());
-            colors.insert(colors.end(), L.colors.begin(), L.colors.end());
+            if (t < atomColorOverride_.size()) {
+                const std::vector<uint32_t> c = clusterColors(L, atomColorOverride_[t]);
+                colors.insert(colors.end(), c.begin(), c.end());
+            } else {
+                colors.insert(colors.end(), L.colors.begin(), L.colors.end());
+            }
             sphereAtom.insert(sphereAtom.end(), L.atom.begin(), L.atom.end());
+            if (atomShadeWanted_)
+                for (const uint32_t a : L.atom)
+                    shade.push_back(scaleOf(scene.templates[t], a));
             // A cluster sphere may bulge past the atoms' bounding sphere: culling uses both.
             for (const auto& sp : L.spheres)
                 templateReach_[t] = std::max(
@@ -110,12 +169,15 @@ void GBufferPass::upload() {
     atoms.resize(atoms.size() + SEMSHADE_CHUNK, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
     colors.resize(std::max<size_t>(colors.size(), 1));
     sphereAtom.resize(std::max<size_t>(sphereAtom.size(), 1));
+    shade.resize(std::max<size_t>(shade.size(), 1), 1.0f);
     atoms_ = ctx_.createBuffer(atoms.size() * sizeof(glm::vec4), CL_MEM_READ_ONLY);
     atomColors_ = ctx_.createBuffer(colors.size() * 4, CL_MEM_READ_ONLY);
     sphereAtom_ = ctx_.createBuffer(sphereAtom.size() * 4, CL_MEM_READ_ONLY);
     ctx_.write(atoms_, atoms);
     ctx_.write(atomColors_, colors);
     ctx_.write(sphereAtom_, sphereAtom);
+    atomShade_ = ctx_.createBuffer(shade.size() * 4, CL_MEM_READ_ONLY);
+    ctx_.write(atomShade_, shade);
 }
 
 void GBufferPass::cull(const Camera& cam, int height, GBufferStats& stats) {
@@ -180,7 +242,7 @@ void GBufferPass::cull(const Camera& cam, int height, GBufferStats& stats) {
         vi.trans[2] = float(tr.z);
         vi.atomOffset = range[size_t(level)].offset;
         vi.instanceId = uint32_t(i);
-        vi.color = inst.color;
+        vi.color = i < instanceColors_.size() ? instanceColors_[i] : inst.color;
         // Slots are dense, in scene order: they are the tie-break between equal depths.
         vi.firstSlot = uint32_t(stats.visibleAtoms);
         visible_.push_back(vi);
@@ -267,6 +329,7 @@ GBufferStats GBufferPass::render(const Camera& cam, const FrameSize& size, GBuff
     P.invSliceDepth = 1.0f / P.sliceDepth;
     makeChunks(cam, P);
     P.chunks = uint32_t(chunks_.size());
+    P.atomShadeWeight = atomShadeWanted_ ? atomShadeWeight_ : 0.0f;
     stats.hostMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - hostStart).count();
 
@@ -318,8 +381,8 @@ GBufferStats GBufferPass::render(const Camera& cam, const FrameSize& size, GBuff
     cl_kernel k = ctx_.kernel("gbuffer.cl", "gbuffer_shade");
     const uint32_t plane = uint32_t(size.plane());
     cl::setArgs(k, P, binStart_, entries_, chunksBuf_, spheres_, rects_, instancesBuf_, atomColors_,
-                sphereAtom_, plane, out.position, out.normal, out.depth, out.instanceId, out.atomId,
-                out.albedo);
+                sphereAtom_, atomShade_, plane, out.position, out.normal, out.depth, out.instanceId,
+                out.atomId, out.albedo);
     const size_t lanes = size_t(ctx_.lanes());
     // One work-item per tile on CPUs (16 lanes × 16 rows), per pixel on GPUs: see SHADE_ROWS.
     const size_t rows = lanes == SEMSHADE_TILE ? SEMSHADE_TILE : 1;
@@ -327,8 +390,9 @@ GBufferStats GBufferPass::render(const Camera& cam, const FrameSize& size, GBuff
                 {SEMSHADE_TILE / lanes, SEMSHADE_TILE / rows}, 2);
 
     stats.deviceBytes = out.deviceBytes() + atoms_.bytes + atomColors_.bytes + sphereAtom_.bytes +
-                        instancesBuf_.bytes + chunksBuf_.bytes + spheres_.bytes + rects_.bytes +
-                        lists_.bytes + binCounts_.bytes + binStart_.bytes + cursor_.bytes + entries_.bytes;
+                        atomShade_.bytes + instancesBuf_.bytes + chunksBuf_.bytes + spheres_.bytes +
+                        rects_.bytes + lists_.bytes + binCounts_.bytes + binStart_.bytes + cursor_.bytes +
+                        entries_.bytes;
     return stats;
 }
 

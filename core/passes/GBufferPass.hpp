@@ -58,6 +58,15 @@ class GBufferPass {
     double lodBuildMs() const { return lodBuildMs_; }
     /// Instances to draw: shown[i] == 0 skips instance i (a hidden compartment); empty draws all.
     void setInstanceFilter(std::vector<uint8_t> shown) { shown_ = std::move(shown); }
+    /// Colours (scene/ColorSchemes.hpp), per instance: alpha 255 replaces its atoms' colours,
+    /// alpha 0 keeps them; empty: each instance's Instance::color. Read every frame.
+    void setInstanceColors(std::vector<PackedColor> colors) { instanceColors_ = std::move(colors); }
+    /// Per template and atom (empty: the templates' own colours); coarse spheres take the mean
+    /// of their members in linear light, as their built colours do. Uploads on a change only.
+    void setAtomColors(std::vector<std::vector<PackedColor>> colors);
+    /// The multiscale scheme's atom level: the weight w of each atom's Oklab scale s
+    /// (MultiscaleColors::elementScale) on its instance's colour, 1 + w (s − 1); 0: off.
+    void setAtomShade(float weight);
     /// Renders into `out` (allocated to the frame size). Launches are recorded under kName.
     GBufferStats render(const Camera& camera, const FrameSize& size, GBuffer& out);
 
@@ -74,6 +83,10 @@ class GBufferPass {
     cl::Context& ctx_;
     const Scene* scene_ = nullptr;
     std::vector<uint8_t> shown_;
+    std::vector<PackedColor> instanceColors_;
+    std::vector<std::vector<PackedColor>> atomColorOverride_;
+    float atomShadeWeight_ = 0.0f;
+    bool atomShadeWanted_ = false; ///< atomShade_ holds the per-sphere scales (once asked for)
     LodBuildOptions lodBuild_;
     LodOptions lod_;
     std::vector<TemplateLod> lodSets_;
@@ -89,7 +102,7 @@ class GBufferPass {
     std::vector<float> templateReach_; ///< bounding radius of every level about boundsCentre
     /// Packed spheres of every level, their colours and the template atom each stands for
     /// (itself at level 0; a cluster's representative member above).
-    cl::Buffer atoms_, atomColors_, sphereAtom_;
+    cl::Buffer atoms_, atomColors_, sphereAtom_, atomShade_;
     cl::Buffer instancesBuf_, chunksBuf_, spheres_, rects_, lists_, binCounts_, binStart_, cursor_, entries_;
     // Per-frame host scratch, kept so its pages stay mapped (fresh multi-MB vectors every
     // frame cost page faults comparable to a kernel).

@@ -314,11 +314,29 @@ std::vector<ParamDef> shadowAndLightRows() {
     };
 }
 
+// Colours of the atoms (core/scene/ColorSchemes.hpp); per-region colours live under "regions".
+std::vector<ParamDef> colorRows() {
+    using K = ParamKind;
+    static const std::string schemeHelp = colorSchemeHelp(); // the table holds views of it
+    return {
+        {"color.scheme", K::Enum, 0, 0, "", schemeHelp, namesOf<ColorScheme>(), FIELD(colorScheme)},
+        {"color.uniform",
+         K::Color,
+         0,
+         1,
+         "linear RGB",
+         "The colour of every atom with color.scheme uniform",
+         {},
+         FIELD(uniformColor),
+         "--color"},
+    };
+}
+
 } // namespace
 
 std::vector<ParamDef> parameterRows() {
     std::vector<ParamDef> rows;
-    for (auto group : {viewRows, occlusionRows, bounceAndBlurRows, shadowAndLightRows}) {
+    for (auto group : {viewRows, occlusionRows, bounceAndBlurRows, shadowAndLightRows, colorRows}) {
         std::vector<ParamDef> g = group();
         rows.insert(rows.end(), std::make_move_iterator(g.begin()), std::make_move_iterator(g.end()));
     }

@@ -165,7 +165,8 @@ bool ParamDef::fieldMatchesKind() const {
         return std::holds_alternative<FieldAccess<bool>>(field);
     case ParamKind::Enum:
         return std::holds_alternative<FieldAccess<ShadingMode>>(field) ||
-               std::holds_alternative<FieldAccess<ToneMapping>>(field);
+               std::holds_alternative<FieldAccess<ToneMapping>>(field) ||
+               std::holds_alternative<FieldAccess<ColorScheme>>(field);
     case ParamKind::Color:
     case ParamKind::Direction:
         return std::holds_alternative<FieldAccess<Rgb>>(field);

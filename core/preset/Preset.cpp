@@ -4,11 +4,14 @@
 #include "io/AtomicFile.hpp"
 #include "io/InputFile.hpp"
 #include "io/OneLine.hpp"
+#include "io/Srgb.hpp"
 #include "preset/ParameterTable.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -102,23 +105,61 @@ Json valueJson(const ParamDef& def, const Settings& s) {
     }
 }
 
+// "#rrggbb" (sRGB codes) as the linear RGB the settings hold; nullopt if it is not that.
+std::optional<Rgb> hexToLinear(const std::string& text) {
+    if (text.size() != 7 || text[0] != '#') return std::nullopt;
+    Rgb out{};
+    for (int c = 0; c < 3; ++c) {
+        int v = 0;
+        for (int k = 0; k < 2; ++k) {
+            const char ch = text[size_t(1 + 2 * c + k)];
+            const int d = ch >= '0' && ch <= '9'   ? ch - '0'
+                          : ch >= 'a' && ch <= 'f' ? ch - 'a' + 10
+                          : ch >= 'A' && ch <= 'F' ? ch - 'A' + 10
+                                                   : -1;
+            if (d < 0) return std::nullopt;
+            v = v * 16 + d;
+        }
+        out[size_t(c)] = float(io::srgbToLinear(v / 255.0));
+    }
+    return out;
+}
+
+std::string linearToHex(const Rgb& c) {
+    char buf[8];
+    const auto code = [](float v) { return int(std::lround(io::linearToSrgb(double(v)) * 255.0)); };
+    std::snprintf(buf, sizeof buf, "#%02x%02x%02x", code(c[0]), code(c[1]), code(c[2]));
+    return buf;
+}
+
 void parseRegions(const nlohmann::json& regions, const std::string& where, Settings& s) {
     if (!regions.is_object())
         throw std::invalid_argument(where + "/regions: expected an object keyed by hierarchy path");
     s.regionFlags.clear();
+    s.regionColors.clear();
     for (const auto& [path, flags] : regions.items()) {
         const std::string at = where + "/regions/" + io::quoteForMessage(path);
         if (!flags.is_object()) throw std::invalid_argument(at + ": expected an object of flags");
         RegionFlagOverrides o;
+        bool anyFlag = false;
         for (const auto& [key, value] : flags.items()) {
+            if (key == "color") {
+                const std::optional<Rgb> c =
+                    value.is_string() ? hexToLinear(value.get<std::string>()) : std::nullopt;
+                if (!c) throw std::invalid_argument(at + "/color: expected \"#rrggbb\"");
+                s.regionColors[path] = *c;
+                continue;
+            }
+            anyFlag = true;
             const std::optional<RegionFlag> flag = regionFlagFromKey(key);
             if (!flag)
                 throw std::invalid_argument(at + "/" + key + ": unknown flag (known: " + regionFlagKeyList() +
-                                            ")");
+                                            ", color)");
             if (!value.is_boolean()) throw std::invalid_argument(at + "/" + key + ": expected true or false");
             o.*regionFlagInfo(*flag).field = value.get<bool>();
         }
-        s.regionFlags[path] = o;
+        // A colour-only entry sets no flags: it leaves no flag entry behind either.
+        if (anyFlag || !s.regionColors.count(path)) s.regionFlags[path] = o;
     }
 }
 
@@ -290,11 +331,19 @@ std::string presetToJson(const Settings& s) {
     // so they go straight onto the vector it is made of (linear, not quadratic, in the regions).
     auto& entries =
         static_cast<std::vector<std::pair<const std::string, Json>>&>(regions.get_ref<Json::object_t&>());
-    entries.reserve(s.regionFlags.size());
-    for (const auto& [path, o] : s.regionFlags) {
+    std::set<std::string> paths; // flags and colours, each path once, sorted
+    for (const auto& entry : s.regionFlags)
+        paths.insert(entry.first);
+    for (const auto& entry : s.regionColors)
+        paths.insert(entry.first);
+    entries.reserve(paths.size());
+    for (const std::string& path : paths) {
         Json flags = Json::object();
-        for (const RegionFlagInfo& f : kRegionFlagInfo)
-            if (o.*f.field) flags[std::string(f.key)] = *(o.*f.field);
+        if (const auto it = s.regionFlags.find(path); it != s.regionFlags.end())
+            for (const RegionFlagInfo& f : kRegionFlagInfo)
+                if (it->second.*f.field) flags[std::string(f.key)] = *(it->second.*f.field);
+        if (const auto it = s.regionColors.find(path); it != s.regionColors.end())
+            flags["color"] = linearToHex(it->second);
         entries.emplace_back(path, std::move(flags));
     }
     j["regions"] = std::move(regions);

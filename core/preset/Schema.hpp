@@ -20,6 +20,7 @@ enum class ShadingMode { SEMSHADE_SHADING_MODES(SEMSHADE_X_ENUMERATOR) };
 enum class ToneMapping { SEMSHADE_TONE_MAPS(SEMSHADE_X_ENUMERATOR) };
 enum class Quality { SEMSHADE_QUALITY_LEVELS(SEMSHADE_X_ENUMERATOR) };
 enum class RegionFlag { SEMSHADE_REGION_FLAGS(SEMSHADE_X_ENUMERATOR) };
+enum class ColorScheme { SEMSHADE_COLOR_SCHEMES(SEMSHADE_X_ENUMERATOR) };
 #undef SEMSHADE_X_ENUMERATOR
 
 #define SEMSHADE_X_AGREES(E, PREFIX, e, K)                                                                   \
@@ -37,6 +38,7 @@ SEMSHADE_TONE_MAPS(SEMSHADE_X_TONE_AGREES)
 inline constexpr std::string_view kShadingModeNames[] = {SEMSHADE_SHADING_MODES(SEMSHADE_X_NAME_3)};
 inline constexpr std::string_view kToneMappingNames[] = {SEMSHADE_TONE_MAPS(SEMSHADE_X_NAME_3)};
 inline constexpr std::string_view kQualityNames[] = {SEMSHADE_QUALITY_LEVELS(SEMSHADE_X_NAME_2)};
+inline constexpr std::string_view kColorSchemeNames[] = {SEMSHADE_COLOR_SCHEMES(SEMSHADE_X_NAME_2)};
 #undef SEMSHADE_X_NAME_3
 #undef SEMSHADE_X_NAME_2
 
@@ -50,6 +52,9 @@ template <> constexpr std::span<const std::string_view> enumNames<ToneMapping>()
 }
 template <> constexpr std::span<const std::string_view> enumNames<Quality>() {
     return kQualityNames;
+}
+template <> constexpr std::span<const std::string_view> enumNames<ColorScheme>() {
+    return kColorSchemeNames;
 }
 
 template <class E> constexpr std::string_view enumName(E e) {
@@ -82,6 +87,16 @@ inline std::string shadingModeHelp() {
     out += (out.empty() ? "" : "; ") + std::string(name) + ": " + help;
     SEMSHADE_SHADING_MODES(SEMSHADE_X_MODE_HELP)
 #undef SEMSHADE_X_MODE_HELP
+    return out;
+}
+
+/// "scene: ...; hierarchy: ...", the color.scheme parameter's description.
+inline std::string colorSchemeHelp() {
+    std::string out;
+#define SEMSHADE_X_SCHEME_HELP(e, name, help)                                                                \
+    out += (out.empty() ? "" : "; ") + std::string(name) + ": " + help;
+    SEMSHADE_COLOR_SCHEMES(SEMSHADE_X_SCHEME_HELP)
+#undef SEMSHADE_X_SCHEME_HELP
     return out;
 }
 

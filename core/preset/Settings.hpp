@@ -4,7 +4,7 @@
 // (a test checks it).
 #pragma once
 
-#include "preset/Schema.hpp" // ShadingMode, ToneMapping, Quality, RegionFlagOverrides
+#include "preset/Schema.hpp" // ShadingMode, ToneMapping, Quality, ColorScheme, RegionFlagOverrides
 
 #include <array>
 #include <cmath>
@@ -122,6 +122,13 @@ struct Settings {
     float exposure = 0.0f; ///< stops
     ToneMapping toneMapping = ToneMapping::Aces;
     Rgb backgroundColor{0.02f, 0.02f, 0.025f};
+
+    // Colours (core/scene/ColorSchemes.hpp): the scheme, the uniform scheme's colour (linear
+    // RGB), and per-region colours keyed by hierarchy path, inherited by children like the
+    // flags (linear RGB; presets write them "#rrggbb" under "regions").
+    ColorScheme colorScheme = ColorScheme::Scene;
+    Rgb uniformColor{0.70f, 0.62f, 0.50f};
+    std::map<std::string, Rgb> regionColors;
 
     // Per-region flags keyed by hierarchy path ("virion/capsid").
     std::map<std::string, RegionFlagOverrides> regionFlags;

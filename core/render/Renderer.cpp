@@ -3,6 +3,7 @@
 
 #include "render/Aovs.hpp"
 #include "render/FrameNodes.hpp"
+#include "scene/ColorSchemes.hpp"
 #include "shared/frame_layout.h"
 
 #include <algorithm>
@@ -56,8 +57,30 @@ void Renderer::setSettings(const Settings& s) {
         }
     nodes_->gbufferPass().setInstanceFilter(std::move(shown));
     levels_ = std::move(levels);
+    updateColors(s);
     if (!sameImage(s, settings_)) acc_.valid = false; // any change of the image restarts refinement
     settings_ = s;
+}
+
+void Renderer::updateColors(const Settings& s) {
+    std::vector<std::string> unknown;
+    std::vector<std::optional<PackedColor>> regionColors = resolveRegionColors(scene_, s, &unknown);
+    unknownColorPaths_ = std::move(unknown);
+    // Per-atom colours of the whole scene take a while: only when the colours change.
+    const bool same = colorsAssigned_ && regionColors == regionColors_ &&
+                      s.colorScheme == settings_.colorScheme && s.uniformColor == settings_.uniformColor;
+    if (same) return;
+    GBufferPass& g = nodes_->gbufferPass();
+    SceneColors colors = assignColors(scene_, s, regionColors);
+    g.setAtomColors(std::move(colors.atomColors));
+    g.setInstanceColors(std::move(colors.instanceColors));
+    multiscale_.reset();
+    if (s.colorScheme == ColorScheme::Multiscale)
+        multiscale_ = std::make_unique<MultiscaleColors>(scene_, regionColors);
+    else
+        g.setAtomShade(0.0f);
+    regionColors_ = std::move(regionColors);
+    colorsAssigned_ = true;
 }
 
 FrameStats Renderer::render(const Camera& camera, const FrameSize& size, const std::vector<std::string>& aovs,
@@ -187,6 +210,12 @@ FrameStats Renderer::renderFrame(const Camera& camera, const FrameSize& size,
     lod.pixels = s.lodPixels;
     lod.forceLevel = lodForceLevel_;
     nodes_->gbufferPass().setLod(lod);
+    if (multiscale_) {
+        // The multiscale colours follow the levels in view, blended by the same t.
+        multiscale_->instanceColors(stats.levels, frameColors_);
+        nodes_->gbufferPass().setInstanceColors(frameColors_);
+        nodes_->gbufferPass().setAtomShade(MultiscaleColors::atomWeight(stats.levels, levels_->atomLevel()));
+    }
 
     graph_.reset(size);
     nodes_->declare(graph_, f);

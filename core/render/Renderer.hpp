@@ -9,11 +9,13 @@
 #include "io/Srgb.hpp"
 #include "passes/GBufferPass.hpp"
 #include "preset/Settings.hpp"
+#include "scene/MultiscaleColors.hpp"
 #include "scene/RegionLevels.hpp"
 #include "shared/view.h"
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -66,6 +68,9 @@ class Renderer {
     void setSettings(const Settings& settings);
     const Settings& settings() const { return settings_; }
     const std::vector<std::string>& unknownRegionPaths() const { return unknownPaths_; }
+    /// Paths of region colours (Settings::regionColors) that name no node; their colours are
+    /// not used (the CLI refuses them).
+    const std::vector<std::string>& unknownColorPaths() const { return unknownColorPaths_; }
     const RegionLevels& levels() const { return *levels_; }
 
     /// Renders what `aovs` (names from aovNames()) and the final image need; culls the rest.
@@ -106,6 +111,8 @@ class Renderer {
     size_t deviceBytes() const { return graph_.heldBytes(); }
 
   private:
+    /// Region colours, the scheme's colours for the G-buffer, the multiscale tables.
+    void updateColors(const Settings& settings);
     /// accumulate: frame `frameIndex` of the running estimate (see refine()).
     FrameStats renderFrame(const Camera& camera, const FrameSize& size, const std::vector<std::string>& aovs,
                            uint32_t frameIndex, bool accumulate,
@@ -119,6 +126,13 @@ class Renderer {
     std::unique_ptr<RegionLevels> levels_;
     std::vector<uint32_t> nodeFlags_;
     std::vector<std::string> unknownPaths_;
+    // Colours: per-node region colours, the multiscale tables (multiscale scheme only) and
+    // the per-instance colours they give a frame.
+    std::vector<std::optional<PackedColor>> regionColors_;
+    std::vector<std::string> unknownColorPaths_;
+    bool colorsAssigned_ = false;
+    std::unique_ptr<MultiscaleColors> multiscale_;
+    std::vector<PackedColor> frameColors_;
     int lodForceLevel_ = -1;
     std::unique_ptr<FrameNodes> nodes_;
     FrameGraph graph_;

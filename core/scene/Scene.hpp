@@ -19,9 +19,10 @@ constexpr PackedColor packColor(uint8_t r, uint8_t g, uint8_t b, uint8_t a = 255
 
 struct MoleculeTemplate {
     std::string name;
-    std::vector<glm::vec4> atoms;      ///< local position (Å) in xyz, radius (Å) in w
-    std::vector<PackedColor> colors;   ///< one per atom
-    std::vector<std::string> elements; ///< one per atom, may be empty
+    std::vector<glm::vec4> atoms;          ///< local position (Å) in xyz, radius (Å) in w
+    std::vector<PackedColor> colors;       ///< one per atom
+    std::vector<std::string> elements;     ///< one per atom, may be empty
+    std::vector<std::string> residueNames; ///< one per atom (e.g. "ALA", "HOH"), may be empty
 
     // Bounding sphere in template-local coordinates, kept by computeBounds().
     glm::vec3 boundsCentre{0.0f};

@@ -166,6 +166,7 @@ struct Builder {
                 t.atoms.push_back(glm::vec4(0.0f, 0.0f, 0.0f, gemmi::vdw_radius(el)));
                 t.colors.push_back(colour);
                 t.elements.push_back(a.element.name());
+                t.residueNames.push_back(r.name);
             }
         }
         const glm::dvec3 origin = positions.empty() ? glm::dvec3(0.0) : sum / double(positions.size());
@@ -433,6 +434,7 @@ MoleculeTemplate importStructureTemplate(const std::string& path, const std::str
             out.atoms.push_back(t.atoms[i]);
             out.colors.push_back(t.colors[i]);
             out.elements.push_back(t.elements[i]);
+            out.residueNames.push_back(t.residueNames[i]);
         }
     }
     for (const std::string& c : chains)

@@ -52,9 +52,7 @@ void checkParameter(const ParamDef& def, const Settings& s) {
     case ParamKind::Bool:
         return;
     case ParamKind::Enum: {
-        const int v = std::holds_alternative<FieldAccess<ShadingMode>>(def.field)
-                          ? int(def.read<ShadingMode>(s))
-                          : int(def.read<ToneMapping>(s));
+        const int v = def.enumIndex(s);
         if (v < 0 || size_t(v) >= def.enumNames.size())
             fail(def, std::to_string(v) + " is not one of " + def.rangeText());
         return;

@@ -59,7 +59,11 @@ typedef struct {
     ss_float sliceDepth; /* depth extent of one slice */
     ss_float invSliceDepth;
     ss_uint chunks; /* work-items of the transform and fill kernels */
+    /* Multiscale colours at the atom level: weight w of each atom's Oklab scale s on its
+     * instance's colour (factor 1 + w (s - 1)); 0 leaves every colour as it is. */
+    ss_float atomShadeWeight;
+    ss_uint pad[3];
 } SemshadeGBufferParams;
-SEMSHADE_STATIC_ASSERT(sizeof(SemshadeGBufferParams) == 64, "GBufferParams layout");
+SEMSHADE_STATIC_ASSERT(sizeof(SemshadeGBufferParams) == 80, "GBufferParams layout");
 
 #endif

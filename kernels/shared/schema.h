@@ -29,6 +29,19 @@
     X(Reinhard, REINHARD, "reinhard")                                                                        \
     X(Linear, LINEAR, "linear")
 
+/* Colour schemes (host only: core/scene/ColorSchemes.cpp), in enum order:
+ * X(Enumerator, "preset name", "help"). `scene` keeps the colours the scene carries. */
+#define SEMSHADE_COLOR_SCHEMES(X)                                                                            \
+    X(Scene, "scene", "the scene's own colours (structure files: by chain)")                                 \
+    X(Hierarchy, "hierarchy", "a Goodsell-like pastel per compartment")                                      \
+    X(Chain, "chain", "a colour-blind-safe colour per molecule template (a structure file's chain)")         \
+    X(Entity, "entity", "a colour-blind-safe colour per depth-1 compartment (a structure file's entity)")    \
+    X(Element, "element", "CPK/Jmol colours by element")                                                     \
+    X(Residue, "residue", "by residue class (hydrophobic, polar, acidic, basic, purine, pyrimidine, water)") \
+    X(Uniform, "uniform", "every atom color.uniform (--color)")                                              \
+    X(Multiscale, "multiscale",                                                                              \
+      "Chameleon: hue from the coarse level, lightness and chroma split among the children as you zoom")
+
 /* Quality levels (host only), in enum order, with what applyQuality sets:
  * X(Enumerator, "name", samples, bounceSamples, shadowSteps, occlusionBlur, bounceBlur, shadowBlur).
  * Chosen from `semshade bench accuracy` at 640x360 on the idle machine (README "Accuracy"):

@@ -30,3 +30,7 @@ ln -s "$IN/loop-b.json" "$IN/loop-a.json"
 ln -s "$IN/loop-a.json" "$IN/loop-b.json"
 python3 -c "print('{\"version\":1,\"occlusion\":{\"near_radius\":[' + ','.join(['1'] * 100000) + ']}}')" >"$IN/long.json"
 printf '{"version":1,"compartments":[{"name":"a"}],"templates":[{"name":"t","spheres":[[0,0,0,1]]}],"instances":[{"template":"t","compartment":"a","position":[1e308,0,0]}]}' >"$IN/far.json"
+# Colour schemes: an unknown scheme, a region colour that is no colour, one for no compartment.
+printf '{"version":1,"color":{"scheme":"rainbow"}}' >"$IN/bad-scheme.json"
+printf '{"version":1,"regions":{"virion":{"color":"orange"}}}' >"$IN/bad-region-color.json"
+printf '{"version":1,"regions":{"sphere/nowhere":{"color":"#ff8800"}}}' >"$IN/region-color-nowhere.json"
