@@ -54,7 +54,7 @@ TEST(ColorSpace, RoundTripsAndPolarForm) {
         const color::Linear c{u(rng), u(rng), u(rng)};
         const color::Linear back = color::toLinear(color::toOklab(color::toOklch(color::toOklab(c))));
         for (int k = 0; k < 3; ++k)
-            EXPECT_NEAR(back[size_t(k)], c[size_t(k)], 1e-7);
+            EXPECT_NEAR(back[size_t(k)], c[size_t(k)], 1e-6); // the published 10-digit matrices
     }
     const color::Oklch p = color::toOklch(color::Oklab{0.5, 0.0, 0.1});
     EXPECT_NEAR(p.C, 0.1, 1e-15);
@@ -305,11 +305,11 @@ TEST(MultiscaleColors, GBufferScalesEachAtomOfTheInstanceColour) {
     Settings s;
     s.colorScheme = ColorScheme::Multiscale;
     s.levels = {2, 3}; // molecules, atoms
-    s.thresholds = {100.0f, 40.0f};
+    s.thresholds = {60.0f, 20.0f};
     s.mode = ShadingMode::Flat;
     r.setSettings(s);
     CameraSpec spec;
-    spec.distance = 70.0; // t = 0.5
+    spec.distance = 40.0; // t = 0.5
     const Camera cam = makeCamera(scene, spec, 160, 48);
     const FrameStats st = r.render(cam, FrameSize::of(160, 48), {"albedo", "id"});
     ASSERT_EQ(st.levels.levelK1, 3);
@@ -320,7 +320,7 @@ TEST(MultiscaleColors, GBufferScalesEachAtomOfTheInstanceColour) {
     std::vector<PackedColor> instanceColour;
     m.instanceColors(st.levels, instanceColour);
     const io::Image albedo = r.readAov("albedo"), id = r.readAov("id");
-    int checked = 0, carbonOxygen = 0;
+    int checked = 0, oxygen = 0;
     for (size_t p = 0; p < id.pixelCount(); ++p) {
         const uint32_t inst = id.uints[2 * p], atom = id.uints[2 * p + 1];
         if (inst == SEMSHADE_BACKGROUND) continue;
@@ -333,10 +333,10 @@ TEST(MultiscaleColors, GBufferScalesEachAtomOfTheInstanceColour) {
             EXPECT_NEAR(got, int(want >> (8 * ch) & 0xff), 1) << "pixel " << p << " channel " << ch;
         }
         ++checked;
-        if (inst == 0 || inst == 2) ++carbonOxygen;
+        if (scale != 1.0f) ++oxygen; // template 0's second atom: scaled, not just copied
     }
     EXPECT_GT(checked, 200);
-    EXPECT_GT(carbonOxygen, 50);
+    EXPECT_GT(oxygen, 30);
 }
 
 } // namespace

@@ -16,31 +16,39 @@ color::Oklch fromPacked(PackedColor c) {
 
 } // namespace
 
+namespace {
+constexpr double kRootChroma = 0.15;
+} // namespace
+
 color::Oklch MultiscaleColors::rootColor(int i) {
     // Hues far apart in Oklab (blue, orange, green, red, violet, yellow, teal, magenta), so
     // the first two compartments are the paper's Fig. 1 pair: blue plasma, orange virion.
     static constexpr std::array<double, 8> kHues = {255.0, 55.0, 145.0, 20.0, 305.0, 95.0, 200.0, 340.0};
     const int round = i / int(kHues.size());
-    color::Oklch c{round % 2 ? 0.64 : 0.74, 0.13, kHues[size_t(i) % kHues.size()]};
+    color::Oklch c{round % 2 ? 0.54 : 0.62, kRootChroma, kHues[size_t(i) % kHues.size()]};
     return color::clampChroma(c);
 }
 
 color::Oklch MultiscaleColors::childColor(const color::Oklch& parent, int i, int n) {
     if (n <= 1) return parent;
     // Even lightness steps over a span that grows with the number of children; the span is
-    // shifted (not squeezed) to stay within [kMinL, kMaxL] so no child goes black or white.
-    constexpr double kMinL = 0.42, kMaxL = 0.93;
+    // shifted (not squeezed) to stay within [kMinL, kMaxL], so that no child goes black or
+    // white however deep it lies (lit and tone-mapped, a cap of 0.93 washed the capsid's subtree out to
+    // white).
+    constexpr double kMinL = 0.38, kMaxL = 0.72;
     const double u = double(i) / double(n - 1) - 0.5; // -0.5 .. 0.5
-    const double span = std::min(0.18 + 0.02 * (n - 2), 0.40);
+    const double span = std::min(0.24 + 0.02 * (n - 2), 0.36);
     double lo = parent.L - 0.5 * span, hi = parent.L + 0.5 * span;
     if (lo < kMinL) hi += kMinL - lo, lo = kMinL;
     if (hi > kMaxL) lo -= hi - kMaxL, hi = kMaxL;
     lo = std::max(lo, kMinL);
     color::Oklch c = parent;
     c.L = lo + (u + 0.5) * (hi - lo);
-    // Darker children more saturated, lighter ones less (as watercolour washes are); with
-    // many children every other one is less saturated again, so neighbours in L differ twice.
-    c.C = parent.C * (1.0 - 0.7 * u) * (n > 3 && i % 2 ? 0.7 : 1.0);
+    // Darker children more saturated, lighter ones less (as watercolour washes are), about a
+    // chroma pulled halfway back to the roots' chroma each generation, so a deep child is neither
+    // grey nor garish; with many children every other one is less saturated again, so
+    // neighbours in lightness also differ in chroma.
+    c.C = (0.5 * parent.C + 0.5 * kRootChroma) * (1.0 - 0.8 * u) * (n > 3 && i % 2 ? 0.75 : 1.0);
     return color::clampChroma(c);
 }
 

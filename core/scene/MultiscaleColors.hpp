@@ -6,7 +6,7 @@
 // by the same t, linearly in Oklab, so colour and shading change together and never pop.
 //
 // A colour per region of every level number (RegionLevels' numbering):
-//   level 0        top-level compartment: its own hue (or its region colour), L 0.74, C 0.13
+//   level 0        top-level compartment: its own hue (or its region colour), L 0.62, C 0.15
 //   level d ≤ D    a compartment at depth d: a step of its parent's colour among the parent's
 //                  children (the parent's own molecules, if any, count as one more child);
 //                  a compartment shallower than d keeps its colour from the level it split at

@@ -14,18 +14,18 @@ namespace {
 using color::fromHex;
 
 constexpr std::array<PackedColor, 12> kPastels = {
-    fromHex(0xf2c894), // apricot
-    fromHex(0xa9c9e6), // sky
-    fromHex(0xc5dea2), // sage
-    fromHex(0xeea89e), // salmon
-    fromHex(0xd5c1e6), // lavender
-    fromHex(0xf4e29e), // butter
-    fromHex(0xa6d9cf), // seafoam
-    fromHex(0xe8b7cf), // rose
-    fromHex(0xd6c3a4), // sand
-    fromHex(0xb7c5ee), // periwinkle
-    fromHex(0xe6cfa0), // straw
-    fromHex(0xbfe0bc), // mint
+    fromHex(0xe8b27a), // apricot
+    fromHex(0x8fb6dd), // sky
+    fromHex(0xaacd84), // sage
+    fromHex(0xe58f84), // salmon
+    fromHex(0xbea6d9), // lavender
+    fromHex(0xe9cf74), // butter
+    fromHex(0x84c7ba), // seafoam
+    fromHex(0xdb9dbd), // rose
+    fromHex(0xc4ad88), // sand
+    fromHex(0x9aaee6), // periwinkle
+    fromHex(0xd6b97c), // straw
+    fromHex(0xa0d09b), // mint
 };
 
 constexpr std::array<PackedColor, 8> kOkabeIto = {

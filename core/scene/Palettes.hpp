@@ -10,7 +10,8 @@
 
 namespace semshade::palette {
 
-/// Soft, light, low-chroma colours in the manner of Goodsell's watercolours: compartments.
+/// Soft, low-chroma colours in the manner of Goodsell's watercolours: compartments. A step
+/// darker than paper-white pastels, which key, fill and back light together wash out to white.
 std::span<const PackedColor> pastels();
 /// Okabe & Ito (2008), "Color Universal Design": distinguishable with every common colour
 /// vision deficiency. Their black is replaced by a mid grey (an albedo of 0 shows no shading).
