@@ -2,7 +2,7 @@
 // fifth, V, hides the compartment's instances). A flag
 // set on the node itself is drawn bright; an inherited one dim (its value comes from the
 // parent). Clicking sets it here; right-click resets it to inherit. Selecting a row highlights
-// the compartment in the viewport.
+// the compartment in the viewport; right-clicking its name edits its region colour.
 #include "Panels.hpp"
 #include "StudioApp.hpp"
 #include "io/Srgb.hpp"
