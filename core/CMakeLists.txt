@@ -44,6 +44,7 @@ add_library(semshade_core STATIC
   passes/LabelRegionsPass.cpp
   passes/GBufferPass.cpp
   passes/OcclusionPass.cpp
+  passes/OutlinePass.cpp
   passes/ShadowMarchPass.cpp
   preset/ParameterRows.cpp
   preset/ParameterTable.cpp

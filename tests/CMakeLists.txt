@@ -12,6 +12,7 @@ add_executable(semshade_tests
   lod_test.cpp
   pipeline_test.cpp
   occlusion_test.cpp
+  outline_test.cpp
   output_set_test.cpp
   reference_test.cpp
   runtime_test.cpp

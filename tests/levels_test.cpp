@@ -115,7 +115,11 @@ TEST(Levels, FlagsInheritUnlessSetAndUnknownPathsAreReported) {
     const auto f = resolveRegionFlags(scene, s, &unknown);
     ASSERT_EQ(unknown.size(), 1u);
     EXPECT_EQ(unknown[0], "nowhere/else");
-    EXPECT_EQ(f[scene.findNode("plasma")], 31u); // every flag, visible included
+    EXPECT_EQ(f[scene.findNode("plasma")], 63u); // every flag, visible and outline included
+    s.regionFlags["virion"].outline = false; // outline inherits by path like the others
+    const auto g = resolveRegionFlags(scene, s);
+    EXPECT_FALSE(g[scene.findNode("virion/capsid/genome")] & SEMSHADE_FLAG_OUTLINE);
+    EXPECT_TRUE(g[scene.findNode("plasma")] & SEMSHADE_FLAG_OUTLINE);
     EXPECT_TRUE(f[scene.findNode("virion/envelope")] & SEMSHADE_FLAG_VISIBLE);
     EXPECT_FALSE(f[scene.findNode("virion")] & SEMSHADE_FLAG_CASTS_SHADOW);
     EXPECT_FALSE(f[scene.findNode("virion/envelope")] & SEMSHADE_FLAG_CASTS_SHADOW);

@@ -157,11 +157,11 @@ TEST(Schema, NamesAndKernelConstantsAgree) {
         EXPECT_EQ(regionFlagFromKey(f.key), f.flag);
     }
     EXPECT_EQ(all, uint32_t(SEMSHADE_ALL_REGION_FLAGS));
-    EXPECT_EQ(all, 31u);
+    EXPECT_EQ(all, 63u);
     EXPECT_EQ(keys.size(), std::size(kRegionFlagInfo));
     EXPECT_EQ(uint32_t(SEMSHADE_FLAG_CASTS_OCCLUSION), 8u); // label_regions packs regions on this bit
     EXPECT_EQ(regionFlagKeyList(),
-              "casts_occlusion, receives_occlusion, casts_shadow, receives_shadow, visible");
+              "casts_occlusion, receives_occlusion, casts_shadow, receives_shadow, visible, outline");
 }
 
 TEST(Schema, EveryParameterFieldHasItsKindsType) {

@@ -1,9 +1,9 @@
 // semshade experiment clutter-zoom: the paper's Fig. 5. The default scene rendered at the four
 // zoom stages of presets/hiv-zoom-{1..4}.json (their camera bookmarks stage1..4 span the depth
-// thresholds) with four looks — SSAO baseline, semantic SSDO, semantic SSDO + shadows and flat —
-// each measured with Feature Congestion (core/metrics). Writes into --out, all or none (committed
-// together after the last, io/OutputSet.hpp):
-//   zoomN-CONFIG.png        the 16 renders (the measured pixels: `semshade clutter` on a file
+// thresholds) with five looks — SSAO baseline, semantic SSDO, semantic SSDO + shadows, flat and
+// semantic SSDO + semantic outlines — each measured with Feature Congestion (core/metrics).
+// Writes into --out, all or none (committed together after the last, io/OutputSet.hpp):
+//   zoomN-CONFIG.png        the 20 renders (the measured pixels: `semshade clutter` on a file
 //                           gives the CSV's number)
 //   clutter-zoom.csv        zoom,distance,config,clutter,color,contrast,orientation,image
 //   clutter-zoom.md         a Markdown table, configurations × zoom levels
@@ -51,13 +51,16 @@ struct Config {
 };
 
 // The stage presets carry the camera, the thresholds and the radii; each configuration changes
-// only the shading mode and the shadow / bounce strengths, so the four looks differ in nothing
-// else. "semantic" keeps the stage's bounce (SSDO's colour bleeding) and drops the shadows.
+// only the shading mode, the shadow / bounce strengths and (the fifth, added after the paper's
+// four) the outlines, so the looks differ in nothing else. "semantic" keeps the stage's bounce
+// (SSDO's colour bleeding) and drops the shadows; "semantic-outlines" is "semantic" plus the
+// outline pass, so the pair measures what the lines alone add.
 constexpr Config kConfigs[] = {
     {"ssao", "SSAO baseline", "ssao-baseline"},
     {"semantic", "semantic SSDO", "semantic"},
     {"semantic-shadows", "semantic SSDO + shadows", "semantic-shadows"},
     {"flat", "flat (reference)", "flat"},
+    {"semantic-outlines", "semantic SSDO + outlines", "semantic-outlines"},
 };
 constexpr int kZoomLevels = 4;
 
@@ -335,9 +338,9 @@ Action addExperimentCommand(CLI::App& app) {
     auto o = std::make_shared<ExperimentOptions>();
     CLI::App* cmd = app.add_subcommand("experiment", "Reproduce an experiment of the paper");
     cmd->require_subcommand(1);
-    CLI::App* zoom = cmd->add_subcommand(
-        "clutter-zoom",
-        "Fig. 5: Feature Congestion of SSAO, semantic SSDO (+ shadows) and flat at four zoom levels");
+    CLI::App* zoom =
+        cmd->add_subcommand("clutter-zoom", "Fig. 5: Feature Congestion of SSAO, semantic SSDO (+ shadows, + "
+                                            "outlines) and flat at four zoom levels");
     zoom->add_option("--out", o->out, "Output directory (created)")->capture_default_str();
     const CLI::Validator side = numberIn(16, 8192, true);
     zoom->add_option("--width", o->width, "Render width in pixels")->check(side)->capture_default_str();

@@ -18,9 +18,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 LABELS = {"ssao": "SSAO baseline", "semantic": "semantic SSDO", "semantic-shadows": "semantic SSDO + shadows",
-          "flat": "flat (reference)"}
+          "flat": "flat (reference)", "semantic-outlines": "semantic SSDO + outlines"}
 STYLES = {"ssao": ("tab:red", "o", "-"), "semantic": ("tab:blue", "s", "-"),
-          "semantic-shadows": ("tab:green", "^", "-"), "flat": ("0.45", "d", "--")}
+          "semantic-shadows": ("tab:green", "^", "-"), "flat": ("0.45", "d", "--"),
+          "semantic-outlines": ("tab:purple", "v", "-")}
 
 
 def main(argv):

@@ -62,15 +62,16 @@ void CompositePass::run(const GBuffer& g, const Settings& s, const CompositeInpu
     P.mode = uint32_t(s.mode);
     P.toneMapping = uint32_t(s.toneMapping);
     P.inputs = (in.occlusion ? SEMSHADE_HAS_OCCLUSION : 0u) | (in.bounce ? SEMSHADE_HAS_BOUNCE : 0u) |
-               (in.shadow ? SEMSHADE_HAS_SHADOW : 0u);
+               (in.shadow ? SEMSHADE_HAS_SHADOW : 0u) | (in.fog ? SEMSHADE_HAS_FOG : 0u) |
+               (in.outline ? SEMSHADE_HAS_OUTLINE : 0u);
     P.plane = uint32_t(g.size.plane());
     if (!dummy_.get()) dummy_ = ctx_.createBuffer(16);
     ensureBuffer(ctx_, composite, 3 * g.size.plane() * 4);
     ensureBuffer(ctx_, display, g.size.plane() * 4);
     cl_kernel k = ctx_.kernel("composite.cl", "composite");
     cl::setArgs(k, P, g.normal, g.albedo, g.instanceId, in.occlusion ? *in.occlusion : dummy_,
-                in.bounce ? *in.bounce : dummy_, in.shadow ? *in.shadow : dummy_, srgbDecode_, srgbEncode_,
-                srgbBucket_, composite, display);
+                in.bounce ? *in.bounce : dummy_, in.shadow ? *in.shadow : dummy_, in.fog ? *in.fog : dummy_,
+                in.outline ? *in.outline : dummy_, srgbDecode_, srgbEncode_, srgbBucket_, composite, display);
     ctx_.launch(kName, k, {g.size.plane(), 1}, {64, 1}, 1);
 }
 

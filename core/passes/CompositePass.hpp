@@ -11,6 +11,8 @@ struct CompositeInputs {
     const cl::Buffer* occlusion = nullptr; ///< 4 planes, or nullptr when culled
     const cl::Buffer* bounce = nullptr;    ///< 3 planes, or nullptr
     const cl::Buffer* shadow = nullptr;    ///< 1 plane, or nullptr
+    const cl::Buffer* fog = nullptr;       ///< 1 plane (fog amount), or nullptr when fog is off
+    const cl::Buffer* outline = nullptr;   ///< 4 planes (premultiplied RGB, coverage), or nullptr
 };
 
 class CompositePass {

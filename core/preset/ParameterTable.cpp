@@ -165,7 +165,9 @@ bool ParamDef::fieldMatchesKind() const {
         return std::holds_alternative<FieldAccess<bool>>(field);
     case ParamKind::Enum:
         return std::holds_alternative<FieldAccess<ShadingMode>>(field) ||
-               std::holds_alternative<FieldAccess<ToneMapping>>(field);
+               std::holds_alternative<FieldAccess<ToneMapping>>(field) ||
+               std::holds_alternative<FieldAccess<FogMode>>(field) ||
+               std::holds_alternative<FieldAccess<FogUnits>>(field);
     case ParamKind::Color:
     case ParamKind::Direction:
         return std::holds_alternative<FieldAccess<Rgb>>(field);

@@ -22,9 +22,10 @@ template <class T> struct FieldAccess {
     const T& (*read)(const Settings&);
 };
 /// A parameter's field, one alternative per field type the table holds.
-using ParamField = std::variant<FieldAccess<float>, FieldAccess<int>, FieldAccess<bool>,
-                                FieldAccess<ShadingMode>, FieldAccess<ToneMapping>, FieldAccess<Rgb>,
-                                FieldAccess<std::vector<float>>, FieldAccess<std::vector<int>>>;
+using ParamField =
+    std::variant<FieldAccess<float>, FieldAccess<int>, FieldAccess<bool>, FieldAccess<ShadingMode>,
+                 FieldAccess<ToneMapping>, FieldAccess<FogMode>, FieldAccess<FogUnits>, FieldAccess<Rgb>,
+                 FieldAccess<std::vector<float>>, FieldAccess<std::vector<int>>>;
 
 struct ParamDef {
     std::string_view name; ///< JSON path, e.g. "occlusion.samples"

@@ -20,14 +20,19 @@ enum class ShadingMode { SEMSHADE_SHADING_MODES(SEMSHADE_X_ENUMERATOR) };
 enum class ToneMapping { SEMSHADE_TONE_MAPS(SEMSHADE_X_ENUMERATOR) };
 enum class Quality { SEMSHADE_QUALITY_LEVELS(SEMSHADE_X_ENUMERATOR) };
 enum class RegionFlag { SEMSHADE_REGION_FLAGS(SEMSHADE_X_ENUMERATOR) };
+enum class FogMode { SEMSHADE_FOG_MODES(SEMSHADE_X_ENUMERATOR) };
+enum class FogUnits { SEMSHADE_FOG_UNITS(SEMSHADE_X_ENUMERATOR) };
 #undef SEMSHADE_X_ENUMERATOR
 
 #define SEMSHADE_X_AGREES(E, PREFIX, e, K)                                                                   \
     static_assert(ss_uint(E::e) == PREFIX##K, #E "::" #e " must equal the kernels' " #PREFIX #K);
 #define SEMSHADE_X_MODE_AGREES(e, K, name, help) SEMSHADE_X_AGREES(ShadingMode, SEMSHADE_MODE_, e, K)
 #define SEMSHADE_X_TONE_AGREES(e, K, name) SEMSHADE_X_AGREES(ToneMapping, SEMSHADE_TONE_, e, K)
+#define SEMSHADE_X_FOG_AGREES(e, K, name) SEMSHADE_X_AGREES(FogMode, SEMSHADE_FOG_, e, K)
 SEMSHADE_SHADING_MODES(SEMSHADE_X_MODE_AGREES)
 SEMSHADE_TONE_MAPS(SEMSHADE_X_TONE_AGREES)
+SEMSHADE_FOG_MODES(SEMSHADE_X_FOG_AGREES)
+#undef SEMSHADE_X_FOG_AGREES
 #undef SEMSHADE_X_MODE_AGREES
 #undef SEMSHADE_X_TONE_AGREES
 #undef SEMSHADE_X_AGREES
@@ -37,6 +42,8 @@ SEMSHADE_TONE_MAPS(SEMSHADE_X_TONE_AGREES)
 inline constexpr std::string_view kShadingModeNames[] = {SEMSHADE_SHADING_MODES(SEMSHADE_X_NAME_3)};
 inline constexpr std::string_view kToneMappingNames[] = {SEMSHADE_TONE_MAPS(SEMSHADE_X_NAME_3)};
 inline constexpr std::string_view kQualityNames[] = {SEMSHADE_QUALITY_LEVELS(SEMSHADE_X_NAME_2)};
+inline constexpr std::string_view kFogModeNames[] = {SEMSHADE_FOG_MODES(SEMSHADE_X_NAME_3)};
+inline constexpr std::string_view kFogUnitNames[] = {SEMSHADE_FOG_UNITS(SEMSHADE_X_NAME_2)};
 #undef SEMSHADE_X_NAME_3
 #undef SEMSHADE_X_NAME_2
 
@@ -50,6 +57,12 @@ template <> constexpr std::span<const std::string_view> enumNames<ToneMapping>()
 }
 template <> constexpr std::span<const std::string_view> enumNames<Quality>() {
     return kQualityNames;
+}
+template <> constexpr std::span<const std::string_view> enumNames<FogMode>() {
+    return kFogModeNames;
+}
+template <> constexpr std::span<const std::string_view> enumNames<FogUnits>() {
+    return kFogUnitNames;
 }
 
 template <class E> constexpr std::string_view enumName(E e) {

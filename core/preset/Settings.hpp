@@ -36,6 +36,17 @@ struct LightSettings {
     }
 };
 
+/// One kind of outline line (kernels/outline.cl): width in pixels (times FrameSetup::pixelScale),
+/// colour (linear RGB), opacity, and depth fade: the opacity at the scene's far depth is
+/// (1 − depthFade) of that at its near depth, linear in between.
+struct OutlineLineSettings {
+    float width = 1.0f;
+    Rgb color{0.0f, 0.0f, 0.0f};
+    float opacity = 1.0f;
+    float depthFade = 0.0f;
+    bool operator==(const OutlineLineSettings&) const = default;
+};
+
 /// A saved view: the camera looks at the scene centre from `distance` Å along `viewDir`.
 /// A camera needs an up direction off its view direction: |view × up| / (|view| |up|) at least
 /// this (makeCamera and the preset reader use the same test).
@@ -117,6 +128,23 @@ struct Settings {
     LightSettings key{{-0.45f, 0.55f, -0.7f}, {1.0f, 0.97f, 0.92f}, 1.0f};
     LightSettings fill{{0.6f, 0.1f, -0.8f}, {0.85f, 0.9f, 1.0f}, 0.3f};
     LightSettings back{{0.1f, 0.45f, 0.9f}, {1.0f, 1.0f, 1.0f}, 0.4f};
+
+    // Semantic outlines, drawn on the far side of each edge (kernels/outline.cl): where the region
+    // of the active level changes (boundary, blended by the level t), where the molecule instance
+    // changes, and where depth jumps by more than outlineCreaseJump within the frame (crease).
+    bool outlineEnabled = false;
+    OutlineLineSettings outlineBoundary{2.0f, {0.0f, 0.0f, 0.0f}, 1.0f, 0.0f};
+    OutlineLineSettings outlineMolecule{1.0f, {0.0f, 0.0f, 0.0f}, 0.85f, 0.0f};
+    OutlineLineSettings outlineCrease{1.0f, {0.0f, 0.0f, 0.0f}, 0.6f, 0.0f};
+    float outlineCreaseJump = 10.0f; ///< Å
+    float outlineMinSize = 8.0f;     ///< px: smaller molecules draw no molecule lines or creases
+
+    // Depth cueing: surfaces fade toward the background colour with depth (kernels/fog.cl).
+    FogMode fogMode = FogMode::Off;
+    FogUnits fogUnits = FogUnits::Scene; ///< start/end: fractions of the scene's depth, or Å
+    float fogStart = 0.25f;
+    float fogEnd = 1.0f;
+    float fogStrength = 0.8f; ///< fog amount at (linear) or approaching (exponential) the end
 
     // Image.
     float exposure = 0.0f; ///< stops

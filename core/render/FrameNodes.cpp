@@ -47,12 +47,23 @@ EffectState effectState(const Settings& s, const std::vector<uint32_t>& nodeFlag
         e.shadow = "no region casts shadow";
     else if (!receivesShadow)
         e.shadow = "no region receives shadow";
+    const auto draws = [](const OutlineLineSettings& l) { return l.width > 0.0f && l.opacity > 0.0f; };
+    if (!s.outlineEnabled)
+        e.outline = "outline.enabled is false";
+    else if (!draws(s.outlineBoundary) && !draws(s.outlineMolecule) && !draws(s.outlineCrease))
+        e.outline = "every outline width or opacity is 0";
+    else if (!(any & SEMSHADE_FLAG_OUTLINE))
+        e.outline = "no region has the outline flag";
+    if (s.fogMode == FogMode::Off)
+        e.fog = "fog.mode is off";
+    else if (!(s.fogStrength > 0.0f))
+        e.fog = "fog.strength is 0";
     return e;
 }
 
 FrameNodes::FrameNodes(cl::Context& ctx)
     : ctx_(ctx), gbuffer_(ctx), regions_(ctx), occlusion_(ctx), bounce_(ctx), shadow_(ctx), blur_(ctx),
-      composite_(ctx) {}
+      outline_(ctx), fog_(ctx), composite_(ctx) {}
 
 const std::string& FrameNodes::idleReason(const FrameSetup& f, int effect) {
     return effect == 0 ? f.off.occlusion : effect == 1 ? f.off.bounce : f.off.shadow;
@@ -76,6 +87,8 @@ void FrameNodes::declare(FrameGraph& g, FrameSetup& f) {
     }
     for (int e = 0; e < int(kEffects.size()); ++e)
         declareBlur(g, f, e);
+    declareOutline(g, f);
+    declareFog(g, f);
     declareComposite(g, f);
 }
 
@@ -296,12 +309,60 @@ void FrameNodes::declareUpload(FrameGraph& g, FrameSetup& f, const std::string& 
         });
 }
 
+// --- outlines and fog: overlays the composite lays over the shaded image ----------------------
+
+void FrameNodes::declareOutline(FrameGraph& g, FrameSetup& f) {
+    auto id = std::make_shared<FrameGraph::Id>(-1);
+    g.addPass(
+        OutlinePass::kName,
+        [&, id](FrameGraph::Builder& b) {
+            for (const char* n : {"depth", "instance-id", "region", "region-next", "flags"})
+                b.read(n);
+            *id = b.create("outline", {Element::Float, 4, 1});
+        },
+        [this, &f = f, id](const FrameGraph::Resources& r) {
+            OutlineFrame of = sceneDepthRange(f.scene, f.camera);
+            of.pixelScale = f.pixelScale;
+            // The region sets of the selection, whatever the shading mode (outlines are semantic
+            // in every mode); the atom level draws no boundaries.
+            const int atom = f.levels.atomLevel();
+            of.boundaryK = f.selection.levelK != atom;
+            of.boundaryK1 = f.selection.twoLevels() && f.selection.levelK1 != atom;
+            of.t = f.selection.twoLevels() ? f.selection.t : 0.0f;
+            const GBuffer gbuffer = gbufferView(r, f.size);
+            const RegionBuffers regions = regionsView(r);
+            FrameInputs in{gbuffer, regions};
+            in.view = f.view;
+            cl::Buffer dst = r.share(*id);
+            outline_.prepare(f.scene);
+            outline_.run(in, OutlinePass::params(f.settings, of, f.size, f.view), dst);
+        },
+        f.off.outline);
+}
+
+void FrameNodes::declareFog(FrameGraph& g, FrameSetup& f) {
+    auto id = std::make_shared<FrameGraph::Id>(-1);
+    g.addPass(
+        FogPass::kName,
+        [&, id](FrameGraph::Builder& b) {
+            b.read("depth");
+            b.read("instance-id");
+            *id = b.create("fog", {Element::Float, 1, 1});
+        },
+        [this, &f = f, id](const FrameGraph::Resources& r) {
+            const OutlineFrame of = sceneDepthRange(f.scene, f.camera);
+            cl::Buffer dst = r.share(*id);
+            fog_.run(gbufferView(r, f.size), FogPass::params(f.settings, of, f.size), dst);
+        },
+        f.off.fog);
+}
+
 // --- composite ---------------------------------------------------------------------------------
 
 void FrameNodes::declareComposite(FrameGraph& g, FrameSetup& f) {
     struct Ids {
         std::array<FrameGraph::Id, 3> effect{-1, -1, -1};
-        FrameGraph::Id composite = -1, display = -1;
+        FrameGraph::Id fog = -1, outline = -1, composite = -1, display = -1;
     };
     auto ids = std::make_shared<Ids>();
     g.addPass(
@@ -317,6 +378,8 @@ void FrameNodes::declareComposite(FrameGraph& g, FrameSetup& f) {
                 else if (idleReason(f, e).empty())
                     ids->effect[size_t(e)] = b.read(name + "-blurred");
             }
+            if (f.off.fog.empty()) ids->fog = b.read("fog");
+            if (f.off.outline.empty()) ids->outline = b.read("outline");
             ids->composite = b.create("composite", {Element::Float, 3, 1});
             ids->display = b.create("display", {Element::Uint, 1, 1});
         },
@@ -328,6 +391,8 @@ void FrameNodes::declareComposite(FrameGraph& g, FrameSetup& f) {
             ci.occlusion = in[0];
             ci.bounce = in[1];
             ci.shadow = in[2];
+            if (ids->fog >= 0) ci.fog = &r[ids->fog];
+            if (ids->outline >= 0) ci.outline = &r[ids->outline];
             cl::Buffer composite = r.share(ids->composite), display = r.share(ids->display);
             composite_.run(gbufferView(r, f.size), f.settings, ci, composite, display);
         });

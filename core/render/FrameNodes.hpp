@@ -10,6 +10,7 @@
 //             <effect> (with Welford's M2 in visibility-m2 and shadow-m2)
 //   blurs:    <effect>-blurred (a forward of <effect> when the blur radius is 0), via a
 //             transient <effect>-blur-temp
+//   overlays: outline (4 planes: premultiplied line colour, coverage) and fog (1 plane: amount)
 //   composite: composite (linear HDR) and display (packed sRGB)
 #pragma once
 
@@ -21,6 +22,7 @@
 #include "passes/GBufferPass.hpp"
 #include "passes/LabelRegionsPass.hpp"
 #include "passes/OcclusionPass.hpp"
+#include "passes/OutlinePass.hpp"
 #include "passes/ShadowMarchPass.hpp"
 #include "preset/Settings.hpp"
 #include "scene/RegionLevels.hpp"
@@ -34,7 +36,7 @@ namespace semshade {
 
 /// Why each effect contributes nothing with the frame's settings (empty: it is on).
 struct EffectState {
-    std::string occlusion, bounce, shadow;
+    std::string occlusion, bounce, shadow, outline, fog;
 };
 EffectState effectState(const Settings& s, const std::vector<uint32_t>& nodeFlags);
 
@@ -56,6 +58,9 @@ struct FrameSetup {
     uint32_t frameIndex = 0;
     bool accumulate = false; ///< a refined frame: effects fold into persistent means
     bool reuse = false;      ///< refined frame > 0: the G-buffer and regions are still in place
+    /// Output pixels per frame pixel and axis: line widths are in output pixels, so a frame
+    /// rendered N× per axis for downsampling draws them N× wider (1 for a plain frame).
+    float pixelScale = 1.0f;
     EffectState off;
     /// Resources the caller provides as images (unpadded, interleaved): their producers are
     /// replaced by an upload (benches composite a reference's occlusion over the G-buffer).
@@ -94,6 +99,8 @@ class FrameNodes {
     void declareAccumulate(FrameGraph& g, FrameSetup& f, int effect);
     void declareBlur(FrameGraph& g, FrameSetup& f, int effect);
     void declareUpload(FrameGraph& g, FrameSetup& f, const std::string& name, int planes);
+    void declareOutline(FrameGraph& g, FrameSetup& f);
+    void declareFog(FrameGraph& g, FrameSetup& f);
     void declareComposite(FrameGraph& g, FrameSetup& f);
     void readGBuffer(FrameGraph::Builder& b);
     void readRegions(FrameGraph::Builder& b);
@@ -116,6 +123,8 @@ class FrameNodes {
     BouncePass bounce_;
     ShadowMarchPass shadow_;
     BilateralBlurPass blur_;
+    OutlinePass outline_;
+    FogPass fog_;
     CompositePass composite_;
     GBufferIds gb_{};
     RegionIds rg_{};

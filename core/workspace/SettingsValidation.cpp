@@ -52,9 +52,7 @@ void checkParameter(const ParamDef& def, const Settings& s) {
     case ParamKind::Bool:
         return;
     case ParamKind::Enum: {
-        const int v = std::holds_alternative<FieldAccess<ShadingMode>>(def.field)
-                          ? int(def.read<ShadingMode>(s))
-                          : int(def.read<ToneMapping>(s));
+        const int v = def.enumIndex(s);
         if (v < 0 || size_t(v) >= def.enumNames.size())
             fail(def, std::to_string(v) + " is not one of " + def.rangeText());
         return;
@@ -81,6 +79,10 @@ void checkParameter(const ParamDef& def, const Settings& s) {
 void validateParameters(const Settings& settings) {
     for (const ParamDef& def : parameterTable())
         checkParameter(def, settings);
+    // The one rule between two parameters: fog needs a depth range to fade over.
+    if (settings.fogMode != FogMode::Off && !(settings.fogEnd > settings.fogStart))
+        throw std::invalid_argument("fog.end: " + numberText(settings.fogEnd) +
+                                    " must be beyond fog.start (" + numberText(settings.fogStart) + ")");
 }
 
 std::unique_ptr<RegionLevels> validateSettings(const Scene& scene, const Settings& settings) {

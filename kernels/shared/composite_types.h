@@ -9,6 +9,8 @@
 #define SEMSHADE_HAS_OCCLUSION 1u
 #define SEMSHADE_HAS_BOUNCE 2u
 #define SEMSHADE_HAS_SHADOW 4u
+#define SEMSHADE_HAS_FOG 8u
+#define SEMSHADE_HAS_OUTLINE 16u
 
 typedef struct {
     ss_float direction[4]; /* view space, toward the light, normalised; w unused */

@@ -44,14 +44,16 @@
 
 /* Per-compartment flags, in preset and UI order: X(Enumerator, KERNEL_SUFFIX, field of
  * RegionFlagOverrides, "preset key", "UI label", "column label", bit). VISIBLE is host only:
- * GBufferPass draws no instance of a compartment without it, so it is never in a pixel's flags. */
+ * GBufferPass draws no instance of a compartment without it, so it is never in a pixel's flags.
+ * OUTLINE: the outline pass draws this region's silhouette and creases (kernels/outline.cl). */
 #define SEMSHADE_REGION_FLAGS(X)                                                                             \
     X(CastsOcclusion, CASTS_OCCLUSION, castsOcclusion, "casts_occlusion", "casts occlusion", "CO", 8u)       \
     X(ReceivesOcclusion, RECEIVES_OCCLUSION, receivesOcclusion, "receives_occlusion", "receives occlusion",  \
       "RO", 1u)                                                                                              \
     X(CastsShadow, CASTS_SHADOW, castsShadow, "casts_shadow", "casts shadow", "CS", 4u)                      \
     X(ReceivesShadow, RECEIVES_SHADOW, receivesShadow, "receives_shadow", "receives shadow", "RS", 2u)       \
-    X(Visible, VISIBLE, visible, "visible", "visible", "V", 16u)
+    X(Visible, VISIBLE, visible, "visible", "visible", "V", 16u)                                             \
+    X(Outline, OUTLINE, outline, "outline", "outline", "OL", 32u)
 
 #define SEMSHADE_X_MODE_CONSTANT(e, K, name, help) SEMSHADE_MODE_##K,
 SEMSHADE_CONSTANTS{SEMSHADE_SHADING_MODES(SEMSHADE_X_MODE_CONSTANT)};
@@ -69,6 +71,21 @@ SEMSHADE_CONSTANTS{SEMSHADE_REGION_FLAGS(SEMSHADE_X_FLAG_CONSTANT)};
 #define SEMSHADE_X_FLAG_OR(e, K, field, key, label, column, bit) | bit
 SEMSHADE_CONSTANTS{SEMSHADE_ALL_REGION_FLAGS = 0u SEMSHADE_REGION_FLAGS(SEMSHADE_X_FLAG_OR)};
 #undef SEMSHADE_X_FLAG_OR
+
+/* Depth cueing (fog) curves, in enum order: X(Enumerator, KERNEL_SUFFIX, "preset name"). */
+#define SEMSHADE_FOG_MODES(X)                                                                                \
+    X(Off, OFF, "off")                                                                                       \
+    X(Linear, LINEAR, "linear")                                                                              \
+    X(Exponential, EXPONENTIAL, "exponential")
+
+/* What fog.start and fog.end measure (host only): X(Enumerator, "preset name"). */
+#define SEMSHADE_FOG_UNITS(X)                                                                                \
+    X(Scene, "scene")                                                                                        \
+    X(Angstrom, "angstrom")
+
+#define SEMSHADE_X_FOG_CONSTANT(e, K, name) SEMSHADE_FOG_##K,
+SEMSHADE_CONSTANTS{SEMSHADE_FOG_MODES(SEMSHADE_X_FOG_CONSTANT)};
+#undef SEMSHADE_X_FOG_CONSTANT
 
 /* Scene-spec parameters (host only: core/scene/BuiltinScenes.cpp), per kind of scene, in the
  * order `--scene` help lists them: X(SceneRequest kind, "key", "value name", min, max, "help"); the value
