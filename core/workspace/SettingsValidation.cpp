@@ -79,10 +79,6 @@ void checkParameter(const ParamDef& def, const Settings& s) {
 void validateParameters(const Settings& settings) {
     for (const ParamDef& def : parameterTable())
         checkParameter(def, settings);
-    // The one rule between two parameters: fog needs a depth range to fade over.
-    if (settings.fogMode != FogMode::Off && !(settings.fogEnd > settings.fogStart))
-        throw std::invalid_argument("fog.end: " + numberText(settings.fogEnd) +
-                                    " must be beyond fog.start (" + numberText(settings.fogStart) + ")");
 }
 
 std::unique_ptr<RegionLevels> validateSettings(const Scene& scene, const Settings& settings) {
