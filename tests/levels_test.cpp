@@ -116,7 +116,7 @@ TEST(Levels, FlagsInheritUnlessSetAndUnknownPathsAreReported) {
     ASSERT_EQ(unknown.size(), 1u);
     EXPECT_EQ(unknown[0], "nowhere/else");
     EXPECT_EQ(f[scene.findNode("plasma")], 63u); // every flag, visible and outline included
-    s.regionFlags["virion"].outline = false; // outline inherits by path like the others
+    s.regionFlags["virion"].outline = false;     // outline inherits by path like the others
     const auto g = resolveRegionFlags(scene, s);
     EXPECT_FALSE(g[scene.findNode("virion/capsid/genome")] & SEMSHADE_FLAG_OUTLINE);
     EXPECT_TRUE(g[scene.findNode("plasma")] & SEMSHADE_FLAG_OUTLINE);

@@ -106,7 +106,8 @@ void drawHierarchyPanel(StudioApp& app) {
     const ImGuiTableFlags tf = ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV |
                                ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingFixedFit;
     const float h = ImGui::GetContentRegionAvail().y - (app.ws().unknownRegionPaths().empty() ? 0.0f : 80.0f);
-    if (ImGui::BeginTable("##hierarchy", 3 + int(std::size(kRegionFlags)), tf, ImVec2(0, std::max(h, 60.0f)))) {
+    if (ImGui::BeginTable("##hierarchy", 3 + int(std::size(kRegionFlags)), tf,
+                          ImVec2(0, std::max(h, 60.0f)))) {
         ImGui::TableSetupScrollFreeze(0, 1);
         ImGui::TableSetupColumn("compartment", ImGuiTableColumnFlags_WidthStretch);
         ImGui::TableSetupColumn("n");
