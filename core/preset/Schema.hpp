@@ -21,14 +21,19 @@ enum class ToneMapping { SEMSHADE_TONE_MAPS(SEMSHADE_X_ENUMERATOR) };
 enum class Quality { SEMSHADE_QUALITY_LEVELS(SEMSHADE_X_ENUMERATOR) };
 enum class RegionFlag { SEMSHADE_REGION_FLAGS(SEMSHADE_X_ENUMERATOR) };
 enum class ColorScheme { SEMSHADE_COLOR_SCHEMES(SEMSHADE_X_ENUMERATOR) };
+enum class FogMode { SEMSHADE_FOG_MODES(SEMSHADE_X_ENUMERATOR) };
+enum class FogUnits { SEMSHADE_FOG_UNITS(SEMSHADE_X_ENUMERATOR) };
 #undef SEMSHADE_X_ENUMERATOR
 
 #define SEMSHADE_X_AGREES(E, PREFIX, e, K)                                                                   \
     static_assert(ss_uint(E::e) == PREFIX##K, #E "::" #e " must equal the kernels' " #PREFIX #K);
 #define SEMSHADE_X_MODE_AGREES(e, K, name, help) SEMSHADE_X_AGREES(ShadingMode, SEMSHADE_MODE_, e, K)
 #define SEMSHADE_X_TONE_AGREES(e, K, name) SEMSHADE_X_AGREES(ToneMapping, SEMSHADE_TONE_, e, K)
+#define SEMSHADE_X_FOG_AGREES(e, K, name) SEMSHADE_X_AGREES(FogMode, SEMSHADE_FOG_, e, K)
 SEMSHADE_SHADING_MODES(SEMSHADE_X_MODE_AGREES)
 SEMSHADE_TONE_MAPS(SEMSHADE_X_TONE_AGREES)
+SEMSHADE_FOG_MODES(SEMSHADE_X_FOG_AGREES)
+#undef SEMSHADE_X_FOG_AGREES
 #undef SEMSHADE_X_MODE_AGREES
 #undef SEMSHADE_X_TONE_AGREES
 #undef SEMSHADE_X_AGREES
@@ -39,6 +44,8 @@ inline constexpr std::string_view kShadingModeNames[] = {SEMSHADE_SHADING_MODES(
 inline constexpr std::string_view kToneMappingNames[] = {SEMSHADE_TONE_MAPS(SEMSHADE_X_NAME_3)};
 inline constexpr std::string_view kQualityNames[] = {SEMSHADE_QUALITY_LEVELS(SEMSHADE_X_NAME_2)};
 inline constexpr std::string_view kColorSchemeNames[] = {SEMSHADE_COLOR_SCHEMES(SEMSHADE_X_NAME_2)};
+inline constexpr std::string_view kFogModeNames[] = {SEMSHADE_FOG_MODES(SEMSHADE_X_NAME_3)};
+inline constexpr std::string_view kFogUnitNames[] = {SEMSHADE_FOG_UNITS(SEMSHADE_X_NAME_2)};
 #undef SEMSHADE_X_NAME_3
 #undef SEMSHADE_X_NAME_2
 
@@ -55,6 +62,12 @@ template <> constexpr std::span<const std::string_view> enumNames<Quality>() {
 }
 template <> constexpr std::span<const std::string_view> enumNames<ColorScheme>() {
     return kColorSchemeNames;
+}
+template <> constexpr std::span<const std::string_view> enumNames<FogMode>() {
+    return kFogModeNames;
+}
+template <> constexpr std::span<const std::string_view> enumNames<FogUnits>() {
+    return kFogUnitNames;
 }
 
 template <class E> constexpr std::string_view enumName(E e) {
