@@ -69,6 +69,7 @@ add_library(semshade_core STATIC
   scene/Scene.cpp
   scene/SceneFile.cpp
   scene/StructureImport.cpp
+  scene/StructureSelections.cpp
   workspace/Autosave.cpp
   workspace/EditHistory.cpp
   workspace/FrameOutput.cpp

@@ -19,6 +19,7 @@ add_executable(semshade_tests
   schema_test.cpp
   shadow_test.cpp
   structure_test.cpp
+  structure_levels_test.cpp
   fuzz_replay_test.cpp
   image_input_test.cpp
   input_limits_test.cpp

@@ -15,6 +15,7 @@
 #include <gemmi/polyheur.hpp>
 #include <gtest/gtest.h>
 #include <iostream>
+#include <map>
 #include <set>
 #include <unistd.h>
 #include <zlib.h>
@@ -66,6 +67,13 @@ std::string writeText(const std::string& name, const std::string& text) {
     return p.string();
 }
 
+/// Every atom gemmi reports (the default hides waters and hydrogens: structure_levels_test).
+StructureImportOptions allAtoms() {
+    StructureImportOptions o;
+    o.hideWaterAndHydrogens = false;
+    return o;
+}
+
 glm::dvec3 worldAtom(const Scene& s, const Instance& inst, size_t atom) {
     return inst.position + inst.rotation * glm::dvec3(glm::vec3(s.templates[inst.templateIndex].atoms[atom]));
 }
@@ -92,7 +100,7 @@ void checkAgainstGemmi(const std::string& path) {
     ASSERT_FALSE(st.models.empty());
     const gemmi::Model& model = st.models[0];
     const size_t atoms = gemmiAtoms(model);
-    const Scene s = importStructure(path);
+    const Scene s = importStructure(path, allAtoms());
     std::cout << "[ structure ] " << path << ": gemmi " << model.chains.size() << " chains, " << atoms
               << " atoms, " << st.models.size() << " models; semshade " << s.templates.size()
               << " templates, " << s.instances.size() << " instances, " << s.atomCount() << " atoms\n";
@@ -106,7 +114,7 @@ void checkAgainstGemmi(const std::string& path) {
     gemmi::Structure withEntities = gemmiRead(path);
     gemmi::setup_entities(withEntities);
     std::set<std::string> entityNames;
-    std::vector<std::string> expectedNode;
+    std::vector<std::string> expectedNode; // gemmi's entity per chain (the node names are descriptions)
     for (const gemmi::Chain& chain : withEntities.models[0].chains) {
         gemmi::ConstResidueSpan span = chain.get_polymer();
         if (!span)
@@ -127,10 +135,15 @@ void checkAgainstGemmi(const std::string& path) {
         EXPECT_EQ(s.nodes[n].depth, 1);
     }
     std::set<PackedColor> firstColours;
+    std::map<std::string, uint32_t> nodeOfEntity;
+    std::set<uint32_t> nodesUsed;
     for (size_t c = 0; c < model.chains.size(); ++c) {
         const gemmi::Chain& chain = model.chains[c];
         const Instance& inst = s.instances[c];
-        EXPECT_EQ(s.nodes[inst.node].name, expectedNode[c]) << "chain " << chain.name;
+        // One node per gemmi entity, one entity per node.
+        const auto [it, added] = nodeOfEntity.emplace(expectedNode[c], inst.node);
+        EXPECT_EQ(it->second, inst.node) << "chain " << chain.name;
+        if (added) EXPECT_TRUE(nodesUsed.insert(inst.node).second) << "chain " << chain.name;
         EXPECT_EQ(inst.templateIndex, c);
         const MoleculeTemplate& t = s.templates[c];
         EXPECT_EQ(t.name, st.name + "/" + chain.name);
@@ -147,6 +160,7 @@ void checkAgainstGemmi(const std::string& path) {
                     gemmi::vdw_radius(a.element.elem == gemmi::El::D ? gemmi::El::H : a.element.elem);
                 EXPECT_FLOAT_EQ(t.atoms[i].w, r);
                 EXPECT_EQ(t.colors[i], t.colors[0]); // one colour per chain
+                if (i > 0) EXPECT_LE(t.residueOfAtom[i - 1], t.residueOfAtom[i]);
                 ++i;
             }
         EXPECT_EQ(i, t.atoms.size());
@@ -162,18 +176,20 @@ TEST(StructureImport, DebianPdbAndMmcifFilesMatchGemmiCounts) {
 
 TEST(StructureImport, KnownCountsOf1ubq) {
     ASSERT_TRUE(fs::exists(k1ubq)) << k1ubq;
-    const Scene s = importStructure(k1ubq);
+    const Scene s = importStructure(k1ubq, allAtoms());
     EXPECT_EQ(s.nodes[0].name, "1ubq"); // gemmi names PDB files after the file
     EXPECT_EQ(s.templates.size(), 1u);  // chain A (waters are in chain A too)
     EXPECT_EQ(s.atomCount(), 660u);     // 602 protein + 58 water oxygens
     EXPECT_EQ(s.templates[0].elements[0], "N");
-    EXPECT_FLOAT_EQ(s.templates[0].atoms[0].w, 1.55f); // Bondi N
-    EXPECT_FLOAT_EQ(s.templates[0].atoms[1].w, 1.70f); // Bondi C
+    EXPECT_FLOAT_EQ(s.templates[0].atoms[0].w, 1.55f);              // Bondi N
+    EXPECT_FLOAT_EQ(s.templates[0].atoms[1].w, 1.70f);              // Bondi C
+    EXPECT_EQ(s.templates[0].residueOfAtom.back(), 76u + 58u - 1u); // 76 residues, 58 waters
 }
 
 // Known entity layouts (from the files' SEQRES / _entity tables): 1tii's five B-pentamer chains
-// D-H share one entity, A and C are their own, the waters a fourth; 6yfy's four heavy and four
-// light chains are entities 1 and 2.
+// D-H share one entity, A and C are their own, the waters a fourth (COMPND names them all
+// "HEAT LABILE ENTEROTOXIN TYPE IIB"); 6yfy's four heavy and four light chains are entities 1
+// and 2 (their _entity.pdbx_description names them).
 TEST(StructureImport, EntitiesBecomeCompartmentsAboveChains) {
     for (const char* f : {k1tii, k6yfy, k1ubq})
         ASSERT_TRUE(fs::exists(f)) << f;
@@ -185,18 +201,19 @@ TEST(StructureImport, EntitiesBecomeCompartmentsAboveChains) {
             n += int(inst.node) == node;
         return n;
     };
-    const Scene tii = importStructure(k1tii);
+    const Scene tii = importStructure(k1tii, allAtoms());
     EXPECT_EQ(tii.nodes.size(), 5u);
-    EXPECT_EQ(count(tii, "1tii/entity D"), 5u);
-    EXPECT_EQ(count(tii, "1tii/entity A"), 1u);
-    EXPECT_EQ(count(tii, "1tii/entity C"), 1u);
+    const std::string toxin = "1tii/HEAT LABILE ENTEROTOXIN TYPE IIB";
+    EXPECT_EQ(count(tii, toxin), 5u);
+    EXPECT_EQ(count(tii, toxin + " (entity A)"), 1u);
+    EXPECT_EQ(count(tii, toxin + " (entity C)"), 1u);
     EXPECT_EQ(count(tii, "1tii/entity water"), 1u);
     const Scene yfy = importStructure(k6yfy);
-    EXPECT_EQ(count(yfy, "6YFY/entity 1"), 4u);
-    EXPECT_EQ(count(yfy, "6YFY/entity 2"), 4u);
-    const Scene ubq = importStructure(k1ubq); // waters share chain A with the protein
+    EXPECT_EQ(count(yfy, "6YFY/D-Arg4,Leu10-Teixobactin"), 4u);
+    EXPECT_EQ(count(yfy, "6YFY/Lipid II"), 4u);
+    const Scene ubq = importStructure(k1ubq, allAtoms()); // waters share chain A with the protein
     ASSERT_EQ(ubq.nodes.size(), 2u);
-    EXPECT_EQ(ubq.path(1), "1ubq/entity A");
+    EXPECT_EQ(ubq.path(1), "1ubq/UBIQUITIN");
 }
 
 TEST(StructureImport, GzippedFileReadsTheSame) {
@@ -219,7 +236,9 @@ TEST(StructureImport, ModelParameterPicksTheNthModel) {
     ASSERT_TRUE(fs::exists(k1d3z)) << k1d3z;
     const gemmi::Structure st = gemmiRead(k1d3z);
     ASSERT_GE(st.models.size(), 2u);
-    const Scene first = loadScene(k1d3z), second = loadScene(std::string(k1d3z) + "?model=2");
+    StructureImportOptions second2 = allAtoms();
+    second2.model = 2;
+    const Scene first = importStructure(k1d3z, allAtoms()), second = importStructure(k1d3z, second2);
     EXPECT_EQ(first.atomCount(), gemmiAtoms(st.models[0]));
     EXPECT_EQ(second.atomCount(), gemmiAtoms(st.models[1]));
     const glm::dvec3 a = worldAtom(first, first.instances[0], 0),
@@ -241,7 +260,7 @@ void checkAssembly(const std::string& path, int id) {
     ASSERT_NE(a, nullptr);
     const gemmi::Model expanded =
         gemmi::make_assembly(*a, st.models[0], gemmi::HowToNameCopiedChain::AddNumber, nullptr);
-    StructureImportOptions o;
+    StructureImportOptions o = allAtoms();
     o.assembly = id;
     const Scene s = importStructure(path, o);
     std::cout << "[ structure ] " << path << " assembly " << id << ": gemmi " << expanded.chains.size()
@@ -320,9 +339,10 @@ _pdbx_struct_oper_list.vector[3]
 
 TEST(StructureImport, MmcifAssemblyOperatorsBecomeInstancesSharingATemplate) {
     const std::string path = writeText("two.cif", kTwoCopies);
-    const Scene asu = loadScene(path);
+    const Scene asu = importStructure(path, allAtoms());
     EXPECT_EQ(asu.nodes[0].name, "TWO");
-    EXPECT_EQ(asu.atomCount(), 3u); // polymer + water, both in author chain A
+    EXPECT_EQ(asu.atomCount(), 3u);             // polymer + water, both in author chain A
+    EXPECT_EQ(loadScene(path).atomCount(), 2u); // the water hidden by default
     const Scene s = loadScene(path + "?assembly=1");
     ASSERT_EQ(s.templates.size(), 1u); // only subchain A (the GLY), shared by both copies
     ASSERT_EQ(s.instances.size(), 2u);

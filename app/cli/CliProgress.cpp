@@ -38,8 +38,8 @@ ProgressSink& progress() {
     return *sink;
 }
 
-Scene loadSceneReporting(const std::string& spec) {
-    Scene scene = loadScene(spec, &progress());
+Scene loadSceneReporting(const std::string& spec, const std::vector<StructureSelection>& selections) {
+    Scene scene = loadScene(spec, &progress(), selections);
     for (const std::string& w : scene.warnings)
         std::fprintf(stderr, "semshade: warning: %s\n", io::oneLine(w).c_str());
     return scene;

@@ -4,6 +4,7 @@
 
 #include "io/Progress.hpp"
 #include "scene/Scene.hpp"
+#include "scene/StructureSelections.hpp"
 
 #include <CLI/CLI.hpp>
 #include <string>
@@ -22,6 +23,6 @@ ProgressSink& progress();
 /// loadScene with progress(), then each of the scene's warnings (a recipe packed with
 /// ?partial=1 that placed fewer than it asked) as a "semshade: warning: ..." line on stderr,
 /// --quiet or not: a warning is a result, not progress.
-Scene loadSceneReporting(const std::string& spec);
+Scene loadSceneReporting(const std::string& spec, const std::vector<StructureSelection>& selections = {});
 
 } // namespace semshade::cli

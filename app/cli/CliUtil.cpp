@@ -201,6 +201,28 @@ void addStructureOptions(CLI::App& cmd, StructureFlags& f) {
                        "Structure files: " + std::string(sceneParamHelp(Kind::Structure, "assembly")) +
                            ", as SCENE?assembly=N")
             ->check(numberIn(0, 1'000'000, true));
+    f.cmd = &cmd;
+    f.hideOpt =
+        cmd.add_option("--hide", f.hide,
+                       "Structure files: hide the atoms of a gemmi selection (/model/chain/residues/atoms, "
+                       "e.g. /*/B, '(HOH)', [C]; or water, hydrogen); repeatable")
+            ->type_name("SEL");
+    f.showOpt =
+        cmd.add_option("--show", f.show,
+                       "Structure files: show a gemmi selection again (waters and hydrogens are hidden by "
+                       "default: --show water); later --hide/--show win")
+            ->type_name("SEL");
+}
+
+std::vector<StructureSelection> StructureFlags::selections() const {
+    std::vector<StructureSelection> out;
+    if (!cmd) return out;
+    size_t nextHide = 0, nextShow = 0;
+    for (const CLI::Option* o : cmd->parse_order()) {
+        if (o == hideOpt && nextHide < hide.size()) out.push_back({hide[nextHide++], false, "--hide"});
+        if (o == showOpt && nextShow < show.size()) out.push_back({show[nextShow++], true, "--show"});
+    }
+    return out;
 }
 
 std::string withStructureFlags(const std::string& scene, const StructureFlags& f) {

@@ -62,6 +62,12 @@ struct StructureFlags {
     int model = 1, assembly = 0;
     CLI::Option* modelOpt = nullptr;
     CLI::Option* assemblyOpt = nullptr;
+    std::vector<std::string> hide, show; ///< --hide SEL, --show SEL (gemmi selections)
+    CLI::Option* hideOpt = nullptr;
+    CLI::Option* showOpt = nullptr;
+    CLI::App* cmd = nullptr;
+    /// --hide and --show in command-line order (the last rule matching an atom decides).
+    std::vector<StructureSelection> selections() const;
 };
 void addStructureOptions(CLI::App& cmd, StructureFlags& flags);
 /// The scene spec with the given flags appended as parameters; throws std::invalid_argument

@@ -7,12 +7,17 @@
 //   bounds {min [x,y,z], max [x,y,z], centre [x,y,z], radius}   (Å),
 //   nodes [ {path, name, depth, parent (path or null), color "#rrggbb",
 //            templates, instances, atoms            (molecules held by this node itself),
-//            subtree {templates, instances, atoms}} (this node and all below it) ]
+//            subtree {templates, instances, atoms}} (this node and all below it) ],
+//   levels {framing_distance (Å, the default 1280x720 view), at_framing {k, k_plus_1, t},
+//           list [ {level, name, regions, used, threshold (Å, null where unused),
+//                   from, to (Å: the band where it takes part; from null = no limit)} ]}
 // `templates` counts distinct templates used. Counts are integers; lengths in Å.
 #include "CliProgress.hpp"
 #include "CliUtil.hpp"
 #include "Commands.hpp"
 #include "io/AtomicFile.hpp"
+#include "render/Camera.hpp"
+#include "scene/RegionLevels.hpp"
 #include "scene/SceneFile.hpp"
 #include "scene/SceneSource.hpp"
 
@@ -51,16 +56,85 @@ struct LoadedScene {
     double seconds = 0.0;
 };
 
-LoadedScene load(const std::string& spec) {
+LoadedScene load(const std::string& spec, const std::vector<StructureSelection>& selections) {
     const auto t0 = std::chrono::steady_clock::now();
-    LoadedScene l{loadSceneReporting(spec), 0.0};
+    LoadedScene l{loadSceneReporting(spec, selections), 0.0};
     l.scene.validate();
     l.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return l;
 }
 
-int runInfo(const std::string& spec, bool asJson) {
-    const LoadedScene loaded = load(spec);
+/// One semantic level as `info` shows it: where the derived thresholds use it.
+struct LevelRow {
+    int level = 0;
+    std::string name;
+    uint64_t regions = 0;
+    int used = -1;                                ///< position in RegionLevels::levels(), -1: left out
+    double threshold = 0.0, from = 0.0, to = 0.0; ///< from < 0: no upper limit
+};
+
+std::vector<LevelRow> levelRows(const RegionLevels& lv) {
+    std::vector<LevelRow> rows;
+    const auto& used = lv.levels();
+    const auto& th = lv.thresholds();
+    for (int l = 0; l < lv.levelCount(); ++l) {
+        LevelRow r{l, lv.levelName(l), lv.regionCount(l), -1, 0.0, 0.0, 0.0};
+        for (size_t i = 0; i < used.size(); ++i)
+            if (used[i] == l) {
+                r.used = int(i);
+                r.threshold = th[i];
+                r.from = i == 0 ? -1.0 : double(th[i - 1]);
+                r.to = i + 1 == used.size() ? 0.0 : double(th[i + 1]);
+            }
+        rows.push_back(r);
+    }
+    return rows;
+}
+
+void printLevels(const RegionLevels& lv, double framing) {
+    const LevelSelection at = lv.select(framing);
+    std::printf("\nsemantic levels (derived thresholds; the default view frames at %.1f Å: %s", framing,
+                lv.levelName(at.levelK).c_str());
+    if (at.twoLevels()) std::printf(" -> %s, t %.2f", lv.levelName(at.levelK1).c_str(), double(at.t));
+    std::printf(")\n%-6s %-22s %11s   %s\n", "level", "name", "regions", "distance band (Å)");
+    for (const LevelRow& r : levelRows(lv)) {
+        std::printf("%-6d %-22s %11s   ", r.level, r.name.c_str(), thousands(r.regions).c_str());
+        if (r.used < 0)
+            std::printf("left out (%s)\n",
+                        r.regions > 1 ? "not in levels.list" : "one region occludes nothing");
+        else if (r.from < 0)
+            std::printf("beyond %.1f, alone above %.1f\n", r.to, r.threshold);
+        else
+            std::printf("%.1f to %.1f, alone at %.1f\n", r.from, r.to, r.threshold);
+    }
+}
+
+nlohmann::ordered_json levelsJson(const RegionLevels& lv, double framing) {
+    const LevelSelection at = lv.select(framing);
+    nlohmann::ordered_json j;
+    j["framing_distance"] = framing;
+    j["at_framing"] = {{"k", lv.levelName(at.levelK)}, {"k_plus_1", lv.levelName(at.levelK1)}, {"t", at.t}};
+    auto list = nlohmann::ordered_json::array();
+    for (const LevelRow& r : levelRows(lv)) {
+        nlohmann::ordered_json e;
+        e["level"] = r.level;
+        e["name"] = r.name;
+        e["regions"] = r.regions;
+        e["used"] = r.used >= 0;
+        const auto num = [&](double v) {
+            return r.used < 0 || v < 0 ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(v);
+        };
+        e["threshold"] = num(r.threshold);
+        e["from"] = num(r.from);
+        e["to"] = num(r.to);
+        list.push_back(e);
+    }
+    j["list"] = list;
+    return j;
+}
+
+int runInfo(const std::string& spec, const std::vector<StructureSelection>& selections, bool asJson) {
+    const LoadedScene loaded = load(spec, selections);
     const Scene& s = loaded.scene;
     const size_t n = s.nodes.size();
     std::vector<NodeCounts> own(n), sub(n);
@@ -91,6 +165,8 @@ int runInfo(const std::string& spec, bool asJson) {
     }
     const Bounds& b = s.bounds();
     const glm::dvec3 c = s.centre();
+    const RegionLevels levels(s, Settings{});
+    const double framing = framingDistance(s, CameraSpec{}, 1280.0 / 720.0);
 
     if (asJson) {
         nlohmann::ordered_json j;
@@ -125,6 +201,7 @@ int runInfo(const std::string& spec, bool asJson) {
             nodes.push_back(e);
         }
         j["nodes"] = nodes;
+        j["levels"] = levelsJson(levels, framing);
         std::printf("%s\n", j.dump(2).c_str());
         return 0;
     }
@@ -145,13 +222,15 @@ int runInfo(const std::string& spec, bool asJson) {
                     thousands(own[size_t(i)].instances).c_str(), thousands(own[size_t(i)].atoms).c_str(),
                     thousands(sub[size_t(i)].instances).c_str(), thousands(sub[size_t(i)].atoms).c_str());
     }
+    printLevels(levels, framing);
     return 0;
 }
 
-int runExport(const std::string& spec, const std::string& out) {
+int runExport(const std::string& spec, const std::vector<StructureSelection>& selections,
+              const std::string& out) {
     if (!isSceneFilePath(out)) throw UsageError("--out " + out + ": a scene file must end in .json");
     io::checkWritableTarget(out);
-    const LoadedScene loaded = load(spec);
+    const LoadedScene loaded = load(spec, selections);
     writeSceneFile(out, loaded.scene);
     std::printf("wrote %s (%zu compartments, %zu templates, %zu instances, %llu atoms)\n", out.c_str(),
                 loaded.scene.nodes.size(), loaded.scene.templates.size(), loaded.scene.instances.size(),
@@ -171,7 +250,9 @@ Action addInfoCommand(CLI::App& app) {
     auto structure = std::make_shared<StructureFlags>();
     addStructureOptions(*cmd, *structure);
     addQuietOption(*cmd);
-    return [scene, json, structure] { return runInfo(withStructureFlags(*scene, *structure), *json); };
+    return [scene, json, structure] {
+        return runInfo(withStructureFlags(*scene, *structure), structure->selections(), *json);
+    };
 }
 
 Action addExportSceneCommand(CLI::App& app) {
@@ -184,7 +265,9 @@ Action addExportSceneCommand(CLI::App& app) {
     auto structure = std::make_shared<StructureFlags>();
     addStructureOptions(*cmd, *structure);
     addQuietOption(*cmd);
-    return [scene, out, structure] { return runExport(withStructureFlags(*scene, *structure), *out); };
+    return [scene, out, structure] {
+        return runExport(withStructureFlags(*scene, *structure), structure->selections(), *out);
+    };
 }
 
 } // namespace semshade::cli

@@ -143,7 +143,10 @@ int runRender(const RenderOptions& o) {
     }
     const cl::DeviceInfo device = cl::selectDevice(o.device);
 
-    const Scene scene = loadSceneReporting(withStructureFlags(o.scene, o.structure));
+    std::vector<StructureSelection> selections = settings.selections; // the preset's, then the flags'
+    for (StructureSelection& sel : o.structure.selections())
+        selections.push_back(std::move(sel));
+    const Scene scene = loadSceneReporting(withStructureFlags(o.scene, o.structure), selections);
     scene.validate();
     const Camera camera = makeCamera(scene, camSpec, o.width, o.height);
 

@@ -19,9 +19,10 @@ struct DragState {
 DragState drag;
 
 std::string shortName(const RegionLevels& lv, int level) {
-    if (level == lv.moleculeLevel()) return "molecules";
-    if (level == lv.atomLevel()) return "atoms";
-    return "depth " + std::to_string(level);
+    if (level == lv.moleculeLevel() || level == lv.residueLevel() || level == lv.atomLevel())
+        return lv.levelName(level);
+    const std::string name = lv.levelName(level); // a structure file's own ("entity"), else the depth
+    return name.rfind("compartment ", 0) == 0 ? "depth " + std::to_string(level) : name;
 }
 
 } // namespace

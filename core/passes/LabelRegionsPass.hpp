@@ -17,8 +17,11 @@ class LabelRegionsPass {
              const std::vector<uint32_t>& nodeFlags, const GBuffer& gbuffer, RegionBuffers& out);
 
   private:
+    void uploadResidues(const Scene& scene);
     cl::Context& ctx_;
     cl::Buffer regionK_, regionK1_, flags_;
+    cl::Buffer residueBase_, residueOfAtom_; ///< the residue level's per-atom table (once per scene)
+    const Scene* residueScene_ = nullptr;
     int cachedK_ = -1, cachedK1_ = -1;
     std::vector<uint32_t> cachedNodeFlags_;
     const Scene* cachedScene_ = nullptr;

@@ -122,6 +122,27 @@ void parseRegions(const nlohmann::json& regions, const std::string& where, Setti
     }
 }
 
+// {"selections": {"SEL": {"visible": false}, ...}}: gemmi selections of structure files, in order.
+void parseSelections(const Json& selections, const std::string& source, Settings& s) {
+    const std::string where = source + ": /selections";
+    if (!selections.is_object())
+        throw std::invalid_argument(where + ": expected an object keyed by gemmi selection");
+    s.selections.clear();
+    for (const auto& [text, rule] : selections.items()) {
+        const std::string at = where + "/" + io::quoteForMessage(text);
+        if (!rule.is_object()) throw std::invalid_argument(at + ": expected an object (keys: visible)");
+        StructureSelection sel{text, std::nullopt, "preset " + source + " /selections"};
+        for (const auto& [key, value] : rule.items()) {
+            if (key != "visible")
+                throw std::invalid_argument(at + "/" + key + ": unknown key (known: visible)");
+            if (!value.is_boolean()) throw std::invalid_argument(at + "/" + key + ": expected true or false");
+            sel.visible = value.get<bool>();
+        }
+        checkSelectionSyntax(sel);
+        s.selections.push_back(sel);
+    }
+}
+
 // {"bookmarks": [{"name": "...", "distance": Å, "view_dir": [x,y,z], "up": [x,y,z]}, ...]}
 void parseCamera(const Json& camera, const std::string& source, Settings& s) {
     const std::string where = source + ": /camera";
@@ -258,6 +279,10 @@ static Settings parsePresetText(const std::string& text, const std::string& sour
         rest.erase("camera");
     }
     if (hasRegions) parseRegions(regions, source + ": ", s);
+    if (rest.contains("selections")) {
+        parseSelections(rest["selections"], source, s);
+        rest.erase("selections");
+    }
     std::vector<std::string> path;
     parseObject(rest, path, source, s);
     return s;
@@ -298,6 +323,12 @@ std::string presetToJson(const Settings& s) {
         entries.emplace_back(path, std::move(flags));
     }
     j["regions"] = std::move(regions);
+    if (!s.selections.empty()) { // written only when set: presets without any stay as they were
+        Json selections = Json::object();
+        for (const StructureSelection& sel : s.selections)
+            selections[sel.text] = sel.visible ? Json{{"visible", *sel.visible}} : Json::object();
+        j["selections"] = std::move(selections);
+    }
     Json marks = Json::array();
     for (const auto& b : s.bookmarks)
         marks.push_back({{"name", b.name},

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "preset/Schema.hpp" // ShadingMode, ToneMapping, Quality, RegionFlagOverrides
+#include "scene/StructureSelections.hpp"
 
 #include <array>
 #include <cmath>
@@ -125,6 +126,9 @@ struct Settings {
 
     // Per-region flags keyed by hierarchy path ("virion/capsid").
     std::map<std::string, RegionFlagOverrides> regionFlags;
+
+    // Structure files: shown atoms by gemmi selection, in the preset's order ("selections").
+    std::vector<StructureSelection> selections;
 
     // Named camera views (`semshade render --bookmark NAME`, the studio's view list).
     std::vector<CameraBookmark> bookmarks;

@@ -107,6 +107,8 @@ struct ReferenceTracer::Query {
     uint32_t flagBit = 0; ///< SEMSHADE_FLAG_CASTS_*
     uint32_t selfInstance = kNone, selfAtom = kNone;
     uint32_t self[2] = {0, 0}; ///< receiver's full region ids at the two levels
+    const Scene* scene = nullptr;
+    const uint32_t* regionTables[2] = {nullptr, nullptr}; ///< Impl::region (per-atom markers)
 
     /// Atom `a` of instance `inst` blocks: it decides the levels its whole instance counts for
     /// (`all`) and, where regions are atoms (`perAtom`), those whose atom region differs from the
@@ -114,7 +116,9 @@ struct ReferenceTracer::Query {
     bool record(uint32_t inst, uint32_t a, uint32_t& all, uint32_t& perAtom, uint32_t& found) const {
         uint32_t m = all;
         for (uint32_t l = 0; l < 2; ++l)
-            if ((perAtom & (1u << l)) && semshade_atom_region(inst, a) != self[l]) m |= 1u << l;
+            if ((perAtom & (1u << l)) &&
+                RegionLevels::atomRegion(*scene, regionTables[l][inst], inst, a) != self[l])
+                m |= 1u << l;
         found |= m;
         all &= ~found;
         perAtom &= ~found;
@@ -198,7 +202,7 @@ uint32_t ReferenceTracer::instanceMask(uint32_t instance, const Query& q, uint32
     for (uint32_t l = 0; l < 2; ++l) {
         if (!(q.need & (1u << l))) continue;
         const uint32_t r = view_->region[l][instance];
-        if (r == RegionLevels::kAtomLevel)
+        if (RegionLevels::perAtom(r))
             perAtom |= 1u << l;
         else if (r != q.self[l])
             all |= 1u << l;
@@ -306,8 +310,10 @@ ReferenceSample ReferenceTracer::shade(const glm::dvec3& x, const glm::dvec3& n,
     q.selfAtom = atom;
     for (int l = 0; l < 2; ++l) {
         const uint32_t r = v.region[l][instance];
-        q.self[l] = r == RegionLevels::kAtomLevel ? semshade_atom_region(instance, atom) : r;
+        q.self[l] = RegionLevels::atomRegion(scene_, r, instance, atom);
+        q.regionTables[l] = v.region[l].data();
     }
+    q.scene = &scene_;
 
     // The unoccluded environment's expectation, as the kernel's analytic environment.
     const double lerpA = 0.5 + n.y / 3.0;

@@ -12,11 +12,61 @@ glm::dmat3 Camera::viewRotation() const {
     return glm::transpose(glm::dmat3(right, up, forward));
 }
 
+namespace {
+
+/// Spheres whose projection the framed view must hold: every atom of a structure-sized scene,
+/// else each molecule's bounding sphere (a packed recipe's millions of atoms add nothing).
+template <class Visit> void visitFramingSpheres(const Scene& scene, Visit&& visit) {
+    const bool atoms = scene.atomCount() <= 4'000'000;
+    for (const Instance& inst : scene.instances) {
+        const MoleculeTemplate& t = scene.templates[inst.templateIndex];
+        if (t.atoms.empty()) continue;
+        if (!atoms) {
+            visit(inst.position + inst.rotation * glm::dvec3(t.boundsCentre), double(t.boundsRadius));
+            continue;
+        }
+        for (const glm::vec4& a : t.atoms)
+            visit(inst.position + inst.rotation * glm::dvec3(glm::vec3(a)), double(a.w));
+    }
+}
+
+/// Distance from the scene centre at which every framing sphere projects inside the view, less
+/// a margin of kFramingMargin of the half-extent on each side (perspective).
+constexpr double kFramingMargin = 0.08;
+double projectedFramingDistance(const Scene& scene, const glm::dvec3& right, const glm::dvec3& up,
+                                const glm::dvec3& forward, double tanX, double tanY) {
+    tanX *= 1.0 - kFramingMargin;
+    tanY *= 1.0 - kFramingMargin;
+    const double secX = std::sqrt(1.0 + tanX * tanX), secY = std::sqrt(1.0 + tanY * tanY);
+    const glm::dvec3 centre = scene.centre();
+    double d = 0.0;
+    visitFramingSpheres(scene, [&](const glm::dvec3& p, double r) {
+        const glm::dvec3 q = p - centre;
+        const double x = std::abs(glm::dot(q, right)), y = std::abs(glm::dot(q, up)),
+                     z = glm::dot(q, forward);
+        // The sphere is inside the half-space |x| <= (z + d) tanX once d >= (|x| + r secX) / tanX - z.
+        d = std::max({d, (x + r * secX) / tanX - z, (y + r * secY) / tanY - z, r - z});
+    });
+    return d;
+}
+
+} // namespace
+
 double framingDistance(const Scene& scene, const CameraSpec& spec, double aspect) {
     const double radius = std::max(scene.bounds().radius(), 1e-3);
     if (spec.orthoHeight) return 3.0 * radius; // outside the scene; ortho scale is separate
     const double halfY = 0.5 * glm::radians(spec.fovYDegrees);
     const double halfX = std::atan(std::tan(halfY) * aspect);
+    if (scene.frameProjectedBounds && glm::length(spec.viewDir) > 0.0 && glm::length(spec.up) > 0.0) {
+        const glm::dvec3 forward = glm::normalize(spec.viewDir);
+        const glm::dvec3 right = glm::cross(forward, glm::normalize(spec.up));
+        if (glm::length(right) >= 1e-6) {
+            const glm::dvec3 r = glm::normalize(right);
+            const double d = projectedFramingDistance(scene, r, glm::cross(r, forward), forward,
+                                                      std::tan(halfX), std::tan(halfY));
+            if (d > 0.0 && std::isfinite(d)) return d;
+        }
+    }
     return 1.05 * radius / std::sin(std::min(halfX, halfY));
 }
 

@@ -253,8 +253,12 @@ SceneRequest resolveSceneSpec(const std::string& text) {
         "optionally .gz)");
 }
 
-Scene loadScene(const std::string& text, ProgressSink* progress) {
+Scene loadScene(const std::string& text, ProgressSink* progress,
+                const std::vector<StructureSelection>& selections) {
     SceneRequest r = resolveSceneSpec(text);
+    if (!selections.empty() && r.kind != SceneRequest::Kind::Structure)
+        throw std::invalid_argument(selections[0].where + " selection '" + selections[0].text +
+                                    "': selections apply to structure files (.pdb, .cif), not " + r.name);
     switch (r.kind) {
     case SceneRequest::Kind::Sphere:
         return makeSphereScene(glm::dvec3(0.0), r.radius);
@@ -270,6 +274,7 @@ Scene loadScene(const std::string& text, ProgressSink* progress) {
         return readSceneFile(r.name, progress, r.partial);
     case SceneRequest::Kind::Structure:
         r.structure.progress = progress;
+        r.structure.selections = selections;
         return importStructure(r.name, r.structure);
     }
     throw std::logic_error("loadScene: unknown scene kind");

@@ -528,6 +528,7 @@ static Scene packRecipe(const json& root, const std::string& label, const Recipe
                                compartmentOf[i]});
     }
     if (compartments) *compartments = builder.compartments();
+    scene.frameProjectedBounds = true; // a recipe's column fills the view, not its bounding sphere
     scene.finalize();
     return scene;
 }

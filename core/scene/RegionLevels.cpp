@@ -1,7 +1,9 @@
 // Semantic level selection, region ids per level and region-flag inheritance (RegionLevels.hpp).
 #include "scene/RegionLevels.hpp"
 
+#include "render/Camera.hpp"
 #include "shared/frame_layout.h"
+#include "shared/regions.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,27 +12,44 @@
 
 namespace semshade {
 
-RegionLevels::RegionLevels(const Scene& scene, const Settings& s) : scene_(scene), depth_(scene.maxDepth()) {
+RegionLevels::RegionLevels(const Scene& scene, const Settings& s)
+    : scene_(scene), depth_(scene.maxDepth()), residueLevel_(scene.hasResidues() ? depth_ + 2 : -1),
+      atomLevel_(scene.hasResidues() ? depth_ + 3 : depth_ + 2) {
+    countRegions(resolveRegionFlags(scene, s));
     if (s.levels.empty()) {
-        for (int l = 0; l <= depth_ + 2; ++l)
-            levels_.push_back(l);
+        // A level with one region occludes nothing: derived levels leave it out.
+        for (int l = 0; l <= atomLevel_; ++l)
+            if (regionCounts_[size_t(l)] > 1) levels_.push_back(l);
+        if (levels_.empty()) // one region at every level (one sphere): nothing to leave out for
+            for (int l = 0; l <= atomLevel_; ++l)
+                levels_.push_back(l);
     } else {
         for (int l : s.levels) {
-            if (l < 0 || l > depth_ + 2)
+            if (l < 0 || l > atomLevel_)
                 throw std::invalid_argument("levels.list: level " + std::to_string(l) + " is outside 0.." +
-                                            std::to_string(depth_ + 2) + " for this scene (" +
-                                            std::to_string(depth_ + 1) +
-                                            " compartment depths, molecules, atoms)");
+                                            std::to_string(atomLevel_) + " for this scene (" +
+                                            std::to_string(depth_ + 1) + " compartment depths, molecules, " +
+                                            (residueLevel_ >= 0 ? "residues, " : "") + "atoms)");
             levels_.push_back(l);
         }
     }
     const int n = int(levels_.size());
     if (s.thresholds.empty()) {
         // Derived from the scene: the first level holds until the camera is 3 scene radii
-        // away, then each further level arrives at a distance 2.5 times closer.
+        // away, then each further level arrives at a distance 2.5 times closer. A scene that
+        // names its framing level (structure files: the chains) has that level alone at the
+        // default framing distance (CameraSpec{}, 16:9), the finer ones 2.5 times closer each
+        // and the coarser ones when zooming out.
         const double r = std::max(scene.bounds().radius(), 1.0);
+        int anchor = 0;
+        double anchorDistance = 3.0 * r;
+        if (scene.framingLevel >= 0 && s.levels.empty()) {
+            while (anchor + 1 < n && levels_[size_t(anchor)] < scene.framingLevel)
+                ++anchor;
+            anchorDistance = std::max(framingDistance(scene, CameraSpec{}, 16.0 / 9.0), 1.0);
+        }
         for (int i = 0; i < n; ++i)
-            thresholds_.push_back(float(3.0 * r / std::pow(2.5, i)));
+            thresholds_.push_back(float(anchorDistance / std::pow(2.5, i - anchor)));
     } else {
         if (int(s.thresholds.size()) != n)
             throw std::invalid_argument("levels.thresholds: " + std::to_string(s.thresholds.size()) +
@@ -44,9 +63,34 @@ RegionLevels::RegionLevels(const Scene& scene, const Settings& s) : scene_(scene
     }
 }
 
+void RegionLevels::countRegions(const std::vector<uint32_t>& nodeFlags) {
+    regionCounts_.assign(size_t(atomLevel_) + 1, 0);
+    std::vector<uint32_t> residuesOf(scene_.templates.size(), 1);
+    for (size_t t = 0; t < scene_.templates.size(); ++t)
+        for (uint32_t r : scene_.templates[t].residueOfAtom)
+            residuesOf[t] = std::max(residuesOf[t], r + 1);
+    std::vector<std::vector<char>> seen(size_t(depth_) + 1, std::vector<char>(scene_.nodes.size(), 0));
+    for (const Instance& inst : scene_.instances) {
+        const size_t atoms = scene_.templates[inst.templateIndex].atoms.size();
+        if (atoms == 0 || !(nodeFlags[inst.node] & SEMSHADE_FLAG_VISIBLE)) continue;
+        for (int l = 0; l <= depth_; ++l) {
+            const int node = scene_.ancestorAtDepth(int(inst.node), l);
+            if (!seen[size_t(l)][size_t(node)]) regionCounts_[size_t(l)]++;
+            seen[size_t(l)][size_t(node)] = 1;
+        }
+        regionCounts_[size_t(depth_) + 1]++;
+        if (residueLevel_ >= 0) regionCounts_[size_t(residueLevel_)] += residuesOf[inst.templateIndex];
+        regionCounts_[size_t(atomLevel_)] += atoms;
+    }
+}
+
 std::string RegionLevels::levelName(int level) const {
+    if (level >= 0 && size_t(level) < scene_.levelNames.size() &&
+        int(scene_.levelNames.size()) == levelCount())
+        return scene_.levelNames[size_t(level)];
     if (level == depth_ + 1) return "molecules";
-    if (level == depth_ + 2) return "atoms";
+    if (level == residueLevel_) return "residues";
+    if (level == atomLevel_) return "atoms";
     return "compartment depth " + std::to_string(level);
 }
 
@@ -82,9 +126,17 @@ LevelSelection RegionLevels::select(double d) const {
 }
 
 uint32_t RegionLevels::instanceRegion(int level, uint32_t instance) const {
-    if (level >= depth_ + 2) return kAtomLevel;
+    if (level >= atomLevel_) return kAtomLevel;
+    if (level == residueLevel_) return kResidueLevel;
     if (level == depth_ + 1) return uint32_t(scene_.nodes.size()) + 1 + instance;
     return uint32_t(scene_.ancestorAtDepth(int(scene_.instances[instance].node), level)) + 1;
+}
+
+uint32_t RegionLevels::atomRegion(const Scene& scene, uint32_t region, uint32_t instance, uint32_t atom) {
+    if (region == kAtomLevel) return semshade_atom_region(instance, atom);
+    if (region != kResidueLevel) return region;
+    const auto& residues = scene.templates[scene.instances[instance].templateIndex].residueOfAtom;
+    return semshade_residue_region(instance, atom < residues.size() ? residues[atom] : 0u);
 }
 
 std::vector<uint32_t> resolveRegionFlags(const Scene& scene, const Settings& s,

@@ -64,6 +64,11 @@ int Scene::maxDepth() const {
     return d;
 }
 
+bool Scene::hasResidues() const {
+    return std::any_of(templates.begin(), templates.end(),
+                       [](const MoleculeTemplate& t) { return !t.residueOfAtom.empty(); });
+}
+
 void Scene::finalize() {
     for (auto& t : templates)
         t.computeBounds();
@@ -116,6 +121,8 @@ void Scene::validate() const {
     for (const auto& t : templates) {
         if (t.colors.size() != t.atoms.size())
             throw std::invalid_argument("template " + t.name + ": colour count differs from atom count");
+        if (!t.residueOfAtom.empty() && t.residueOfAtom.size() != t.atoms.size())
+            throw std::invalid_argument("template " + t.name + ": residue count differs from atom count");
         for (const auto& a : t.atoms)
             if (!(a.w > 0.0f) || !std::isfinite(a.x) || !std::isfinite(a.y) || !std::isfinite(a.z))
                 throw std::invalid_argument("template " + t.name +

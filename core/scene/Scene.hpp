@@ -22,6 +22,10 @@ struct MoleculeTemplate {
     std::vector<glm::vec4> atoms;      ///< local position (Å) in xyz, radius (Å) in w
     std::vector<PackedColor> colors;   ///< one per atom
     std::vector<std::string> elements; ///< one per atom, may be empty
+    /// One per atom: the index of its residue within this template (structure files, residues
+    /// in file order), or empty where the template has no residues. Templates that have it
+    /// give the scene a residue level between molecules and atoms (RegionLevels).
+    std::vector<uint32_t> residueOfAtom;
 
     // Bounding sphere in template-local coordinates, kept by computeBounds().
     glm::vec3 boundsCentre{0.0f};
@@ -61,6 +65,16 @@ class Scene {
     /// What loading it left to tell the user without failing (a recipe packed with ?partial=1
     /// that placed fewer molecules than it asked for): one line each, for the front-ends to show.
     std::vector<std::string> warnings;
+    /// Names of the semantic levels coarse to fine (compartment depths, molecules, [residues,]
+    /// atoms) where the source has its own ("structure", "entity", "chain", "residue", "atom");
+    /// empty: the generic names.
+    std::vector<std::string> levelNames;
+    /// The level a framed view should show where the derived thresholds choose (RegionLevels):
+    /// -1 the coarsest; a structure file asks for its molecules (chains).
+    int framingLevel = -1;
+    /// Default framing fits the projected bounding box of the molecules rather than the bounding
+    /// sphere (structure files and recipes; the built-in scenes keep the sphere).
+    bool frameProjectedBounds = false;
 
     int addNode(const std::string& nodeName, int parent = -1, PackedColor color = packColor(200, 200, 200));
     /// "virion/capsid" style path of a node.
@@ -71,6 +85,8 @@ class Scene {
     /// Node with this path, or -1.
     int findNode(const std::string& path) const;
     int maxDepth() const;
+    /// Whether any template has residue indices (MoleculeTemplate::residueOfAtom).
+    bool hasResidues() const;
 
     /// Recomputes template bounds and the scene's bounds (atoms' spheres included).
     void finalize();

@@ -49,8 +49,10 @@ std::string_view sceneParamHelp(SceneRequest::Kind kind, std::string_view key);
 SceneRequest resolveSceneSpec(const std::string& text);
 
 /// Loads a scene; errors name the spec and the offending parameter. Building, packing and
-/// reading report to `progress` (optional).
-Scene loadScene(const std::string& text, ProgressSink* progress = nullptr);
+/// reading report to `progress` (optional). `selections` (--hide, --show, a preset's
+/// "selections") apply to structure files only: for any other scene they are an error.
+Scene loadScene(const std::string& text, ProgressSink* progress = nullptr,
+                const std::vector<StructureSelection>& selections = {});
 
 /// One sphere of radius 10 Å at `centre` (default the origin) in compartment "sphere".
 Scene makeSphereScene(glm::dvec3 centre = glm::dvec3(0.0), double radius = 10.0);

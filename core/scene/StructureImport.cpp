@@ -4,6 +4,7 @@
 #include "io/InputFile.hpp"
 #include "io/OneLine.hpp"
 #include "io/Progress.hpp"
+#include "scene/StructureSelections.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -80,15 +81,71 @@ bool finite(const gemmi::Vec3& p) {
            std::abs(p.z) <= kMaxCoordinate;
 }
 
-/// Compartment name of an entity: "entity NAME" (gemmi's entity id; for PDB files the chain of
-/// its first SEQRES, "water", or a ligand's residue name), '/' replaced as paths use it.
-std::string entityNodeName(const gemmi::Entity* entity) {
+/// The molecule names a file gives its entities: mmCIF _entity.pdbx_description by entity id,
+/// PDB COMPND MOLECULE by chain (gemmi keeps neither).
+struct EntityDescriptions {
+    std::map<std::string, std::string> byEntity, byChain;
+};
+
+/// COMPND records: "MOL_ID: 1; MOLECULE: NAME; CHAIN: A, B; ..." over continuation lines.
+EntityDescriptions pdbCompoundNames(const std::string& text) {
+    std::string compnd;
+    for (size_t start = 0; start < text.size();) {
+        size_t end = text.find('\n', start);
+        if (end == std::string::npos) end = text.size();
+        if (text.compare(start, 6, "COMPND") == 0 && end > start + 10)
+            compnd += text.substr(start + 10, end - start - 10);
+        if (text.compare(start, 6, "ATOM  ") == 0) break; // the header is over
+        start = end + 1;
+    }
+    EntityDescriptions out;
+    std::string molecule;
+    const auto trim = [](std::string v) {
+        while (!v.empty() && (v.back() == ' ' || v.back() == '\r'))
+            v.pop_back();
+        while (!v.empty() && v.front() == ' ')
+            v.erase(v.begin());
+        return v;
+    };
+    for (size_t start = 0; start < compnd.size();) {
+        size_t end = compnd.find(';', start);
+        if (end == std::string::npos) end = compnd.size();
+        const std::string token = compnd.substr(start, end - start);
+        start = end + 1;
+        const size_t colon = token.find(':');
+        if (colon == std::string::npos) continue;
+        const std::string key = trim(token.substr(0, colon)), value = trim(token.substr(colon + 1));
+        if (key == "MOL_ID") molecule.clear();
+        if (key == "MOLECULE") molecule = value;
+        if (key != "CHAIN" || molecule.empty()) continue;
+        for (size_t c = 0; c <= value.size();) {
+            size_t comma = value.find(',', c);
+            if (comma == std::string::npos) comma = value.size();
+            const std::string chain = trim(value.substr(c, comma - c));
+            if (!chain.empty()) out.byChain.emplace(chain, molecule);
+            c = comma + 1;
+        }
+    }
+    return out;
+}
+
+/// Compartment name of an entity: its description from the file (mmCIF pdbx_description, PDB
+/// COMPND MOLECULE), else "entity NAME" (gemmi's entity id; for PDB files the chain of its
+/// first SEQRES, "water", or a ligand's residue name); '/' replaced as paths use it.
+std::string entityNodeName(const gemmi::Entity* entity, const std::string& chain,
+                           const EntityDescriptions& d) {
     if (!entity) return "no entity";
-    std::string name = entity->name;
+    std::string name = entity->name, description;
     if (!name.empty() && name.back() == '!') name.pop_back(); // gemmi's mark of a ligand entity
-    for (char& c : name)
+    if (const auto it = d.byEntity.find(name); it != d.byEntity.end()) description = it->second;
+    if (const auto it = d.byChain.find(chain);
+        description.empty() && entity->entity_type == gemmi::EntityType::Polymer && it != d.byChain.end())
+        description = it->second;
+    if (description == "?" || description == ".") description.clear();
+    std::string out = description.empty() ? (name.empty() ? std::string() : "entity " + name) : description;
+    for (char& c : out)
         if (c == '/') c = '_';
-    return name.empty() ? "no entity" : "entity " + name;
+    return out.empty() ? "no entity" : io::oneLine(out);
 }
 
 /// The entity a chain (or the subset of its subchains) belongs to: that of its first polymer
@@ -118,7 +175,8 @@ struct Builder {
     std::string entry;
     uint32_t node = 0;                             ///< the structure's compartment
     std::map<std::string, uint32_t> templateByKey; ///< "chainIndex|subchain,subchain" -> template
-    std::map<std::string, uint32_t> nodeByEntity;  ///< compartment name -> node under `node`
+    std::map<std::string, uint32_t> nodeByEntity;  ///< gemmi entity name -> node under `node`
+    const EntityDescriptions& descriptions;
 
     [[noreturn]] void fail(const std::string& what) const {
         throw std::invalid_argument(io::oneLine("structure file " + path + ": " + what));
@@ -151,9 +209,11 @@ struct Builder {
         const PackedColor colour = kChainPalette[chainIndex % kPaletteSize];
         glm::dvec3 sum(0.0);
         std::vector<glm::dvec3> positions;
+        uint32_t residue = 0; // the residue level's index, in file order within the template
         for (const gemmi::Residue& r : chain.residues) {
             if (subchains && std::find(subchains->begin(), subchains->end(), r.subchain) == subchains->end())
                 continue;
+            if (r.atoms.empty()) continue;
             for (const gemmi::Atom& a : r.atoms) {
                 if (!finite(a.pos))
                     fail("non-finite coordinates (or beyond ±1e9 Å) for atom " + a.name + " of residue " +
@@ -166,7 +226,9 @@ struct Builder {
                 t.atoms.push_back(glm::vec4(0.0f, 0.0f, 0.0f, gemmi::vdw_radius(el)));
                 t.colors.push_back(colour);
                 t.elements.push_back(a.element.name());
+                t.residueOfAtom.push_back(residue);
             }
+            ++residue;
         }
         const glm::dvec3 origin = positions.empty() ? glm::dvec3(0.0) : sum / double(positions.size());
         for (size_t i = 0; i < positions.size(); ++i) {
@@ -183,11 +245,22 @@ struct Builder {
     /// The entity compartment (a child of the structure's) that holds the chain's instances;
     /// created on first use, so compartments appear in chain order, coloured from the palette.
     uint32_t entityNode(size_t chainIndex, const std::vector<std::string>* subchains) {
-        const std::string name = entityNodeName(chainEntity(st, model.chains[chainIndex], subchains));
-        if (const auto it = nodeByEntity.find(name); it != nodeByEntity.end()) return it->second;
+        const gemmi::Chain& chain = model.chains[chainIndex];
+        const gemmi::Entity* entity = chainEntity(st, chain, subchains);
+        const std::string key = entity ? entity->name : std::string();
+        if (const auto it = nodeByEntity.find(key); it != nodeByEntity.end()) return it->second;
+        std::string name = entityNodeName(entity, chain.name, descriptions);
+        // A PDB file's COMPND may give several of gemmi's entities (different SEQRES) one name.
+        for (const auto& [other, n] : nodeByEntity)
+            if (scene.nodes[n].name == name) {
+                std::string id = key;
+                if (!id.empty() && id.back() == '!') id.pop_back();
+                name += " (entity " + id + ")";
+                break;
+            }
         const PackedColor colour = kChainPalette[(nodeByEntity.size() + 1) % kPaletteSize];
         const uint32_t n = uint32_t(scene.addNode(name, int(node), colour));
-        nodeByEntity.emplace(name, n);
+        nodeByEntity.emplace(key, n);
         return n;
     }
 
@@ -253,9 +326,12 @@ void checkPdbCoordinates(const std::string& path, const std::string& text) {
 
 /// gemmi's make_structure indexes the first block unchecked: an empty file (or one of only
 /// comments) has none.
-gemmi::Structure structureFromCif(const std::string& path, const std::string& text) {
+gemmi::Structure structureFromCif(const std::string& path, const std::string& text,
+                                  EntityDescriptions& names) {
     gemmi::cif::Document doc = gemmi::cif::read_memory(text.data(), text.size(), path.c_str());
     if (doc.blocks.empty()) throw std::runtime_error("no atoms (no data block)"); // failParse names the file
+    for (const auto& row : doc.blocks[0].find("_entity.", {"id", "pdbx_description"}))
+        if (row.has2(0) && row.has2(1)) names.byEntity.emplace(row.str(0), row.str(1));
     return gemmi::make_structure(std::move(doc));
 }
 
@@ -281,7 +357,8 @@ void checkOptions(const std::string& path, const StructureImportOptions& options
     failFile(path, msg.empty() ? std::string("unreadable") : io::quoteForMessage(msg, 200));
 }
 
-Scene buildScene(const std::string& path, gemmi::Structure& st, const StructureImportOptions& options) {
+Scene buildScene(const std::string& path, gemmi::Structure& st, const StructureImportOptions& options,
+                 const EntityDescriptions& descriptions) {
     const auto failWith = [&](const std::string& what) -> void { failFile(path, what); };
     // Entities for files without them (PDB without SEQRES, mmCIF without _entity): gemmi's
     // own heuristics, the ones its writers use.
@@ -290,16 +367,27 @@ Scene buildScene(const std::string& path, gemmi::Structure& st, const StructureI
     if (size_t(options.model) > st.models.size())
         failWith("model=" + std::to_string(options.model) + " is out of range: the file has " +
                  std::to_string(st.models.size()) + " model(s), valid 1-" + std::to_string(st.models.size()));
-    const gemmi::Model& model = st.models[size_t(options.model - 1)];
+    gemmi::Model& model = st.models[size_t(options.model - 1)];
+    try {
+        applyStructureSelections(model, options.selections, options.hideWaterAndHydrogens);
+    } catch (const std::invalid_argument& e) {
+        failWith(e.what());
+    }
     size_t atomCount = 0;
     for (const gemmi::Chain& c : model.chains)
         for (const gemmi::Residue& r : c.residues)
             atomCount += r.atoms.size();
-    if (atomCount == 0) failWith("model " + std::to_string(options.model) + " is empty (no atoms)");
+    if (atomCount == 0)
+        failWith("model " + std::to_string(options.model) + " is empty (no atoms" +
+                 (options.selections.empty() && !options.hideWaterAndHydrogens ? "" : " shown") + ")");
 
     Scene scene;
     scene.name = path;
-    Builder b{path, scene, st, model, st.name.empty() ? stem(path) : st.name, 0, {}, {}, {}};
+    // structure -> entity -> chain (molecules) -> residue -> atom; the framed view shows chains.
+    scene.levelNames = {"structure", "entity", "chain", "residue", "atom"};
+    scene.framingLevel = 2;
+    scene.frameProjectedBounds = true;
+    Builder b{path, scene, st, model, st.name.empty() ? stem(path) : st.name, 0, {}, {}, descriptions, {}};
     b.node = uint32_t(scene.addNode(b.entry, -1, kChainPalette[0]));
 
     if (options.assembly == 0) {
@@ -378,14 +466,16 @@ Scene importStructure(const std::string& path, const StructureImportOptions& opt
     }
     if (format == Format::Pdb) checkPdbCoordinates(path, text);
     gemmi::Structure st;
+    EntityDescriptions names;
     try {
+        if (format == Format::Pdb) names = pdbCompoundNames(text);
         st = format == Format::Pdb ? gemmi::read_pdb_from_memory(text.data(), text.size(), path)
-                                   : structureFromCif(path, text);
+                                   : structureFromCif(path, text, names);
     } catch (const std::exception& e) {
         failParse(path, e);
     }
     try {
-        Scene scene = buildScene(path, st, options);
+        Scene scene = buildScene(path, st, options, names);
         step.done(formatCount(scene.atomCount()) + " atoms");
         return scene;
     } catch (const std::runtime_error& e) { // gemmi's own failures while mapping
@@ -398,14 +488,16 @@ Scene importStructureText(const std::string& text, const std::string& label, boo
     checkOptions(label, options);
     if (!mmcif) checkPdbCoordinates(label, text);
     gemmi::Structure st;
+    EntityDescriptions names;
     try {
-        st = mmcif ? structureFromCif(label, text)
+        if (!mmcif) names = pdbCompoundNames(text);
+        st = mmcif ? structureFromCif(label, text, names)
                    : gemmi::read_pdb_from_memory(text.data(), text.size(), label);
     } catch (const std::exception& e) {
         failParse(label, e);
     }
     try {
-        return buildScene(label, st, options);
+        return buildScene(label, st, options, names);
     } catch (const std::runtime_error& e) {
         failParse(label, e);
     }
@@ -415,6 +507,7 @@ MoleculeTemplate importStructureTemplate(const std::string& path, const std::str
                                          const std::vector<std::string>& chains, int model) {
     StructureImportOptions o;
     o.model = model;
+    o.hideWaterAndHydrogens = false; // a template holds exactly the atoms gemmi reports
     const Scene s = importStructure(path, o);
     const std::string prefix = s.nodes.at(0).name + "/";
     MoleculeTemplate out;

@@ -4,19 +4,23 @@
 //   structure   -> one top-level compartment (depth 0) named after the entry: gemmi's structure
 //                  name (mmCIF: the data block name; PDB: gemmi takes the file name, 1ubq.pdb -> 1ubq),
 //                  else the file name without its .gz/.pdb/.ent/.cif/.mmcif extensions.
-//   entity      -> one compartment below the structure's (depth 1), named "entity NAME" after
-//                  gemmi's entity (mmCIF _entity.id: "entity 1"; PDB files: gemmi's
-//                  setup_entities() names polymer entities after the first chain of their
+//   entity      -> one compartment below the structure's (depth 1), named by the file's
+//                  description (mmCIF _entity.pdbx_description, PDB COMPND MOLECULE; a name
+//                  several of gemmi's entities share gets " (entity ID)" after the first), else
+//                  "entity NAME" after gemmi's entity (mmCIF _entity.id: "entity 1"; PDB files:
+//                  gemmi's setup_entities() names polymer entities after the first chain of their
 //                  SEQRES, "entity water", ligands after their residue: "entity ADP"), created in
 //                  chain order. A chain belongs to the entity of its first polymer residue, else
 //                  of its first residue: ligands and waters that share an author chain with a
 //                  polymer stay in that chain's template and compartment.
-//   chain       -> one MoleculeTemplate named "ENTRY/CHAIN" holding every atom of the chain
-//                  (all residues: polymer, ligands and waters; all alternate locations, all
-//                  hydrogens, exactly the atoms gemmi reports), in chain-local coordinates about
+//   chain       -> one MoleculeTemplate named "ENTRY/CHAIN" holding the chain's shown atoms
+//                  (all residues: polymer, ligands, waters if shown; all alternate locations;
+//                  hydrogens if shown: StructureSelections.hpp), in chain-local coordinates about
 //                  the chain's centroid; plus one Instance in its entity's compartment whose
 //                  position is that centroid and whose rotation is the identity.
-//   residue     -> not a scene level (the atoms keep file order, so residues stay contiguous).
+//   residue     -> MoleculeTemplate::residueOfAtom (residues in file order within the template):
+//                  the scene's residue level. Scene::levelNames are structure, entity, chain,
+//                  residue, atom; the framed view asks for the chains (Scene::framingLevel).
 //   atom        -> one sphere: radius = gemmi::vdw_radius(element) (Bondi 1964 for the common
 //                  elements, Mantina 2009 / cctbx for the rest; unknown elements 1.0 Å), colour =
 //                  the chain's colour from a fixed 12-colour palette in file order, element
@@ -35,6 +39,7 @@
 #pragma once
 
 #include "scene/Scene.hpp"
+#include "scene/StructureSelections.hpp"
 
 #include <filesystem>
 #include <string>
@@ -49,9 +54,11 @@ constexpr uint64_t kMaxStructureTextBytes = 2ull << 30;
 class ProgressSink;
 
 struct StructureImportOptions {
-    int model = 1;                    ///< 1-based index of the model in the file
-    int assembly = 0;                 ///< 0: asymmetric unit; N: gemmi's assembly named "N"
-    ProgressSink* progress = nullptr; ///< reports "reading structure PATH" (large mmCIF files take seconds)
+    int model = 1;                     ///< 1-based index of the model in the file
+    int assembly = 0;                  ///< 0: asymmetric unit; N: gemmi's assembly named "N"
+    ProgressSink* progress = nullptr;  ///< reports "reading structure PATH" (large mmCIF files take seconds)
+    bool hideWaterAndHydrogens = true; ///< the default look (StructureSelections.hpp)
+    std::vector<StructureSelection> selections; ///< applied after the default, in order
 };
 
 /// True for .pdb, .ent, .cif, .mmcif, each optionally followed by .gz (case-insensitive).

@@ -18,6 +18,13 @@ static inline ss_uint semshade_atom_region(ss_uint instance, ss_uint atom) {
     return h | 1u;
 }
 
+/* Full id of residue `residue` (its index within the instance's template) of instance
+ * `instance` at the residue level: the atom hash of a salted index, so a residue's id never
+ * equals an atom's of the same number. */
+static inline ss_uint semshade_residue_region(ss_uint instance, ss_uint residue) {
+    return semshade_atom_region(instance, residue ^ 0x5bd1e995u);
+}
+
 static inline ss_uint semshade_pack_region(ss_uint full) {
     if (full < 0x10000u) return full;
     ss_uint h = full * 0x45d9f3bu;

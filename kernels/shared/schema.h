@@ -91,5 +91,8 @@ SEMSHADE_CONSTANTS{SEMSHADE_ALL_REGION_FLAGS = 0u SEMSHADE_REGION_FLAGS(SEMSHADE
 /* The region "level" the host passes for the atom level: the kernel then hashes instance and
  * atom into a region of its own per atom (shared/regions.h). */
 #define SEMSHADE_ATOM_LEVEL 0xffffffffu
+/* The region "level" the host passes for the residue level of structure files: the kernel
+ * hashes instance and the atom's residue (a per-atom table beside the atoms) instead. */
+#define SEMSHADE_RESIDUE_LEVEL 0xfffffffeu
 
 #endif

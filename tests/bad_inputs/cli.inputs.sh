@@ -30,3 +30,6 @@ ln -s "$IN/loop-b.json" "$IN/loop-a.json"
 ln -s "$IN/loop-a.json" "$IN/loop-b.json"
 python3 -c "print('{\"version\":1,\"occlusion\":{\"near_radius\":[' + ','.join(['1'] * 100000) + ']}}')" >"$IN/long.json"
 printf '{"version":1,"compartments":[{"name":"a"}],"templates":[{"name":"t","spheres":[[0,0,0,1]]}],"instances":[{"template":"t","compartment":"a","position":[1e308,0,0]}]}' >"$IN/far.json"
+# Preset selections: an unknown key, a selection matching nothing.
+printf '{"version":1,"selections":{"[C]":{"colour":"#ff0000"}}}' >"$IN/selection-key.json"
+printf '{"version":1,"selections":{"/*/Q":{"visible":false}}}' >"$IN/selection-none.json"
