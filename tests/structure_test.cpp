@@ -143,7 +143,9 @@ void checkAgainstGemmi(const std::string& path) {
         // One node per gemmi entity, one entity per node.
         const auto [it, added] = nodeOfEntity.emplace(expectedNode[c], inst.node);
         EXPECT_EQ(it->second, inst.node) << "chain " << chain.name;
-        if (added) EXPECT_TRUE(nodesUsed.insert(inst.node).second) << "chain " << chain.name;
+        if (added) {
+            EXPECT_TRUE(nodesUsed.insert(inst.node).second) << "chain " << chain.name;
+        }
         EXPECT_EQ(inst.templateIndex, c);
         const MoleculeTemplate& t = s.templates[c];
         EXPECT_EQ(t.name, st.name + "/" + chain.name);
@@ -160,7 +162,9 @@ void checkAgainstGemmi(const std::string& path) {
                     gemmi::vdw_radius(a.element.elem == gemmi::El::D ? gemmi::El::H : a.element.elem);
                 EXPECT_FLOAT_EQ(t.atoms[i].w, r);
                 EXPECT_EQ(t.colors[i], t.colors[0]); // one colour per chain
-                if (i > 0) EXPECT_LE(t.residueOfAtom[i - 1], t.residueOfAtom[i]);
+                if (i > 0) {
+                    EXPECT_LE(t.residueOfAtom[i - 1], t.residueOfAtom[i]);
+                }
                 ++i;
             }
         EXPECT_EQ(i, t.atoms.size());
@@ -225,7 +229,7 @@ TEST(StructureImport, GzippedFileReadsTheSame) {
     ASSERT_NE(f, nullptr);
     ASSERT_EQ(gzwrite(f, text.data(), unsigned(text.size())), int(text.size()));
     gzclose(f);
-    const Scene plain = importStructure(k1ubq), packed = loadScene(gz);
+    const Scene plain = importStructure(k1ubq, allAtoms()), packed = importStructure(gz, allAtoms());
     EXPECT_EQ(packed.atomCount(), plain.atomCount());
     EXPECT_EQ(packed.templates.size(), plain.templates.size());
     EXPECT_EQ(packed.nodes[0].name, plain.nodes[0].name);
