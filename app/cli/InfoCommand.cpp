@@ -103,7 +103,7 @@ void printLevels(const RegionLevels& lv, double framing) {
             std::printf("left out (%s)\n",
                         r.regions > 1 ? "not in levels.list" : "one region occludes nothing");
         else if (r.from < 0)
-            std::printf("beyond %.1f, alone above %.1f\n", r.to, r.threshold);
+            std::printf("inf to %.1f, alone above %.1f\n", r.to, r.threshold);
         else
             std::printf("%.1f to %.1f, alone at %.1f\n", r.from, r.to, r.threshold);
     }

@@ -115,10 +115,11 @@ LevelSelection RegionLevels::select(double d) const {
         sel.t = float(std::clamp(t, 0.0, 1.0));
     }
     // A blend that ended exactly at one level is that level alone: one region set, not two.
-    // "Exactly" within float rounding: a structure's default camera stands at its framing
-    // distance, which the float threshold of its framing level holds to ~1e-7.
-    if (sel.t > 0.0f && sel.t < 1e-5f) sel.t = 0.0f;
-    if (sel.t < 1.0f && sel.t > 1.0f - 1e-5f) sel.t = 1.0f;
+    // "Exactly" within float rounding where the scene frames at a level of its own: a
+    // structure's default camera stands at its framing distance, which the float threshold of
+    // that level holds to ~1e-7. (Other scenes keep the blends they always had.)
+    if (scene_.framingLevel >= 0 && sel.t > 0.0f && sel.t < 1e-5f) sel.t = 0.0f;
+    if (scene_.framingLevel >= 0 && sel.t < 1.0f && sel.t > 1.0f - 1e-5f) sel.t = 1.0f;
     if (sel.t == 1.0f) {
         sel.indexK = sel.indexK1;
         sel.t = 0.0f;
