@@ -68,8 +68,8 @@ fi
 # --model and --assembly give what the spec parameters give.
 NMR=/usr/share/freesasa/test-data/1d3z.pdb
 cases=$((cases + 1))
-run_as flag "$WORK" info --scene "$NMR" --model 2 --assembly 0 --json
-run_as spec "$WORK" info --scene "$NMR?model=2&assembly=0" --json
+run_as flag "$WORK" info --scene "$NMR" --model 2 --assembly 0 --show hydrogen --json
+run_as spec "$WORK" info --scene "$NMR?model=2&assembly=0" --show hydrogen --json
 if [ "$(cat "$WORK/flag.rc")" -ne 0 ] || [ "$(cat "$WORK/spec.rc")" -ne 0 ]; then
     fail "info --model 2: exit $(cat "$WORK/flag.rc"), ?model=2: exit $(cat "$WORK/spec.rc"): $(cat "$WORK/flag.err" "$WORK/spec.err")"
 elif ! python3 - "$WORK/flag.out" "$WORK/spec.out" <<'EOF'; then
@@ -78,7 +78,7 @@ a, b = (json.load(open(p)) for p in sys.argv[1:3])
 for j in (a, b):
     j.pop("load_seconds")
 assert a == b, "flags and spec parameters differ"
-assert a["atoms"] == 1231, a["atoms"]  # ATOM/HETATM records of 1d3z MODEL 2
+assert a["atoms"] == 1231, a["atoms"]  # ATOM/HETATM records of 1d3z MODEL 2 (hydrogens shown)
 EOF
     fail "info --model 2 differs from ?model=2"
 fi
