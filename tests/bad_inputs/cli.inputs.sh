@@ -34,3 +34,6 @@ printf '{"version":1,"compartments":[{"name":"a"}],"templates":[{"name":"t","sph
 printf '{"version":1,"color":{"scheme":"rainbow"}}' >"$IN/bad-scheme.json"
 printf '{"version":1,"regions":{"virion":{"color":"orange"}}}' >"$IN/bad-region-color.json"
 printf '{"version":1,"regions":{"sphere/nowhere":{"color":"#ff8800"}}}' >"$IN/region-color-nowhere.json"
+# Preset selections: an unknown key, a selection matching nothing.
+printf '{"version":1,"selections":{"[C]":{"colour":"#ff0000"}}}' >"$IN/selection-key.json"
+printf '{"version":1,"selections":{"/*/Q":{"visible":false}}}' >"$IN/selection-none.json"
