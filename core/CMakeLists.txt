@@ -33,6 +33,7 @@ add_library(semshade_core STATIC
   io/DidYouMean.cpp
   io/InstallPaths.cpp
   io/Image.cpp
+  io/Resample.cpp
   io/InputFile.cpp
   io/Progress.cpp
   metrics/FeatureCongestion.cpp

@@ -54,8 +54,8 @@ __kernel void bounce(const SemshadeBounceParams P, __global const SemshadeSample
                      nz = LOAD_L(o + 2 * plane, normal);
         floatL tx, ty, tz, bx, by, bz;
         semshade_basis_l(nx, ny, nz, &tx, &ty, &tz, &bx, &by, &bz);
-        const floatL u = SEMSHADE_PIXEL_U(float, xf, W, P.view.sx);
-        const float vv = SEMSHADE_PIXEL_V(float, (float)y, H, P.view.sy);
+        const floatL u = SEMSHADE_PIXEL_U(float, xf, W, P.view.sx, P.view.jitterX);
+        const float vv = SEMSHADE_PIXEL_V(float, (float)y, H, P.view.sy, P.view.jitterY);
         const floatL pz = AS_FLOATL(bits);
         const floatL px = P.view.orthographic ? u : u * pz;
         const floatL py = P.view.orthographic ? (floatL)(vv) : vv * pz;
@@ -94,8 +94,8 @@ __kernel void bounce(const SemshadeBounceParams P, __global const SemshadeSample
                 const float dist = (float)k * P.stepLength;
                 const floatL qx = px + dist * wx, qy = py + dist * wy, qz = pz + dist * wz;
                 const floatL iz = P.view.orthographic ? (floatL)(1.0f) : 1.0f / qz;
-                const floatL fx = SEMSHADE_SCREEN_X(halfW, kx, qx, iz);
-                const floatL fy = SEMSHADE_SCREEN_Y(halfH, ky, qy, iz);
+                const floatL fx = SEMSHADE_SCREEN_X(halfW, kx, qx, iz, P.view.jitterX);
+                const floatL fy = SEMSHADE_SCREEN_Y(halfH, ky, qy, iz, P.view.jitterY);
                 const intL inside = (qz > P.view.nearZ) & (fx >= 0.0f) & (fx < W) & (fy >= 0.0f) & (fy < H);
                 const intL ix = CONVERT_INTL(LANE_SEL(zero, fx, inside));
                 const intL iy = CONVERT_INTL(LANE_SEL(zero, fy, inside));
@@ -124,8 +124,8 @@ __kernel void bounce(const SemshadeBounceParams P, __global const SemshadeSample
             const floatL snz = semshade_gather_float(normal + 2 * plane, hidx);
             const uintL rgba = semshade_gather_uint(albedo, hidx);
             const floatL sd = AS_FLOATL(hitBits);
-            const floatL su = SEMSHADE_PIXEL_U(float, SS_CONVERT_FLOATL(hitX), W, P.view.sx);
-            const floatL sv = SEMSHADE_PIXEL_V(float, SS_CONVERT_FLOATL(hitY), H, P.view.sy);
+            const floatL su = SEMSHADE_PIXEL_U(float, SS_CONVERT_FLOATL(hitX), W, P.view.sx, P.view.jitterX);
+            const floatL sv = SEMSHADE_PIXEL_V(float, SS_CONVERT_FLOATL(hitY), H, P.view.sy, P.view.jitterY);
             const floatL vx = (P.view.orthographic ? su : su * sd) - px;
             const floatL vy = (P.view.orthographic ? sv : sv * sd) - py;
             const floatL vz = sd - pz;

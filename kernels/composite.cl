@@ -2,31 +2,15 @@
  * the environment light from semantic SSDO (or SSAO's scalar visibility multiplied onto all
  * lighting), plus one bounce; exposure, tone mapping and sRGB encoding for display. */
 #include "shared/composite_types.h"
+#include "shared/display_encode.h"
 #include "shared/frame_layout.h"
 #include "shared/gbuffer_types.h"
-
-/* sRGB conversions through tables the host computes in double (pow per channel dominated
- * this kernel on PoCL). decode[256]: code → linear. encode[k], k = 0..254: the linear value
- * halfway between codes k and k+1, so the right code of x is the number of entries below x.
- * bucket[4096]: the code at the lower edge of bucket ⌊√x · 4095⌋; a bucket spans less than one
- * code (√ spacing follows sRGB's), so one comparison finishes an exactly rounded encode. */
-static uint encode_srgb8(__global const float* encode, __global const uchar* bucket, float x) {
-    x = clamp(x, 0.0f, 1.0f);
-    uint code = bucket[(uint)(sqrt(x) * 4095.0f)];
-    code += (code < 255u && x > encode[min(code, 254u)]) ? 1u : 0u;
-    return code;
-}
 
 /* Written as scalar channel arithmetic, without float3 values or branches on data beyond
  * selects: PoCL's work-group vectorizer then runs it 8-16 pixels wide (docs/ARCHITECTURE.md,
  * "Speed on PoCL"). */
 static float lambert(const SemshadeLight* l, float nx, float ny, float nz) {
     return fmax(nx * l->direction[0] + ny * l->direction[1] + nz * l->direction[2], 0.0f);
-}
-static float tone(uint op, float x) {
-    const float aces = semshade_tone_aces(x);
-    return op == SEMSHADE_TONE_ACES ? aces
-                                    : (op == SEMSHADE_TONE_REINHARD ? x / (1.0f + x) : clamp(x, 0.0f, 1.0f));
 }
 
 __kernel void composite(const SemshadeCompositeParams P, __global const float* normal,

@@ -86,12 +86,14 @@ static void sphere_rects(const SemshadeGBufferParams* P, floatL x, floatL y, flo
         ex = eps * (fabs(x * z) + sqx) / (den * hx) + rel * (fabs(x * z) + sqx) / (den * hx);
         ey = eps * (fabs(y * z) + sqy) / (den * hy) + rel * (fabs(y * z) + sqy) / (den * hy);
     }
-    /* Pixel p's centre p + 0.5 lies at (ndc + 1) W / 2: the first and last centres inside. */
+    /* Pixel p's sample p + 0.5 + jitter lies at (ndc + 1) W / 2: the first and last samples
+     * inside (subtracting a zero jitter is exact). */
     const floatL mx = ex * 0.5f * W + 0.01f, my = ey * 0.5f * H + 0.01f;
-    floatL fx0 = ceil((xlo + 1.0f) * 0.5f * W - 0.5f - mx);
-    floatL fx1 = floor((xhi + 1.0f) * 0.5f * W - 0.5f + mx);
-    floatL fy0 = ceil((1.0f - yhi) * 0.5f * H - 0.5f - my);
-    floatL fy1 = floor((1.0f - ylo) * 0.5f * H - 0.5f + my);
+    const float jx = P->view.jitterX, jy = P->view.jitterY;
+    floatL fx0 = ceil(((xlo + 1.0f) * 0.5f * W - 0.5f - mx) - jx);
+    floatL fx1 = floor(((xhi + 1.0f) * 0.5f * W - 0.5f + mx) - jx);
+    floatL fy0 = ceil(((1.0f - yhi) * 0.5f * H - 0.5f - my) - jy);
+    floatL fy1 = floor(((1.0f - ylo) * 0.5f * H - 0.5f + my) - jy);
     fx0 = LANE_SEL(fx0, (floatL)(0.0f), cut);
     fy0 = LANE_SEL(fy0, (floatL)(0.0f), cut);
     fx1 = LANE_SEL(fx1, (floatL)(W - 1.0f), cut);
@@ -325,12 +327,12 @@ __kernel void gbuffer_shade(const SemshadeGBufferParams P, __global const uint* 
 
     /* Ray of each lane: perspective o = 0, d = (u, v, 1) so the ray parameter is view z;
      * orthographic o = (u, v, 0), d = (0, 0, 1). */
-    const floatL u = SEMSHADE_PIXEL_U(float, (float)x0 + LANE_IOTA, P.view.width, sx);
+    const floatL u = SEMSHADE_PIXEL_U(float, (float)x0 + LANE_IOTA, P.view.width, sx, P.view.jitterX);
     float vRow[SHADE_ROWS];
     floatL aRow[SHADE_ROWS], invARow[SHADE_ROWS], bestT[SHADE_ROWS];
     uintL bestSlot[SHADE_ROWS], bestEntry[SHADE_ROWS]; /* ties go to the smaller slot */
     for (int row = 0; row < SHADE_ROWS; ++row) {
-        const float v = SEMSHADE_PIXEL_V(float, (float)(y0 + row), P.view.height, sy);
+        const float v = SEMSHADE_PIXEL_V(float, (float)(y0 + row), P.view.height, sy, P.view.jitterY);
         vRow[row] = v;
         aRow[row] = u * u + (v * v + 1.0f);
         invARow[row] = 1.0f / aRow[row];

@@ -99,8 +99,8 @@ static inline void sample_radius(const SemshadeOcclusionParams* P, __global cons
 
         /* Off-screen or behind the eye: unoccluded. Masked lanes gather pixel 0. */
         const floatL iz = P->view.orthographic ? (floatL)(1.0f) : 1.0f / qz;
-        const floatL fx = SEMSHADE_SCREEN_X(halfW, kx, qx, iz);
-        const floatL fy = SEMSHADE_SCREEN_Y(halfH, ky, qy, iz);
+        const floatL fx = SEMSHADE_SCREEN_X(halfW, kx, qx, iz, P->view.jitterX);
+        const floatL fy = SEMSHADE_SCREEN_Y(halfH, ky, qy, iz, P->view.jitterY);
         const intL inside = (qz > P->view.nearZ) & (fx >= 0.0f) & (fx < W) & (fy >= 0.0f) & (fy < H);
         const intL ix = CONVERT_INTL(LANE_SEL(zero, fx, inside));
         const intL iy = CONVERT_INTL(LANE_SEL(zero, fy, inside));
@@ -175,8 +175,8 @@ __kernel void occlusion_one_level(
 
     floatL v = one, r = envR, g = envG, b = envB;
     if (P.samples > 0u && LANE_ANY(receives)) {
-        const floatL u = SEMSHADE_PIXEL_U(float, xf, P.view.width, P.view.sx);
-        const float vv = SEMSHADE_PIXEL_V(float, (float)y, P.view.height, P.view.sy);
+        const floatL u = SEMSHADE_PIXEL_U(float, xf, P.view.width, P.view.sx, P.view.jitterX);
+        const float vv = SEMSHADE_PIXEL_V(float, (float)y, P.view.height, P.view.sy, P.view.jitterY);
         x.pz = AS_FLOATL(bits);
         x.px = P.view.orthographic ? u : u * x.pz;
         x.py = P.view.orthographic ? (floatL)(vv) : vv * x.pz;

@@ -119,8 +119,8 @@ __kernel void shadow_march(const SemshadeShadowParams P, __global const float* p
             const floatL px = sx0 + Lx * s, py = sy0 + Ly * s, pz = sz0 + Lz * s;
             /* One reciprocal per step for both coordinates. */
             const floatL inv = P.view.orthographic ? (floatL)(1.0f) : 1.0f / fmax(pz, 1e-6f);
-            const floatL fx = SEMSHADE_SCREEN_X(halfW, kx, px, inv);
-            const floatL fy = SEMSHADE_SCREEN_Y(halfH, ky, py, inv);
+            const floatL fx = SEMSHADE_SCREEN_X(halfW, kx, px, inv, P.view.jitterX);
+            const floatL fy = SEMSHADE_SCREEN_Y(halfH, ky, py, inv, P.view.jitterY);
             alive &= (pz >= zMin) & (fx >= 0.0f) & (fx < W) & (fy >= 0.0f) & (fy < H);
             if (!LANE_ANY(alive)) break;
             /* Stopped lanes read their own pixel: always in bounds. */

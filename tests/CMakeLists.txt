@@ -27,6 +27,8 @@ add_executable(semshade_tests
   preset_library_test.cpp
   progress_test.cpp
   progressive_test.cpp
+  antialias_test.cpp
+  imaging_test.cpp
   visibility_test.cpp
   workspace_test.cpp)
 target_link_libraries(semshade_tests PRIVATE semshade_cli GTest::gtest)

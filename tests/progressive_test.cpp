@@ -1,7 +1,8 @@
 // Progressive refinement (Renderer::refine): the accumulated buffers are the means of single
 // frames rendered with frameIndex 0..N-1, their error against a high-sample render shrinks
 // with N, the reported standard error is the one the single frames imply, and any change of
-// settings or camera restarts the estimate.
+// settings or camera restarts the estimate. These are the effects' means with the pixel grid
+// fixed (image.antialias off); the antialiased path is tests/antialias_test.cpp.
 #include "TestDevice.hpp"
 #include "render/Renderer.hpp"
 #include "scene/SceneSource.hpp"
@@ -15,7 +16,15 @@
 namespace semshade {
 namespace {
 
+// Default settings but for a fixed pixel grid.
+Settings effectsOnly() {
+    Settings s;
+    s.antialias = false;
+    return s;
+}
+
 struct Fixture {
+    Fixture() { renderer.setSettings(effectsOnly()); }
     Scene scene = makeSpheresScene(1500, 3);
     Renderer renderer{test::device(), scene};
     Camera camera = makeCamera(scene, CameraSpec{}, 96, 64);
@@ -118,7 +127,7 @@ TEST(Progressive, AccumulatedBuffersAreTheMeansOfSingleFrames) {
 TEST(Progressive, ErrorAgainstAHighSampleRenderShrinksWithFrames) {
     Fixture f;
     // Reference: 4 × 256 samples per radius at frame indices far from those accumulated.
-    Settings ref;
+    Settings ref = effectsOnly();
     ref.samples = 256;
     f.renderer.setSettings(ref);
     std::vector<double> reference;
@@ -131,7 +140,7 @@ TEST(Progressive, ErrorAgainstAHighSampleRenderShrinksWithFrames) {
     }
     const std::vector<bool> covered = f.covered();
 
-    f.renderer.setSettings(Settings{}); // 16 samples per frame
+    f.renderer.setSettings(effectsOnly()); // 16 samples per frame
     std::vector<double> error;
     int frames = 0;
     for (int target : {1, 4, 16}) {
@@ -163,15 +172,15 @@ TEST(Progressive, ChangesRestartAndConvergedViewsRenderNothing) {
     EXPECT_FALSE(gbufferRan);
     // The same settings again, or ones that differ only in what renders no pixel (name,
     // description, camera bookmarks): the estimate continues.
-    f.renderer.setSettings(Settings{});
+    f.renderer.setSettings(effectsOnly());
     EXPECT_EQ(f.renderer.refine(f.camera, f.size, {}, o).progress.frames, 5);
-    Settings named;
+    Settings named = effectsOnly();
     named.presetName = "renamed";
     named.bookmarks.push_back({"view", 100.0, {0.0f, 0.0f, -1.0f}, {0.0f, 1.0f, 0.0f}});
     f.renderer.setSettings(named);
     EXPECT_EQ(f.renderer.refine(f.camera, f.size, {}, o).progress.frames, 6);
     // A settings change restarts.
-    Settings s;
+    Settings s = effectsOnly();
     s.shadowStrength = 0.5f;
     f.renderer.setSettings(s);
     FrameStats st = f.renderer.refine(f.camera, f.size, {}, o);
@@ -219,7 +228,7 @@ TEST(Progressive, ConvergesAtTheToleranceAndAtOnceWithoutNoise) {
     EXPECT_LT(st.progress.blurredError, 0.2 * st.progress.standardError);
 
     // Flat shading has nothing that varies per frame: converged after one frame.
-    Settings flat;
+    Settings flat = effectsOnly();
     flat.mode = ShadingMode::Flat;
     f.renderer.setSettings(flat);
     st = f.renderer.refine(f.camera, f.size, {}, o);

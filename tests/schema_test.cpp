@@ -27,10 +27,10 @@ __kernel void project_points(const SemshadeView V, const uint n, __global const 
     const float W = (float)V.width, H = (float)V.height;
     const float halfW = 0.5f * W, halfH = 0.5f * H, kx = halfW / V.sx, ky = halfH / V.sy;
     const floatL iz = V.orthographic ? (floatL)(1.0f) : 1.0f / fmax(z, 1e-6f);
-    STORE_L(SEMSHADE_SCREEN_X(halfW, kx, x, iz), o, out);
-    STORE_L(SEMSHADE_SCREEN_Y(halfH, ky, y, iz), o + n, out);
-    STORE_L(SEMSHADE_PIXEL_U(float, x, V.width, V.sx), o + 2 * n, out);
-    STORE_L(SEMSHADE_PIXEL_V(float, y, V.height, V.sy), o + 3 * n, out);
+    STORE_L(SEMSHADE_SCREEN_X(halfW, kx, x, iz, V.jitterX), o, out);
+    STORE_L(SEMSHADE_SCREEN_Y(halfH, ky, y, iz, V.jitterY), o + n, out);
+    STORE_L(SEMSHADE_PIXEL_U(float, x, V.width, V.sx, V.jitterX), o + 2 * n, out);
+    STORE_L(SEMSHADE_PIXEL_V(float, y, V.height, V.sy, V.jitterY), o + 3 * n, out);
 }
 )CL";
 

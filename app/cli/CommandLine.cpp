@@ -9,7 +9,7 @@ std::unique_ptr<CommandLine> makeCommandLine() {
     auto cl = std::make_unique<CommandLine>();
     CLI::App& app = cl->app;
     app.require_subcommand(1);
-    app.set_version_flag("--version", "semshade 0.1.0");
+    app.set_version_flag("--version", kSoftwareVersion);
     const auto add = [&](Action a) {
         cl->actions.emplace_back(app.get_subcommands({}).back(), std::move(a));
     };

@@ -7,6 +7,9 @@
 
 namespace semshade::cli {
 
+/// The program and version, as --version prints it and written images record it.
+inline constexpr const char* kSoftwareVersion = "semshade 0.1.0";
+
 using Action = std::function<int()>;
 
 Action addDevicesCommand(CLI::App& app);

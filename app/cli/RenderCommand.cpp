@@ -14,9 +14,11 @@
 #include "workspace/FrameOutput.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -39,7 +41,11 @@ struct RenderOptions {
     std::string device;
     SettingsFlags shading; ///< --preset, --quality, --shading, parameter flags
     std::string bookmark;
-    int refine = 1; ///< progressive refinement: at most this many frames (Renderer::refine)
+    int refine = 1;         ///< progressive refinement: at most this many frames (Renderer::refine)
+    int supersample = 1;    ///< render N× per axis, downsample (FrameJob::supersample)
+    int bitDepth = 0;       ///< 0: the format's default (io::ImageWriteOptions)
+    int jpegQuality = 0;    ///< JPEG / WebP quality, 0: 95
+    std::string background; ///< "transparent" or "opaque" over image.transparent; empty: the setting
     StructureFlags structure;
     CLI::Option* distanceOpt = nullptr;
     CLI::Option* orthoOpt = nullptr;
@@ -70,9 +76,23 @@ std::vector<std::string> checkOutputs(const RenderOptions& o) {
     if ((long long)o.width * o.height > kMaxPixels)
         throw UsageError("--width x --height " + std::to_string(o.width) + "x" + std::to_string(o.height) +
                          ": at most " + std::to_string(kMaxPixels) + " pixels (8192x8192) per image");
+    const long long bigW = (long long)o.width * o.supersample, bigH = (long long)o.height * o.supersample;
+    if (o.supersample > 1 && (bigW > kMaxSide || bigH > kMaxSide || bigW * bigH > kMaxPixels))
+        throw UsageError("--supersample " + std::to_string(o.supersample) + ": the rendered frame " +
+                         std::to_string(bigW) + "x" + std::to_string(bigH) + " exceeds " +
+                         std::to_string(kMaxSide) + " pixels per side or " + std::to_string(kMaxPixels) +
+                         " pixels");
     const std::filesystem::path out = o.out;
-    if (!io::isSupportedImagePath(out))
-        throw UsageError("--out " + o.out + ": the extension must be .png or .exr");
+    const std::optional<io::ImageFormat> format = io::imageFormatOf(out);
+    if (!format)
+        throw UsageError("--out " + o.out + ": the extension must be " + io::supportedImageExtensionsText());
+    if (!io::formatHasBitDepth(*format, o.bitDepth))
+        throw UsageError("--bit-depth " + std::to_string(o.bitDepth) + ": " +
+                         io::formatBitDepthsText(*format) + " (--out " + o.out + ")");
+    if (o.jpegQuality != 0 && *format != io::ImageFormat::Jpeg && *format != io::ImageFormat::Webp)
+        throw UsageError("--jpeg-quality: --out " + o.out + " is neither JPEG nor WebP");
+    if (o.background == "transparent" && *format == io::ImageFormat::Jpeg)
+        throw UsageError("--background transparent: JPEG has no alpha channel (--out " + o.out + ")");
     const std::vector<std::string>& aovs = o.aovs; // names checked by --aov's validator
     // Every output is a distinct file (--stats onto --out would replace the image with JSON,
     // --stats onto the preset the preset), and each destination is writable, before any work.
@@ -126,12 +146,31 @@ void applyBookmark(const RenderOptions& o, const Settings& settings, CameraSpec&
     }
 }
 
+/// What every written image records about how it was made (PNG text, EXR/TIFF attributes).
+std::vector<std::pair<std::string, std::string>> imageMetadata(const RenderOptions& o, const Settings& s,
+                                                               const Camera& c) {
+    char camera[320];
+    std::snprintf(camera, sizeof camera,
+                  "position %.6g %.6g %.6g target %.6g %.6g %.6g up %.6g %.6g %.6g %s %.6g", c.position.x,
+                  c.position.y, c.position.z, c.target.x, c.target.y, c.target.z, c.up.x, c.up.y, c.up.z,
+                  c.orthographic ? "ortho-height" : "fov-y-degrees",
+                  c.orthographic ? 2.0 * c.orthoHalfHeight : 2.0 * std::atan(c.tanHalfFovY) * 180.0 / M_PI);
+    return {{"Software", kSoftwareVersion},
+            {"semshade:scene", o.scene},
+            {"semshade:preset", s.presetName.empty() ? "(none)" : s.presetName},
+            {"semshade:camera", camera},
+            {"semshade:shading", toString(s.mode)}};
+}
+
 int runRender(const RenderOptions& o) {
     // Validate everything cheap before touching a device or allocating a frame.
     const auto aovs = checkOutputs(o);
     const std::filesystem::path out = o.out;
     CameraSpec camSpec = cameraSpecFrom(o);
-    const Settings settings = settingsFrom(o.shading);
+    Settings settings = settingsFrom(o.shading);
+    if (!o.background.empty()) settings.transparent = o.background == "transparent";
+    if (settings.transparent && io::imageFormatOf(o.out) == io::ImageFormat::Jpeg)
+        throw UsageError("image.transparent: JPEG has no alpha channel (--out " + o.out + ")");
     applyBookmark(o, settings, camSpec);
 
     // Camera flags and the device fail here, before seconds of scene building (and its
@@ -160,6 +199,10 @@ int runRender(const RenderOptions& o) {
     job.size = FrameSize::of(o.width, o.height);
     job.aovs = aovs;
     job.progressive.maxFrames = o.refine;
+    job.supersample = o.supersample;
+    job.write.bitDepth = o.bitDepth;
+    job.write.quality = o.jpegQuality;
+    job.write.metadata = imageMetadata(o, settings, camera);
     job.files = framePlanForImage(out, aovs);
     job.statsPath = o.stats;
     job.statsContext = {ctx.device().platformName + " | " + ctx.device().name, &scene, camera, job.size};
@@ -226,6 +269,23 @@ Action addRenderCommand(CLI::App& app) {
                formatParameterNumber(kRefineTolerance) + " (1: one frame)")
         ->capture_default_str()
         ->check(numberIn(1, 4096, true));
+    cmd->add_option("--supersample", o->supersample,
+                    "Render N times the width and height and downsample with a Blackman-Harris filter "
+                    "(antialiasing for one-shot stills; radii in pixels scale with N)")
+        ->capture_default_str()
+        ->check(numberIn(1, 8, true));
+    cmd->add_option("--bit-depth", o->bitDepth,
+                    "Bits per channel of --out: PNG 8|16, TIFF 8|16|32 (float), EXR 16|32, JPEG/WebP 8 "
+                    "(0: 8, EXR 32)")
+        ->capture_default_str()
+        ->check(numberIn(0, 32, true));
+    cmd->add_option("--jpeg-quality", o->jpegQuality, "JPEG or WebP quality 1..100 (0: 95)")
+        ->capture_default_str()
+        ->check(numberIn(0, 100, true));
+    cmd->add_option("--background", o->background,
+                    "transparent: straight alpha from coverage in --out (PNG, TIFF, WebP, EXR); opaque: the "
+                    "background colour (default: image.transparent)")
+        ->check(oneOf({"transparent", "opaque"}, "background"));
     cmd->add_option("--stats", o->stats, "Write frame statistics (device, per-pass ms, memory) as JSON");
     addDeviceOption(*cmd, o->device);
     addQuietOption(*cmd);

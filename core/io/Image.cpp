@@ -23,41 +23,152 @@ std::string lowerExtension(const std::filesystem::path& p) {
 }
 } // namespace
 
-bool isSupportedImagePath(const std::filesystem::path& path) {
+std::optional<ImageFormat> imageFormatOf(const std::filesystem::path& path) {
     const std::string e = lowerExtension(path);
-    return e == ".png" || e == ".exr";
+    if (e == ".png") return ImageFormat::Png;
+    if (e == ".tif" || e == ".tiff") return ImageFormat::Tiff;
+    if (e == ".jpg" || e == ".jpeg") return ImageFormat::Jpeg;
+    if (e == ".exr") return ImageFormat::Exr;
+    if (e == ".webp") return ImageFormat::Webp;
+    return std::nullopt;
 }
 
-void writeImage(const std::filesystem::path& path, const Image& image) {
+bool isSupportedImagePath(const std::filesystem::path& path) {
+    return imageFormatOf(path).has_value();
+}
+
+std::string supportedImageExtensionsText() {
+    return ".png, .tif, .tiff, .jpg, .jpeg, .exr or .webp";
+}
+
+bool formatHasBitDepth(ImageFormat format, int bits) {
+    if (bits == 0) return true;
+    switch (format) {
+    case ImageFormat::Png:
+        return bits == 8 || bits == 16;
+    case ImageFormat::Tiff:
+        return bits == 8 || bits == 16 || bits == 32;
+    case ImageFormat::Exr:
+        return bits == 16 || bits == 32;
+    case ImageFormat::Jpeg:
+    case ImageFormat::Webp:
+        return bits == 8;
+    }
+    return false;
+}
+
+std::string formatBitDepthsText(ImageFormat format) {
+    switch (format) {
+    case ImageFormat::Png:
+        return "PNG stores 8 or 16 bits";
+    case ImageFormat::Tiff:
+        return "TIFF stores 8, 16 or 32 (float) bits";
+    case ImageFormat::Exr:
+        return "EXR stores 16 (half) or 32 (float) bits";
+    case ImageFormat::Jpeg:
+        return "JPEG stores 8 bits";
+    case ImageFormat::Webp:
+        return "WebP stores 8 bits";
+    }
+    return "";
+}
+
+bool isDisplayFormat(ImageFormat format) {
+    return format != ImageFormat::Exr;
+}
+
+void writeImage(const std::filesystem::path& path, const Image& image, const ImageWriteOptions& options) {
     OutputSet one;
-    writeImage(one, path, image);
+    writeImage(one, path, image, options);
     one.commit();
 }
 
-void writeImage(OutputSet& outputs, const std::filesystem::path& path, const Image& image) {
-    if (!isSupportedImagePath(path))
-        throw std::runtime_error(path.string() + ": unsupported image type (use .png or .exr)");
-    const bool png = lowerExtension(path) == ".png";
-    if (png && image.isUint) throw std::runtime_error(path.string() + ": id buffers need .exr");
+namespace {
+
+void addMetadata(OIIO::ImageSpec& spec, const ImageWriteOptions& options) {
+    std::string description;
+    for (const auto& [key, value] : options.metadata) {
+        spec.attribute(key, value);
+        description += (description.empty() ? "" : "\n") + key + ": " + value;
+    }
+    if (!description.empty()) spec.attribute("ImageDescription", description);
+}
+
+// Display values in [0, 1] quantised to `bits` (8, 16) with round to nearest.
+template <typename T> std::vector<T> quantise(const std::vector<float>& values, double maxCode) {
+    std::vector<T> out(values.size());
+    for (size_t i = 0; i < out.size(); ++i)
+        out[i] = T(std::lround(double(std::clamp(values[i], 0.0f, 1.0f)) * maxCode));
+    return out;
+}
+
+void writeDisplay(OIIO::ImageOutput& out, const std::filesystem::path& temp, const Image& image,
+                  ImageFormat format, const ImageWriteOptions& options, OIIO::ImageSpec spec) {
+    const int bits = options.bitDepth == 0 ? 8 : options.bitDepth;
+    if (image.channelCount() == 4) spec.alpha_channel = 3;
+    spec.channelnames =
+        image.channelCount() == 4 ? std::vector<std::string>{"R", "G", "B", "A"} : spec.channelnames;
+    if (format == ImageFormat::Jpeg || format == ImageFormat::Webp) {
+        const int q = options.quality == 0 ? 95 : options.quality;
+        spec.attribute("Compression", (format == ImageFormat::Jpeg ? "jpeg:" : "webp:") + std::to_string(q));
+    }
+    bool ok = false;
+    if (bits == 8) {
+        // The 8-bit rounding the PNG output always had: lround(v · 255) of the float value.
+        std::vector<uint8_t> bytes(image.floats.size());
+        for (size_t i = 0; i < bytes.size(); ++i)
+            bytes[i] = uint8_t(std::lround(std::clamp(image.floats[i], 0.0f, 1.0f) * 255.0f));
+        spec.set_format(OIIO::TypeDesc::UINT8);
+        ok = out.open(temp.string(), spec) && out.write_image(OIIO::TypeDesc::UINT8, bytes.data());
+    } else if (bits == 16) {
+        const std::vector<uint16_t> words = quantise<uint16_t>(image.floats, 65535.0);
+        spec.set_format(OIIO::TypeDesc::UINT16);
+        ok = out.open(temp.string(), spec) && out.write_image(OIIO::TypeDesc::UINT16, words.data());
+    } else {
+        spec.set_format(OIIO::TypeDesc::FLOAT);
+        ok = out.open(temp.string(), spec) && out.write_image(OIIO::TypeDesc::FLOAT, image.floats.data());
+    }
+    if (!ok) throw std::runtime_error(temp.string() + ": " + out.geterror());
+}
+
+} // namespace
+
+void writeImage(OutputSet& outputs, const std::filesystem::path& path, const Image& image,
+                const ImageWriteOptions& options) {
+    const std::optional<ImageFormat> format = imageFormatOf(path);
+    if (!format)
+        throw std::runtime_error(path.string() + ": unsupported image type (use " +
+                                 supportedImageExtensionsText() + ")");
+    if (!formatHasBitDepth(*format, options.bitDepth))
+        throw std::runtime_error(path.string() + ": " + std::to_string(options.bitDepth) +
+                                 " bits: " + formatBitDepthsText(*format));
+    const bool display = isDisplayFormat(*format);
+    if (display && image.isUint) throw std::runtime_error(path.string() + ": id buffers need .exr");
     outputs.stage(path, [&](const std::filesystem::path& temp) {
         auto out = OIIO::ImageOutput::create(temp.string());
         if (!out) throw std::runtime_error(path.string() + ": " + OIIO::geterror());
         const int nc = image.channelCount();
-        if (png) {
+        if (display) {
             OIIO::ImageSpec spec(image.width, image.height, nc, OIIO::TypeDesc::UINT8);
-            std::vector<uint8_t> bytes(image.floats.size());
-            for (size_t i = 0; i < bytes.size(); ++i)
-                bytes[i] = uint8_t(std::lround(std::clamp(image.floats[i], 0.0f, 1.0f) * 255.0f));
-            if (!out->open(temp.string(), spec) || !out->write_image(OIIO::TypeDesc::UINT8, bytes.data()))
+            addMetadata(spec, options);
+            try {
+                writeDisplay(*out, temp, image, *format, options, spec);
+            } catch (const std::runtime_error& e) {
                 throw std::runtime_error(path.string() + ": " + out->geterror());
+            }
         } else {
-            const OIIO::TypeDesc type = image.isUint ? OIIO::TypeDesc::UINT32 : OIIO::TypeDesc::FLOAT;
+            const OIIO::TypeDesc type = image.isUint             ? OIIO::TypeDesc::UINT32
+                                        : options.bitDepth == 16 ? OIIO::TypeDesc::HALF
+                                                                 : OIIO::TypeDesc::FLOAT;
             OIIO::ImageSpec spec(image.width, image.height, nc, type);
             spec.channelnames = image.channels;
+            if (nc == 4 && image.channels[3] == "A") spec.alpha_channel = 3;
             spec.attribute("compression", "zip");
+            addMetadata(spec, options);
+            const OIIO::TypeDesc given = image.isUint ? OIIO::TypeDesc::UINT32 : OIIO::TypeDesc::FLOAT;
             const void* data = image.isUint ? static_cast<const void*>(image.uints.data())
                                             : static_cast<const void*>(image.floats.data());
-            if (!out->open(temp.string(), spec) || !out->write_image(type, data))
+            if (!out->open(temp.string(), spec) || !out->write_image(given, data))
                 throw std::runtime_error(path.string() + ": " + out->geterror());
         }
         if (!out->close()) throw std::runtime_error(path.string() + ": " + out->geterror());

@@ -6,7 +6,9 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace semshade::io {
@@ -24,14 +26,39 @@ struct Image {
     size_t pixelCount() const { return size_t(width) * size_t(height); }
 };
 
-/// True for the extensions semshade writes: .png (8-bit sRGB display image) and .exr (float).
+/// The file formats semshade writes, chosen by extension (case-insensitive).
+enum class ImageFormat { Png, Tiff, Jpeg, Exr, Webp };
+/// .png, .tif/.tiff, .jpg/.jpeg, .exr, .webp; nullopt for anything else.
+std::optional<ImageFormat> imageFormatOf(const std::filesystem::path& path);
+/// True for the extensions semshade writes (imageFormatOf has a value).
 bool isSupportedImagePath(const std::filesystem::path& path);
+/// "the extension must be one of .png, ..." for the usage messages.
+std::string supportedImageExtensionsText();
+/// Bits per channel a format stores: PNG 8, 16; TIFF 8, 16, 32 (float); JPEG and WebP 8;
+/// EXR 16 (half), 32 (float). 0 is every format's default (8; EXR 32).
+bool formatHasBitDepth(ImageFormat format, int bits);
+/// "PNG: 8, 16" etc. for the usage message of a refused --bit-depth.
+std::string formatBitDepthsText(ImageFormat format);
+/// Whether the format is for display images (quantised, encoded values) rather than floats.
+bool isDisplayFormat(ImageFormat format);
 
-/// Writes an image: EXR keeps floats / uint32 as they are; PNG takes a float image in [0, 1]
-/// (already display-encoded) and quantises to 8 bits. Atomic; throws naming the path.
-void writeImage(const std::filesystem::path& path, const Image& image);
+/// How an image is written besides its pixels.
+struct ImageWriteOptions {
+    int bitDepth = 0; ///< 0: the format's default; else one formatHasBitDepth accepts
+    int quality = 0;  ///< JPEG and WebP, 1..100; 0: 95
+    /// Written as string attributes (PNG text chunks, EXR and TIFF attributes), each also
+    /// collected as "key: value" lines into ImageDescription, which every format keeps.
+    std::vector<std::pair<std::string, std::string>> metadata;
+};
+
+/// Writes an image: EXR keeps floats / uint32 as they are (half with bitDepth 16); PNG, TIFF,
+/// JPEG and WebP take a float image in [0, 1] (already display-encoded, straight alpha in a
+/// fourth channel "A") and quantise to bitDepth (TIFF 32 stores the floats). Atomic; throws
+/// std::runtime_error naming the path for an unsupported type or bit depth.
+void writeImage(const std::filesystem::path& path, const Image& image, const ImageWriteOptions& options = {});
 /// The same, staged in `outputs`: `path` is written when the set commits (OutputSet.hpp).
-void writeImage(OutputSet& outputs, const std::filesystem::path& path, const Image& image);
+void writeImage(OutputSet& outputs, const std::filesystem::path& path, const Image& image,
+                const ImageWriteOptions& options = {});
 
 /// Limits of readImage: the file (1 GiB) and the decoded image (8192 x 8192 pixels, the
 /// largest render; at most kMaxImageChannels channels, and at most 4 x the pixel limit samples,

@@ -3,8 +3,10 @@
 
 #include "io/Srgb.hpp"
 #include "shared/composite_types.h"
+#include "shared/resolve_types.h"
 
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 namespace semshade {
@@ -21,6 +23,21 @@ SemshadeLight toLight(const LightSettings& l) {
 }
 
 } // namespace
+
+double blackmanHarris(double offset, double width) {
+    const double half = 0.5 * width;
+    if (!(std::abs(offset) < half)) return 0.0;
+    // The four-term window over [0, 1], centred on the filter: t = 1/2 at offset 0.
+    const double t = 0.5 + offset / width, tau = 2.0 * M_PI * t;
+    return 0.35875 - 0.48829 * std::cos(tau) + 0.14128 * std::cos(2.0 * tau) - 0.01168 * std::cos(3.0 * tau);
+}
+
+std::array<float, 3> resolveFilterWeights(double jitter) {
+    std::array<float, 3> w{};
+    for (int d = -1; d <= 1; ++d)
+        w[size_t(d + 1)] = float(blackmanHarris(double(d) + jitter, SEMSHADE_RESOLVE_FILTER_WIDTH));
+    return w;
+}
 
 CompositePass::CompositePass(cl::Context& ctx) : ctx_(ctx) {
     const std::vector<float> decode = srgbDecodeTable();
@@ -72,6 +89,55 @@ void CompositePass::run(const GBuffer& g, const Settings& s, const CompositeInpu
                 in.bounce ? *in.bounce : dummy_, in.shadow ? *in.shadow : dummy_, srgbDecode_, srgbEncode_,
                 srgbBucket_, composite, display);
     ctx_.launch(kName, k, {g.size.plane(), 1}, {64, 1}, 1);
+}
+
+SemshadeResolveParams CompositePass::resolveParams(const FrameSize& size, const Settings& s) const {
+    SemshadeResolveParams P{};
+    for (int c = 0; c < 3; ++c)
+        P.background[c] = s.backgroundColor[c];
+    P.exposureScale = std::exp2(s.exposure);
+    P.toneMapping = uint32_t(s.toneMapping);
+    P.width = uint32_t(size.width);
+    P.height = uint32_t(size.height);
+    P.pitch = uint32_t(size.pitch);
+    P.plane = uint32_t(size.plane());
+    return P;
+}
+
+void CompositePass::resolve(const FrameSize& size, const Settings& s, const ResolveFrame& frame,
+                            const cl::Buffer& composite, const cl::Buffer& instanceId, cl::Buffer& sum,
+                            cl::Buffer& outComposite, cl::Buffer& display) {
+    SemshadeResolveParams P = resolveParams(size, s);
+    const std::array<float, 3> wx = resolveFilterWeights(frame.jitterX),
+                               wy = resolveFilterWeights(frame.jitterY);
+    for (int k = 0; k < 3; ++k) {
+        P.filterX[k] = wx[size_t(k)];
+        P.filterY[k] = wy[size_t(k)];
+    }
+    P.first = frame.frameIndex == 0 ? 1u : 0u;
+    P.welfordScale = 1.0f / float(frame.frameIndex + 1);
+    ensureBuffer(ctx_, sum, SEMSHADE_RESOLVE_PLANES * size.plane() * 4);
+    ensureBuffer(ctx_, outComposite, 3 * size.plane() * 4);
+    ensureBuffer(ctx_, display, size.plane() * 4);
+    cl_kernel k = ctx_.kernel("resolve.cl", "resolve");
+    cl::setArgs(k, P, composite, instanceId, sum, srgbEncode_, srgbBucket_, outComposite, display);
+    ctx_.launch(kResolveName, k, {size.plane(), 1}, {64, 1}, 1);
+}
+
+void CompositePass::displayLinear(const FrameSize& size, const Settings& s, const cl::Buffer* composite,
+                                  const cl::Buffer* instanceId, const cl::Buffer* sum, cl::Buffer& out) {
+    const SemshadeResolveParams P = resolveParams(size, s);
+    ensureBuffer(ctx_, out, 4 * size.plane() * 4);
+    cl_kernel k;
+    if (sum) {
+        k = ctx_.kernel("resolve.cl", "display_linear_resolved");
+        cl::setArgs(k, P, *sum, out);
+    } else {
+        if (!composite || !instanceId) throw std::logic_error("displayLinear: no composite");
+        k = ctx_.kernel("resolve.cl", "display_linear_frame");
+        cl::setArgs(k, P, *composite, *instanceId, out);
+    }
+    ctx_.launch(kDisplayLinearName, k, {size.plane(), 1}, {64, 1}, 1);
 }
 
 } // namespace semshade

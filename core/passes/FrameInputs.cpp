@@ -17,6 +17,8 @@ SemshadeView shaderView(const Camera& c, const FrameSize& size) {
     v.sx = float(half * c.aspect);
     v.sy = float(half);
     v.nearZ = float(c.nearClip);
+    v.jitterX = float(c.pixelJitterX);
+    v.jitterY = float(c.pixelJitterY);
     return v;
 }
 

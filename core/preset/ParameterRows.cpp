@@ -311,6 +311,24 @@ std::vector<ParamDef> shadowAndLightRows() {
         {"image.exposure", K::Float, -16, 16, "stops", "Exposure before tone mapping", {}, FIELD(exposure)},
         {"image.tone_mapping", K::Enum, 0, 0, "", "Tone curve", namesOf<ToneMapping>(), FIELD(toneMapping)},
         {"image.background", K::Color, 0, 16, "linear RGB", "Background colour", {}, FIELD(backgroundColor)},
+        {"image.antialias",
+         K::Bool,
+         0,
+         1,
+         "",
+         "Progressive refinement (a resting view, render --refine) also moves the pixel grid by "
+         "subpixel offsets and filters the accumulated image: smooth edges, no moire",
+         {},
+         FIELD(antialias)},
+        {"image.transparent",
+         K::Bool,
+         0,
+         1,
+         "",
+         "Written images get an alpha channel from each pixel's coverage (straight colour; "
+         "antialiased edges partly transparent) instead of the background colour",
+         {},
+         FIELD(transparent)},
     };
 }
 

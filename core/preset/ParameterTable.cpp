@@ -332,6 +332,16 @@ Settings movingCameraSettings(const Settings& s) {
     return p;
 }
 
+Settings pixelScaledSettings(const Settings& s, float pixelScale) {
+    Settings p = s;
+    const auto scaled = [&](int r) { return r > 0 ? std::max(1, int(std::lround(r * pixelScale))) : 0; };
+    p.occlusionBlurRadius = scaled(s.occlusionBlurRadius);
+    p.bounceBlurRadius = scaled(s.bounceBlurRadius);
+    p.shadowBlurRadius = scaled(s.shadowBlurRadius);
+    p.lodPixels = s.lodPixels * pixelScale;
+    return p;
+}
+
 int previewExtent(const Settings& s, int full) {
     return std::max(1, int(std::lround(double(full) * std::clamp(double(s.previewScale), 0.1, 1.0))));
 }

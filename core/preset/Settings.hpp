@@ -122,6 +122,11 @@ struct Settings {
     float exposure = 0.0f; ///< stops
     ToneMapping toneMapping = ToneMapping::Aces;
     Rgb backgroundColor{0.02f, 0.02f, 0.025f};
+    /// Progressive refinement also jitters the pixel grid and accumulates the final image
+    /// through a reconstruction filter (antialiasing); off: only the effects' samples refine.
+    bool antialias = true;
+    /// Outputs get straight alpha from each pixel's coverage instead of the background colour.
+    bool transparent = false;
 
     // Per-region flags keyed by hierarchy path ("virion/capsid").
     std::map<std::string, RegionFlagOverrides> regionFlags;
@@ -143,6 +148,10 @@ void applyQuality(Settings& s, Quality q);
 /// radius, half the bounce directions and shadow steps, blur radii scaled with the pixels
 /// (previewScale), so a preview blurs over the same area of the view as the full frame.
 Settings movingCameraSettings(const Settings& s);
+/// What a frame rendered at `pixelScale` image pixels per output pixel and axis renders
+/// (--supersample): blur radii and lod.pixels, given in output pixels, scaled by it, so the
+/// downsampled image has the look of the plain one.
+Settings pixelScaledSettings(const Settings& s, float pixelScale);
 /// Image extent of a preview of a `full`-pixel side: previewScale of it, at least 1.
 int previewExtent(const Settings& s, int full);
 Quality parseQuality(const std::string& name); ///< throws std::invalid_argument listing the names

@@ -431,8 +431,8 @@ ReferenceFrame ReferenceTracer::render(int width, int height, const ReferenceOpt
             for (int x = 0; x < width; ++x) {
                 const size_t i = size_t(y) * width + x;
                 // The kernels' pixel-centre rays (shared/view.h), in double.
-                const double u = SEMSHADE_PIXEL_U(double, x, width, sx);
-                const double vv = SEMSHADE_PIXEL_V(double, y, height, sy);
+                const double u = SEMSHADE_PIXEL_U(double, x, width, sx, cam.pixelJitterX);
+                const double vv = SEMSHADE_PIXEL_V(double, y, height, sy, cam.pixelJitterY);
                 const glm::dvec3 origin = cam.orthographic ? glm::dvec3(u, vv, 0.0) : glm::dvec3(0.0);
                 const glm::dvec3 dir =
                     cam.orthographic ? glm::dvec3(0, 0, 1) : glm::normalize(glm::dvec3(u, vv, 1.0));

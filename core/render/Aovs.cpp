@@ -28,6 +28,7 @@ const std::vector<AovSpec>& aovTable() {
         {"shadow-blurred", "shadow-blurred", nullptr, 0, 1, {"Y"}},
         {"composite", "composite", nullptr, 0, 3, rgb},
         {"final", "display", nullptr, 0, 1, rgb, D::SrgbCodes},
+        {"display-linear", "display-linear", nullptr, 0, 4, {"R", "G", "B", "A"}},
     };
     return table;
 }

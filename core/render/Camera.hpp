@@ -28,6 +28,9 @@ struct Camera {
     double nearClip = 0.0;        ///< view-z below which nothing is drawn
     double aspect = 1.0;          ///< width / height
     double distance = 0.0;        ///< camera → target, the quantity semantic levels use
+    /// Subpixel offset of every pixel's sample from its centre, in pixels (x right, y down),
+    /// in [-0.5, 0.5): progressive refinement moves the pixel grid per frame to antialias.
+    double pixelJitterX = 0.0, pixelJitterY = 0.0;
 
     glm::dvec3 toView(const glm::dvec3& world) const {
         const glm::dvec3 d = world - position;

@@ -4,6 +4,7 @@
 
 #include "shared/frame_layout.h"
 #include "shared/gbuffer_types.h"
+#include "shared/resolve_types.h"
 
 #include <stdexcept>
 
@@ -77,6 +78,8 @@ void FrameNodes::declare(FrameGraph& g, FrameSetup& f) {
     for (int e = 0; e < int(kEffects.size()); ++e)
         declareBlur(g, f, e);
     declareComposite(g, f);
+    if (f.antialias) declareResolve(g, f);
+    declareDisplayLinear(g, f);
 }
 
 // --- G-buffer and regions: persistent, so refined frames after the first reuse them ------------
@@ -236,11 +239,14 @@ void FrameNodes::declareAccumulate(FrameGraph& g, FrameSetup& f, int effect) {
 void FrameNodes::declareBlur(FrameGraph& g, FrameSetup& f, int effect) {
     const Effect& e = kEffects[size_t(effect)];
     const std::string pass = std::string("blur-") + e.name, blurred = std::string(e.name) + "-blurred";
+    // Antialiased frames blur and composite this frame's own sample: the mean over jittered
+    // frames mixes neighbouring surfaces, which only the resolve's filter may do.
+    const std::string source = f.antialias ? std::string(e.name) + "-sample" : std::string(e.name);
     const int radius = blurRadius(f.settings, effect);
     if (radius == 0) {
         // Nothing to blur: the blurred name is the effect itself; the pass stays culled.
         g.addPass(
-            pass, [&](FrameGraph::Builder& b) { b.forward(blurred, b.read(e.name)); },
+            pass, [&, source](FrameGraph::Builder& b) { b.forward(blurred, b.read(source)); },
             [](const FrameGraph::Resources&) {}, "blur radius is 0");
         return;
     }
@@ -250,10 +256,10 @@ void FrameNodes::declareBlur(FrameGraph& g, FrameSetup& f, int effect) {
     auto ids = std::make_shared<Ids>();
     g.addPass(
         pass,
-        [&, ids, pass, blurred](FrameGraph::Builder& b) {
+        [&, ids, pass, blurred, source](FrameGraph::Builder& b) {
             b.read("depth");
             b.read("normal");
-            ids->src = b.read(e.name);
+            ids->src = b.read(source);
             ids->temp = b.create(pass + "-temp", {Element::Float, e.planes, 1});
             ids->dst = b.create(blurred, {Element::Float, e.planes, 1});
         },
@@ -317,8 +323,9 @@ void FrameNodes::declareComposite(FrameGraph& g, FrameSetup& f) {
                 else if (idleReason(f, e).empty())
                     ids->effect[size_t(e)] = b.read(name + "-blurred");
             }
-            ids->composite = b.create("composite", {Element::Float, 3, 1});
-            ids->display = b.create("display", {Element::Uint, 1, 1});
+            // An antialiased frame's own image goes to the resolve, which writes the estimate.
+            ids->composite = b.create(f.antialias ? "composite-sample" : "composite", {Element::Float, 3, 1});
+            ids->display = b.create(f.antialias ? "display-sample" : "display", {Element::Uint, 1, 1});
         },
         [this, &f = f, ids](const FrameGraph::Resources& r) {
             CompositeInputs ci;
@@ -330,6 +337,61 @@ void FrameNodes::declareComposite(FrameGraph& g, FrameSetup& f) {
             ci.shadow = in[2];
             cl::Buffer composite = r.share(ids->composite), display = r.share(ids->display);
             composite_.run(gbufferView(r, f.size), f.settings, ci, composite, display);
+        });
+}
+
+// --- antialiasing resolve (refined frames on a jittered grid) -----------------------------------
+
+void FrameNodes::declareResolve(FrameGraph& g, FrameSetup& f) {
+    struct Ids {
+        FrameGraph::Id sample = -1, instanceId = -1, sum = -1, composite = -1, display = -1;
+    };
+    auto ids = std::make_shared<Ids>();
+    g.addPass(
+        CompositePass::kResolveName,
+        [&, ids](FrameGraph::Builder& b) {
+            ids->sample = b.read("composite-sample");
+            ids->instanceId = b.read("instance-id");
+            ids->sum = b.create("resolve-sum", {Element::Float, int(SEMSHADE_RESOLVE_PLANES), 1},
+                                Lifetime::Persistent);
+            ids->composite = b.create("composite", {Element::Float, 3, 1});
+            ids->display = b.create("display", {Element::Uint, 1, 1});
+        },
+        [this, &f = f, ids](const FrameGraph::Resources& r) {
+            ResolveFrame frame;
+            frame.jitterX = f.camera.pixelJitterX;
+            frame.jitterY = f.camera.pixelJitterY;
+            frame.frameIndex = f.frameIndex;
+            cl::Buffer sum = r.share(ids->sum), composite = r.share(ids->composite),
+                       display = r.share(ids->display);
+            composite_.resolve(f.size, f.settings, frame, r[ids->sample], r[ids->instanceId], sum, composite,
+                               display);
+        });
+}
+
+void FrameNodes::declareDisplayLinear(FrameGraph& g, FrameSetup& f) {
+    struct Ids {
+        FrameGraph::Id composite = -1, instanceId = -1, sum = -1, out = -1;
+    };
+    auto ids = std::make_shared<Ids>();
+    g.addPass(
+        CompositePass::kDisplayLinearName,
+        [&, ids](FrameGraph::Builder& b) {
+            if (f.antialias) {
+                ids->sum = b.read("resolve-sum");
+            } else {
+                ids->composite = b.read("composite");
+                ids->instanceId = b.read("instance-id");
+            }
+            ids->out = b.create("display-linear", {Element::Float, 4, 1});
+        },
+        [this, &f = f, ids](const FrameGraph::Resources& r) {
+            cl::Buffer out = r.share(ids->out);
+            if (ids->sum >= 0)
+                composite_.displayLinear(f.size, f.settings, nullptr, nullptr, &r[ids->sum], out);
+            else
+                composite_.displayLinear(f.size, f.settings, &r[ids->composite], &r[ids->instanceId], nullptr,
+                                         out);
         });
 }
 

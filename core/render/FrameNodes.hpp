@@ -11,6 +11,13 @@
 //   blurs:    <effect>-blurred (a forward of <effect> when the blur radius is 0), via a
 //             transient <effect>-blur-temp
 //   composite: composite (linear HDR) and display (packed sRGB)
+//   antialiased refined frames (FrameSetup::antialias): the effects' blurs read
+//             <effect>-sample (this frame's, on this frame's jittered grid), the composite
+//             writes composite-sample and display-sample, and resolve folds them into the
+//             persistent resolve-sum and writes composite and display (the filtered
+//             estimate); the means <effect> are then AOVs only (culled unless requested)
+//   display-linear: the display image in float with coverage alpha, from the composite or
+//             the resolve's sums (for deep and transparent outputs; culled unless requested)
 #pragma once
 
 #include "graph/FrameGraph.hpp"
@@ -56,6 +63,12 @@ struct FrameSetup {
     uint32_t frameIndex = 0;
     bool accumulate = false; ///< a refined frame: effects fold into persistent means
     bool reuse = false;      ///< refined frame > 0: the G-buffer and regions are still in place
+    /// A refined frame on a jittered pixel grid (camera.pixelJitterX/Y): the final image
+    /// accumulates through the resolve pass; nothing of the previous frame's G-buffer is reused.
+    bool antialias = false;
+    /// Image pixels per display pixel and axis (--supersample N renders N× and downsamples):
+    /// widths and radii given in display pixels scale by it.
+    float pixelScale = 1.0f;
     EffectState off;
     /// Resources the caller provides as images (unpadded, interleaved): their producers are
     /// replaced by an upload (benches composite a reference's occlusion over the G-buffer).
@@ -95,6 +108,8 @@ class FrameNodes {
     void declareBlur(FrameGraph& g, FrameSetup& f, int effect);
     void declareUpload(FrameGraph& g, FrameSetup& f, const std::string& name, int planes);
     void declareComposite(FrameGraph& g, FrameSetup& f);
+    void declareResolve(FrameGraph& g, FrameSetup& f);
+    void declareDisplayLinear(FrameGraph& g, FrameSetup& f);
     void readGBuffer(FrameGraph::Builder& b);
     void readRegions(FrameGraph::Builder& b);
     GBuffer gbufferView(const FrameGraph::Resources& r, const FrameSize& size) const;

@@ -4,6 +4,8 @@
 #include "render/Aovs.hpp"
 #include "render/FrameNodes.hpp"
 #include "shared/frame_layout.h"
+#include "shared/resolve_types.h"
+#include "shared/sampling.h"
 
 #include <algorithm>
 #include <chrono>
@@ -60,6 +62,12 @@ void Renderer::setSettings(const Settings& s) {
     settings_ = s;
 }
 
+void Renderer::setPixelScale(float scale) {
+    if (!(scale >= 1.0f)) throw std::invalid_argument("pixel scale must be at least 1");
+    if (scale != pixelScale_) acc_.valid = false;
+    pixelScale_ = scale;
+}
+
 FrameStats Renderer::render(const Camera& camera, const FrameSize& size, const std::vector<std::string>& aovs,
                             uint32_t frameIndex, const std::map<std::string, io::Image>& uploads) {
     acc_.valid = false; // the frame overwrites the estimate's buffers
@@ -76,7 +84,14 @@ FrameStats Renderer::refine(const Camera& camera, const FrameSize& size, const s
         acc_.valid = false;
         acc_.frames = 0;
     }
-    FrameStats stats = renderFrame(camera, size, aovs, uint32_t(acc_.frames), true, {});
+    // Antialiasing: frame n samples every pixel at its Halton offset (frame 0 at the centres).
+    const bool antialias = settings_.antialias;
+    Camera frameCamera = camera;
+    if (antialias) {
+        frameCamera.pixelJitterX = semshade_pixel_jitter(uint32_t(acc_.frames), 0u);
+        frameCamera.pixelJitterY = semshade_pixel_jitter(uint32_t(acc_.frames), 1u);
+    }
+    FrameStats stats = renderFrame(frameCamera, size, aovs, uint32_t(acc_.frames), true, {});
     const int n = ++acc_.frames;
     acc_.valid = true;
     acc_.camera = camera;
@@ -88,8 +103,9 @@ FrameStats Renderer::refine(const Camera& camera, const FrameSize& size, const s
                            [&](const PassTiming& p) { return p.pass == pass; });
     };
     const bool occlusionRan = ran(OcclusionPass::kName), shadowRan = ran(ShadowMarchPass::kName);
-    // Nothing that varies with the frame index ran (flat shading, every effect off): done.
-    const bool varies = occlusionRan || shadowRan || ran(BouncePass::kName);
+    // Nothing that varies with the frame index ran (flat shading, every effect off, and no
+    // jitter): done.
+    const bool varies = antialias || occlusionRan || shadowRan || ran(BouncePass::kName);
     Progress& p = stats.progress;
     p.frames = n;
     p.maxFrames = maxFrames;
@@ -97,7 +113,8 @@ FrameStats Renderer::refine(const Camera& camera, const FrameSize& size, const s
     if (!varies) {
         p.standardError = p.blurredError = 0.0;
     } else if (n >= 2) {
-        const auto [raw, blurred] = accumulatedError(n, occlusionRan, shadowRan);
+        const auto [raw, blurred] =
+            antialias ? resolvedError(n) : accumulatedError(n, occlusionRan, shadowRan);
         p.standardError = raw;
         p.blurredError = blurred;
     }
@@ -150,6 +167,26 @@ std::pair<double, double> Renderer::accumulatedError(int frames, bool occlusionR
     return {raw, blurred};
 }
 
+std::pair<double, double> Renderer::resolvedError(int frames) {
+    const cl::Buffer* sum = graph_.find("resolve-sum");
+    if (!sum) throw std::logic_error("refine: no resolve-sum after an antialiased frame");
+    const size_t plane = graph_.frame().plane();
+    const std::vector<float> v = ctx_.read<float>(*sum, SEMSHADE_RESOLVE_PLANES * plane);
+    // Pixels any frame's filter saw a surface in: the covered set moves with the jitter.
+    double total = 0.0;
+    size_t count = 0;
+    for (size_t i = 0; i < plane; ++i)
+        if (v[SEMSHADE_RESOLVE_COVERAGE * plane + i] > 0.0f) {
+            total += std::max(0.0f, v[SEMSHADE_RESOLVE_M2 * plane + i]);
+            ++count;
+        }
+    if (count == 0) return {0.0, 0.0};
+    const double e = std::sqrt(total / (double(frames - 1) * double(frames) * double(count)));
+    // No credit for the filter: the spread of an edge pixel's samples is not independent
+    // between neighbours, so the error of the filtered image is taken to be the raw one.
+    return {e, e};
+}
+
 FrameStats Renderer::renderFrame(const Camera& camera, const FrameSize& size,
                                  const std::vector<std::string>& aovs, uint32_t frameIndex, bool accumulate,
                                  const std::map<std::string, io::Image>& uploads) {
@@ -158,9 +195,13 @@ FrameStats Renderer::renderFrame(const Camera& camera, const FrameSize& size,
     FrameStats stats;
     stats.cameraDistance = camera.distance;
     stats.levels = levels_->select(camera.distance);
-    const Settings& s = settings_;
+    // Radii in pixels scale with a supersampled frame (settings_ itself stays as given).
+    const Settings scaledSettings =
+        pixelScale_ != 1.0f ? pixelScaledSettings(settings_, pixelScale_) : Settings{};
+    const Settings& s = pixelScale_ != 1.0f ? scaledSettings : settings_;
 
     FrameSetup f(scene_, s, *levels_, nodeFlags_);
+    f.pixelScale = pixelScale_;
     f.camera = camera;
     f.size = size;
     f.selection = stats.levels;
@@ -172,10 +213,11 @@ FrameStats Renderer::renderFrame(const Camera& camera, const FrameSize& size,
     f.frameIndex = frameIndex;
     f.accumulate = accumulate;
     // Frames after the first of an estimate see the same camera, size and settings: the
-    // G-buffer and regions of frame 0 are still in place.
-    f.reuse = accumulate && frameIndex > 0;
+    // G-buffer and regions of frame 0 are still in place, unless the pixel grid moves.
+    f.antialias = accumulate && s.antialias;
+    f.reuse = accumulate && frameIndex > 0 && !f.antialias;
     if (f.reuse) f.gbufferStats = acc_.last.gbuffer;
-    if (accumulate && !f.reuse) f.covered = &acc_.covered;
+    if (accumulate && !f.reuse && !f.antialias) f.covered = &acc_.covered;
     f.off = effectState(s, nodeFlags_);
     f.uploads = &uploads;
 

@@ -86,6 +86,11 @@ class Renderer {
     /// leaves of independent per-pixel noise, Σ w² / (Σ w)² of the 1-D Gaussian taps (squared
     /// for 2-D, then the root: the same ratio); bilateral weights near edges keep more noise
     /// than this. Converged when N ≥ maxFrames, or N ≥ minFrames and blurredError ≤ tolerance.
+    /// With settings().antialias, frame n also moves the pixel grid by semshade_pixel_jitter(n)
+    /// (shared/sampling.h; frame 0 unmoved), renders every pass on that grid, and the
+    /// composite and display are the resolve's filtered mean over frames (kernels/resolve.cl);
+    /// the effects' means are then AOVs only, and both errors are the RMS standard error of
+    /// each pixel's own display luminance (edges included: jitter varies them most).
     /// Once converged, further calls render nothing and return the last stats.
     FrameStats refine(const Camera& camera, const FrameSize& size, const std::vector<std::string>& aovs = {},
                       const ProgressiveOptions& options = {});
@@ -102,6 +107,11 @@ class Renderer {
     /// The atom level still draws atoms only.
     void setLodForceLevel(int level) { lodForceLevel_ = level; }
     cl::Context& context() { return ctx_; }
+    /// Image pixels per output pixel and axis (--supersample N: the frame is N× the output
+    /// and is downsampled after): frames render pixelScaledSettings() and pass the scale on
+    /// (FrameSetup::pixelScale). Restarts refinement when it changes.
+    void setPixelScale(float scale);
+    float pixelScale() const { return pixelScale_; }
     /// Device bytes the frame graph holds now (culled passes hold none).
     size_t deviceBytes() const { return graph_.heldBytes(); }
 
@@ -112,6 +122,9 @@ class Renderer {
                            const std::map<std::string, io::Image>& uploads);
     /// Raw and blurred error estimates (see refine()) after `frames` frames.
     std::pair<double, double> accumulatedError(int frames, bool occlusionRan, bool shadowRan);
+    /// The same for an antialiased estimate: from the resolve's Welford M2 of each pixel's
+    /// own display luminance, over pixels some frame saw a surface in.
+    std::pair<double, double> resolvedError(int frames);
 
     cl::Context& ctx_;
     const Scene& scene_;
@@ -120,6 +133,7 @@ class Renderer {
     std::vector<uint32_t> nodeFlags_;
     std::vector<std::string> unknownPaths_;
     int lodForceLevel_ = -1;
+    float pixelScale_ = 1.0f;
     std::unique_ptr<FrameNodes> nodes_;
     FrameGraph graph_;
 

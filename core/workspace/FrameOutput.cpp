@@ -3,8 +3,11 @@
 
 #include "io/Image.hpp"
 #include "io/OutputSet.hpp"
+#include "io/Srgb.hpp"
 #include "preset/Settings.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <sys/resource.h>
 
 namespace semshade {
@@ -115,18 +118,110 @@ nlohmann::ordered_json frameStatsJson(Renderer& renderer, const FrameStats& stat
     return j;
 }
 
+io::SampleKind downsampleKind(const std::string& aov) {
+    if (aov == "final") return io::SampleKind::SrgbEncoded;
+    // Geometry and ids mean nothing between two surfaces: one sample per output pixel.
+    for (const char* nearest : {"position", "normal", "depth", "id", "region", "region-next"})
+        if (aov == nearest) return io::SampleKind::Nearest;
+    return io::SampleKind::Linear;
+}
+
+bool needsDisplayLinear(const FrameFile& file, const io::ImageWriteOptions& options, bool transparent) {
+    const std::optional<io::ImageFormat> format = io::imageFormatOf(file.path);
+    if (!format) return false;
+    if (file.aov == "final") return transparent || options.bitDepth > 8;
+    return file.aov == "composite" && transparent;
+}
+
+io::Image displayFromLinear(const io::Image& linear, const Rgb& background, bool transparent) {
+    io::Image img;
+    img.width = linear.width;
+    img.height = linear.height;
+    img.channels =
+        transparent ? std::vector<std::string>{"R", "G", "B", "A"} : std::vector<std::string>{"R", "G", "B"};
+    const size_t nc = img.channels.size();
+    img.floats.resize(img.pixelCount() * nc);
+    for (size_t i = 0; i < img.pixelCount(); ++i) {
+        const float* p = &linear.floats[i * 4];
+        const double alpha = std::clamp(double(p[3]), 0.0, 1.0);
+        for (size_t c = 0; c < 3; ++c) {
+            double v = p[c];
+            // Unmix the background the opaque colour holds: what remains is the surface's.
+            if (transparent) v = alpha > 0.0 ? (v - (1.0 - alpha) * background[c]) / alpha : 0.0;
+            img.floats[i * nc + c] = float(io::linearToSrgb(std::clamp(v, 0.0, 1.0)));
+        }
+        if (transparent) img.floats[i * nc + 3] = float(alpha);
+    }
+    return img;
+}
+
+io::Image compositeWithAlpha(const io::Image& composite, const io::Image& linear, const Rgb& background) {
+    io::Image img = composite;
+    img.channels = {"R", "G", "B", "A"};
+    img.floats.assign(composite.pixelCount() * 4, 0.0f);
+    for (size_t i = 0; i < img.pixelCount(); ++i) {
+        const double alpha = std::clamp(double(linear.floats[i * 4 + 3]), 0.0, 1.0);
+        for (size_t c = 0; c < 3; ++c)
+            img.floats[i * 4 + c] = float(composite.floats[i * 3 + c] - (1.0 - alpha) * background[c]);
+        img.floats[i * 4 + 3] = float(alpha);
+    }
+    return img;
+}
+
 FrameJobResult renderFrameToFiles(Renderer& renderer, const FrameJob& job,
                                   const std::function<void(const FrameStats&)>& eachFrame) {
+    const auto start = std::chrono::steady_clock::now();
     FrameJobResult result;
-    result.stats = renderUntilConverged(renderer, job.camera, job.size, job.aovs, job.progressive, eachFrame);
-    io::OutputSet staged;
+    const int n = std::max(1, job.supersample);
+    const Settings& settings = renderer.settings();
+    std::vector<std::string> aovs = job.aovs;
+    bool linearWanted = false;
+    for (const FrameFile& f : job.files)
+        linearWanted = linearWanted || needsDisplayLinear(f, job.write, settings.transparent);
+    if (linearWanted && std::find(aovs.begin(), aovs.end(), "display-linear") == aovs.end())
+        aovs.push_back("display-linear");
+    const float previousScale = renderer.pixelScale();
+    renderer.setPixelScale(float(n));
+    try {
+        const FrameSize size = n == 1 ? job.size : FrameSize::of(job.size.width * n, job.size.height * n);
+        result.stats = renderUntilConverged(renderer, job.camera, size, aovs, job.progressive, eachFrame);
+    } catch (...) {
+        renderer.setPixelScale(previousScale);
+        throw;
+    }
+    renderer.setPixelScale(previousScale);
+    const auto read = [&](const std::string& aov) {
+        return io::downsample(renderer.readAov(aov), n, downsampleKind(aov));
+    };
+    io::ImageWriteOptions write = job.write;
+    write.metadata.emplace_back("semshade:frames", std::to_string(result.stats.progress.frames));
+    write.metadata.emplace_back("semshade:supersample", std::to_string(n));
+    std::vector<io::Image> images;
     for (const FrameFile& f : job.files) {
-        io::writeImage(staged, f.path, renderer.readAov(f.aov));
-        result.written.push_back(f.path);
+        if (needsDisplayLinear(f, job.write, settings.transparent)) {
+            const io::Image linear = read("display-linear");
+            images.push_back(f.aov == "final"
+                                 ? displayFromLinear(linear, settings.backgroundColor, settings.transparent)
+                                 : compositeWithAlpha(read("composite"), linear, settings.backgroundColor));
+        } else {
+            images.push_back(read(f.aov));
+        }
+    }
+    const double jobMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    io::OutputSet staged;
+    for (size_t i = 0; i < job.files.size(); ++i) {
+        io::writeImage(staged, job.files[i].path, images[i], write);
+        result.written.push_back(job.files[i].path);
     }
     if (!job.statsPath.empty()) {
-        staged.stageText(job.statsPath,
-                         frameStatsJson(renderer, result.stats, job.statsContext).dump(2) + "\n");
+        nlohmann::ordered_json j = frameStatsJson(renderer, result.stats, job.statsContext);
+        // The whole still: every refined frame, the read-back and any downsampling, not the
+        // file writes (what --refine and --supersample cost).
+        j["job_wall_ms"] = jobMs;
+        j["frames"] = result.stats.progress.frames;
+        j["supersample"] = n;
+        staged.stageText(job.statsPath, j.dump(2) + "\n");
         result.written.push_back(job.statsPath);
     }
     staged.commit();

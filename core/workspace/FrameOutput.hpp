@@ -5,6 +5,7 @@
 // optional statistics file is JSON (frameStatsJson).
 #pragma once
 
+#include "io/Resample.hpp"
 #include "render/Camera.hpp"
 #include "render/Renderer.hpp"
 
@@ -67,7 +68,28 @@ struct FrameJob {
     std::vector<FrameFile> files;
     std::filesystem::path statsPath; ///< empty: no statistics file
     FrameStatsContext statsContext;  ///< used when statsPath is set
+    /// Render supersample × the size per axis (Renderer::setPixelScale) and downsample every
+    /// buffer to `size` (io::downsample: filtered colour, nearest ids and geometry).
+    int supersample = 1;
+    /// Bit depth, quality and metadata of every image written (the frame count and the
+    /// supersampling factor are added to the metadata after rendering).
+    io::ImageWriteOptions write;
 };
+
+/// How a buffer is downsampled after a supersampled frame.
+io::SampleKind downsampleKind(const std::string& aov);
+
+/// Whether writing buffer `aov` to `path` needs the float display image (display-linear):
+/// the display image ("final") deeper than 8 bits or with alpha, or an EXR composite with alpha.
+bool needsDisplayLinear(const FrameFile& file, const io::ImageWriteOptions& options, bool transparent);
+
+/// The image a display file gets from display-linear (RGBA, linear display colour including
+/// the background, alpha = coverage): sRGB-encoded colour; with `transparent` the straight
+/// colour (c − (1 − α)·background) / α and α as a fourth channel (0 colour where α is 0).
+io::Image displayFromLinear(const io::Image& displayLinear, const Rgb& background, bool transparent);
+/// The EXR composite with premultiplied alpha: composite − (1 − α)·background, and α.
+io::Image compositeWithAlpha(const io::Image& composite, const io::Image& displayLinear,
+                             const Rgb& background);
 
 struct FrameJobResult {
     FrameStats stats;

@@ -60,6 +60,6 @@ typedef struct {
     ss_float invSliceDepth;
     ss_uint chunks; /* work-items of the transform and fill kernels */
 } SemshadeGBufferParams;
-SEMSHADE_STATIC_ASSERT(sizeof(SemshadeGBufferParams) == 64, "GBufferParams layout");
+SEMSHADE_STATIC_ASSERT(sizeof(SemshadeGBufferParams) == 80, "GBufferParams layout");
 
 #endif

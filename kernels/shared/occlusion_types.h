@@ -39,7 +39,7 @@ typedef struct {
     ss_float sky[4]; /* linear RGB, [3] unused */
     ss_float ground[4];
 } SemshadeOcclusionParams;
-SEMSHADE_STATIC_ASSERT(sizeof(SemshadeOcclusionParams) == 112, "OcclusionParams layout");
+SEMSHADE_STATIC_ASSERT(sizeof(SemshadeOcclusionParams) == 128, "OcclusionParams layout");
 
 typedef struct {
     SemshadeView view;
@@ -57,7 +57,7 @@ typedef struct {
     ss_float lightDir[3][4];   /* key, fill, back: unit, view space, towards the light */
     ss_float lightColor[3][4]; /* colour × intensity */
 } SemshadeBounceParams;
-SEMSHADE_STATIC_ASSERT(sizeof(SemshadeBounceParams) == 176, "BounceParams layout");
+SEMSHADE_STATIC_ASSERT(sizeof(SemshadeBounceParams) == 192, "BounceParams layout");
 
 #ifdef __OPENCL_VERSION__
 #include "shared/lanes.h"

@@ -115,6 +115,15 @@ static inline ss_float semshade_unit(ss_uint u) {
     return (ss_float)(u >> 8) * (1.0f / 16777216.0f);
 }
 
+/* Subpixel offset (pixels, in [-0.5, 0.5)) of the pixel grid in refined frame `frame`, axis
+ * `dim` (0: x, 1: y): Halton point `frame` in bases 2 and 3, shifted by 1/2 modulo 1 and
+ * centred, so frame 0 samples the pixel centres (a plain frame's grid) and any run of frames
+ * covers the pixel evenly. The shift is exact in fixed point (wrap-around is the modulo). */
+static inline ss_float semshade_pixel_jitter(ss_uint frame, ss_uint dim) {
+    const ss_uint h = dim == 0u ? semshade_radical_inverse2(frame) : semshade_radical_inverse(frame, 3u, 20u);
+    return semshade_unit(h + 0x80000000u) - 0.5f;
+}
+
 /* Malley's method: disc point (sqrt(u0) cos φ, sqrt(u0) sin φ), φ = 2π u1, lifted to
  * z = sqrt(1 − u0). The result is cosine-distributed about +z: pdf cosθ / π. 1 − u0 ≥ 2^-24,
  * so z > 0 and the direction is never tangent. */

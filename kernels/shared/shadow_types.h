@@ -45,7 +45,7 @@ typedef struct {
     ss_uint mode;  /* SEMSHADE_SHADOW_* */
     ss_uint seed;  /* frame index: decorrelates the jitter between frames */
 } SemshadeShadowParams;
-SEMSHADE_STATIC_ASSERT(sizeof(SemshadeShadowParams) == 96, "ShadowParams layout");
+SEMSHADE_STATIC_ASSERT(sizeof(SemshadeShadowParams) == 112, "ShadowParams layout");
 
 /* Start jitter hash of pixel (x, y) and a seed into `h`; the same statements on uint and on
  * uint16 lanes (and on the host), so the test reference reproduces the kernel's steps exactly.

@@ -54,8 +54,14 @@ inline HostFrame raycast(int width, int height, const std::vector<Primitive>& pr
     const double aspect = double(width) / height;
     const double sy =
         orthoHeight > 0 ? 0.5 * orthoHeight : std::tan(0.5 * fovYDegrees * 3.14159265358979 / 180);
-    f.view = {uint32_t(width),    uint32_t(height), uint32_t(f.size.pitch),        orthoHeight > 0 ? 1u : 0u,
-              float(sy * aspect), float(sy),        orthoHeight > 0 ? 0.0f : 0.1f, 0.0f};
+    f.view = SemshadeView{};
+    f.view.width = uint32_t(width);
+    f.view.height = uint32_t(height);
+    f.view.pitch = uint32_t(f.size.pitch);
+    f.view.orthographic = orthoHeight > 0 ? 1u : 0u;
+    f.view.sx = float(sy * aspect);
+    f.view.sy = float(sy);
+    f.view.nearZ = orthoHeight > 0 ? 0.0f : 0.1f; // no jitter: the pixel centres
     const size_t plane = f.size.plane();
     f.depth.assign(plane, 0.0f);
     f.position.assign(3 * plane, 0.0f);
