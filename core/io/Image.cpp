@@ -105,7 +105,12 @@ template <typename T> std::vector<T> quantise(const std::vector<float>& values, 
 void writeDisplay(OIIO::ImageOutput& out, const std::filesystem::path& temp, const Image& image,
                   ImageFormat format, const ImageWriteOptions& options, OIIO::ImageSpec spec) {
     const int bits = options.bitDepth == 0 ? 8 : options.bitDepth;
-    if (image.channelCount() == 4) spec.alpha_channel = 3;
+    if (image.channelCount() == 4) {
+        spec.alpha_channel = 3;
+        // Straight colour as given: without this OIIO takes the values as premultiplied and
+        // divides them by alpha once more on the way to PNG or TIFF.
+        spec.attribute("oiio:UnassociatedAlpha", 1);
+    }
     spec.channelnames =
         image.channelCount() == 4 ? std::vector<std::string>{"R", "G", "B", "A"} : spec.channelnames;
     if (format == ImageFormat::Jpeg || format == ImageFormat::Webp) {
