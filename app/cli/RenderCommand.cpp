@@ -285,7 +285,8 @@ Action addRenderCommand(CLI::App& app) {
     cmd->add_option("--background", o->background,
                     "transparent: straight alpha from coverage in --out (PNG, TIFF, WebP, EXR); opaque: the "
                     "background colour (default: image.transparent)")
-        ->check(oneOf({"transparent", "opaque"}, "background"));
+        ->check(oneOf({"transparent", "opaque"}, "background"))
+        ->type_name("transparent|opaque");
     cmd->add_option("--stats", o->stats, "Write frame statistics (device, per-pass ms, memory) as JSON");
     addDeviceOption(*cmd, o->device);
     addQuietOption(*cmd);

@@ -30,7 +30,7 @@ frames() { sed -n 's/^ *"frames": \([0-9]*\),*$/\1/p' "$1"; }
 printf '| view | method | frames | RMSE vs 8x8 reference | median ms (of %d) |\n|---|---|---|---|---|\n' "$RUNS"
 for view in hiv-envelope-2600 protein-1tii; do
     # shellcheck disable=SC2086
-    "$BIN" render -q ${VIEW[$view]} --width "$W" --height "$H" --supersample 8 --out "$OUT/$view-ref.png"
+    "$BIN" render -q ${VIEW[$view]} --width "$W" --height "$H" --supersample 8 --out "$OUT/$view-ref.png" >/dev/null
     for c in "${CONFIGS[@]}"; do
         label=${c%%|*}
         flags=${c#*|}
@@ -38,10 +38,11 @@ for view in hiv-envelope-2600 protein-1tii; do
         for run in $(seq "$RUNS"); do
             # shellcheck disable=SC2086
             "$BIN" render -q ${VIEW[$view]} --width "$W" --height "$H" $flags \
-                --out "$OUT/$view-$tag.png" --stats "$OUT/$view-$tag-$run.json"
+                --out "$OUT/$view-$tag.png" --stats "$OUT/$view-$tag-$run.json" >/dev/null
         done
         ms=$(for run in $(seq "$RUNS"); do jobms "$OUT/$view-$tag-$run.json"; done | median)
-        rmse=$(idiff "$OUT/$view-$tag.png" "$OUT/$view-ref.png" 2>&1 |
+        # idiff exits non-zero when the images differ, which they do.
+        rmse=$( (idiff "$OUT/$view-$tag.png" "$OUT/$view-ref.png" 2>&1 || true) |
             sed -n 's/.*RMS error = \([0-9.eE+-]*\).*/\1/p' | head -1)
         printf '| %s | `%s` | %s | %s | %.0f |\n' "$view" "$label" "$(frames "$OUT/$view-$tag-1.json")" "$rmse" "$ms"
     done
