@@ -3,6 +3,7 @@
 // over white and black exactly as the opaque renders with those backgrounds (no fringe).
 #include "TestDevice.hpp"
 #include "io/Image.hpp"
+#include "io/OutputSet.hpp"
 #include "io/Resample.hpp"
 #include "io/Srgb.hpp"
 #include "scene/SceneSource.hpp"
@@ -102,6 +103,43 @@ TEST(Imaging, MetadataIsReadBackFromPngTiffAndExr) {
             EXPECT_EQ(spec.get_string_attribute("semshade:frames"), "16") << name;
         }
     }
+}
+
+TEST(Imaging, LayeredExrKeepsEveryBufferAsNamedChannelsInItsOwnType) {
+    TempDir dir;
+    io::Image depth;
+    depth.width = 3;
+    depth.height = 2;
+    depth.channels = {"Z"};
+    depth.floats = {1.5f, 2.5f, 3.5f, 4.5f, 5.5f, 6.5f};
+    io::Image ids;
+    ids.width = 3;
+    ids.height = 2;
+    ids.isUint = true;
+    ids.channels = {"instance", "atom"};
+    ids.uints = {0xffffffffu, 1u, 2u, 3u, 16777217u, 5u, 6u, 7u, 8u, 9u, 10u, 11u}; // not exact in float
+    io::OutputSet set;
+    const fs::path p = dir.path / "x.aovs.exr";
+    io::writeLayeredExr(set, p, {{"depth", depth}, {"id", ids}});
+    set.commit();
+    auto in = OIIO::ImageInput::open(p.string());
+    ASSERT_TRUE(in);
+    const OIIO::ImageSpec& spec = in->spec();
+    ASSERT_EQ(spec.nchannels, 3);
+    EXPECT_EQ(spec.channelnames, (std::vector<std::string>{"depth.Z", "id.instance", "id.atom"}));
+    ASSERT_EQ(spec.channelformats.size(), 3u);
+    EXPECT_EQ(spec.channelformats[0], OIIO::TypeDesc::FLOAT);
+    EXPECT_EQ(spec.channelformats[1], OIIO::TypeDesc::UINT32);
+    std::vector<float> z(6);
+    std::vector<uint32_t> id(12);
+    ASSERT_TRUE(in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, z.data()));
+    ASSERT_TRUE(in->read_image(0, 0, 1, 3, OIIO::TypeDesc::UINT32, id.data()));
+    EXPECT_EQ(z, depth.floats);
+    EXPECT_EQ(id, ids.uints);
+    io::OutputSet bad;
+    depth.width = 2;
+    EXPECT_THROW(io::writeLayeredExr(bad, dir.path / "y.exr", {{"depth", depth}, {"id", ids}}),
+                 std::runtime_error);
 }
 
 TEST(Imaging, DownsampleKeepsConstantsAndAveragesFineDetail) {

@@ -43,6 +43,7 @@ struct RenderOptions {
     std::string bookmark;
     int refine = 1;         ///< progressive refinement: at most this many frames (Renderer::refine)
     int supersample = 1;    ///< render N× per axis, downsample (FrameJob::supersample)
+    bool aovLayers = false; ///< also one EXR with every --aov as named channels
     int bitDepth = 0;       ///< 0: the format's default (io::ImageWriteOptions)
     int jpegQuality = 0;    ///< JPEG / WebP quality, 0: 95
     std::string background; ///< "transparent" or "opaque" over image.transparent; empty: the setting
@@ -99,6 +100,10 @@ std::vector<std::string> checkOutputs(const RenderOptions& o) {
     std::vector<io::NamedOutput> outputs = {{"--out", out}};
     for (const auto& a : aovs)
         outputs.push_back({"--aov " + a, aovOutputPath(outputBase(out), a)});
+    if (o.aovLayers) {
+        if (aovs.empty()) throw UsageError("--aov-layers: give the buffers with --aov");
+        outputs.push_back({"--aov-layers", layeredAovPath(out)});
+    }
     if (!o.stats.empty()) outputs.push_back({"--stats", o.stats});
     refuseCollidingOutputs(outputs, readFiles(o));
     for (const auto& [what, path] : outputs)
@@ -204,6 +209,7 @@ int runRender(const RenderOptions& o) {
     job.write.quality = o.jpegQuality;
     job.write.metadata = imageMetadata(o, settings, camera);
     job.files = framePlanForImage(out, aovs);
+    if (o.aovLayers) job.layersPath = layeredAovPath(out);
     job.statsPath = o.stats;
     job.statsContext = {ctx.device().platformName + " | " + ctx.device().name, &scene, camera, job.size};
     // The total is the most frames; convergence usually stops it sooner.
@@ -274,6 +280,8 @@ Action addRenderCommand(CLI::App& app) {
                     "(antialiasing for one-shot stills; radii in pixels scale with N)")
         ->capture_default_str()
         ->check(numberIn(1, 8, true));
+    cmd->add_flag("--aov-layers", o->aovLayers,
+                  "Also write every --aov buffer into one EXR, STEM.aovs.exr, as channels NAME.CHANNEL");
     cmd->add_option("--bit-depth", o->bitDepth,
                     "Bits per channel of --out: PNG 8|16, TIFF 8|16|32 (float), EXR 16|32, JPEG/WebP 8 "
                     "(0: 8, EXR 32)")

@@ -180,6 +180,47 @@ void writeImage(OutputSet& outputs, const std::filesystem::path& path, const Ima
     });
 }
 
+void writeLayeredExr(OutputSet& outputs, const std::filesystem::path& path,
+                     const std::vector<std::pair<std::string, Image>>& layers,
+                     const ImageWriteOptions& options) {
+    if (layers.empty()) throw std::runtime_error(path.string() + ": no layers");
+    const int w = layers[0].second.width, h = layers[0].second.height;
+    OIIO::ImageSpec spec(w, h, 0, OIIO::TypeDesc::FLOAT);
+    size_t pixelBytes = 0;
+    for (const auto& [name, img] : layers) {
+        if (img.width != w || img.height != h)
+            throw std::runtime_error(path.string() + ": layer " + name + " is not " + std::to_string(w) +
+                                     "x" + std::to_string(h));
+        for (const std::string& c : img.channels) {
+            spec.channelnames.push_back(name + "." + c);
+            spec.channelformats.push_back(img.isUint ? OIIO::TypeDesc::UINT32 : OIIO::TypeDesc::FLOAT);
+            pixelBytes += 4;
+        }
+    }
+    spec.nchannels = int(spec.channelnames.size());
+    spec.attribute("compression", "zip");
+    addMetadata(spec, options);
+    // Native per-channel layout: each pixel's channels in order, 4 bytes each.
+    std::vector<unsigned char> data(size_t(w) * size_t(h) * pixelBytes);
+    size_t at = 0;
+    for (size_t p = 0; p < size_t(w) * size_t(h); ++p)
+        for (const auto& [name, img] : layers)
+            for (size_t c = 0; c < img.channels.size(); ++c, at += 4) {
+                const size_t k = p * img.channels.size() + c;
+                std::memcpy(&data[at],
+                            img.isUint ? static_cast<const void*>(&img.uints[k])
+                                       : static_cast<const void*>(&img.floats[k]),
+                            4);
+            }
+    outputs.stage(path, [&](const std::filesystem::path& temp) {
+        auto out = OIIO::ImageOutput::create(temp.string());
+        if (!out) throw std::runtime_error(path.string() + ": " + OIIO::geterror());
+        if (!out->open(temp.string(), spec) || !out->write_image(OIIO::TypeDesc::UNKNOWN, data.data()) ||
+            !out->close())
+            throw std::runtime_error(path.string() + ": " + out->geterror());
+    });
+}
+
 namespace {
 
 // OIIO 2.4's PNG reader installs an error handler that returns to libpng instead of jumping out,

@@ -60,6 +60,14 @@ void writeImage(const std::filesystem::path& path, const Image& image, const Ima
 void writeImage(OutputSet& outputs, const std::filesystem::path& path, const Image& image,
                 const ImageWriteOptions& options = {});
 
+/// One EXR holding several images of the same size as named channels, "LAYER.CHANNEL"
+/// (e.g. "depth.Z", "id.instance"), each channel in its image's own type (float or uint32).
+/// Staged in `outputs`; throws std::runtime_error naming the path on a size mismatch or an
+/// OIIO failure.
+void writeLayeredExr(OutputSet& outputs, const std::filesystem::path& path,
+                     const std::vector<std::pair<std::string, Image>>& layers,
+                     const ImageWriteOptions& options = {});
+
 /// Limits of readImage: the file (1 GiB) and the decoded image (8192 x 8192 pixels, the
 /// largest render; at most kMaxImageChannels channels, and at most 4 x the pixel limit samples,
 /// so 1 GiB of floats), checked before anything is allocated.

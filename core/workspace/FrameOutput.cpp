@@ -28,6 +28,10 @@ std::filesystem::path aovOutputPath(const std::filesystem::path& base, const std
     return outputSibling(base, "." + aov + ".exr");
 }
 
+std::filesystem::path layeredAovPath(const std::filesystem::path& image) {
+    return outputSibling(outputBase(image), ".aovs.exr");
+}
+
 std::vector<FrameFile> framePlanForImage(const std::filesystem::path& image,
                                          const std::vector<std::string>& aovs) {
     // PNG gets the display image; EXR the linear HDR composite.
@@ -213,6 +217,13 @@ FrameJobResult renderFrameToFiles(Renderer& renderer, const FrameJob& job,
     for (size_t i = 0; i < job.files.size(); ++i) {
         io::writeImage(staged, job.files[i].path, images[i], write);
         result.written.push_back(job.files[i].path);
+    }
+    if (!job.layersPath.empty()) {
+        std::vector<std::pair<std::string, io::Image>> layers;
+        for (const std::string& a : job.aovs)
+            layers.emplace_back(a, read(a));
+        io::writeLayeredExr(staged, job.layersPath, layers, write);
+        result.written.push_back(job.layersPath);
     }
     if (!job.statsPath.empty()) {
         nlohmann::ordered_json j = frameStatsJson(renderer, result.stats, job.statsContext);

@@ -74,7 +74,12 @@ struct FrameJob {
     /// Bit depth, quality and metadata of every image written (the frame count and the
     /// supersampling factor are added to the metadata after rendering).
     io::ImageWriteOptions write;
+    /// Also write every one of `aovs` as named channels of this one EXR (empty: none).
+    std::filesystem::path layersPath;
 };
+
+/// Where --aov-layers writes: BASE.aovs.exr beside the image.
+std::filesystem::path layeredAovPath(const std::filesystem::path& image);
 
 /// How a buffer is downsampled after a supersampled frame.
 io::SampleKind downsampleKind(const std::string& aov);
