@@ -10,6 +10,7 @@
 #include "workspace/FrameOutput.hpp"
 
 #include <OpenImageIO/imageio.h>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <gtest/gtest.h>
@@ -126,16 +127,26 @@ TEST(Imaging, LayeredExrKeepsEveryBufferAsNamedChannelsInItsOwnType) {
     ASSERT_TRUE(in);
     const OIIO::ImageSpec& spec = in->spec();
     ASSERT_EQ(spec.nchannels, 3);
-    EXPECT_EQ(spec.channelnames, (std::vector<std::string>{"depth.Z", "id.instance", "id.atom"}));
+    // OpenEXR stores the channels of a layer sorted by name: look them up by name.
+    EXPECT_EQ(spec.channelnames[0], "depth.Z");
+    const auto at = [&](const std::string& n) {
+        return int(std::find(spec.channelnames.begin(), spec.channelnames.end(), n) -
+                   spec.channelnames.begin());
+    };
+    ASSERT_LT(at("id.instance"), 3);
+    ASSERT_LT(at("id.atom"), 3);
     ASSERT_EQ(spec.channelformats.size(), 3u);
     EXPECT_EQ(spec.channelformats[0], OIIO::TypeDesc::FLOAT);
-    EXPECT_EQ(spec.channelformats[1], OIIO::TypeDesc::UINT32);
+    EXPECT_EQ(spec.channelformats[size_t(at("id.instance"))], OIIO::TypeDesc::UINT32);
     std::vector<float> z(6);
     std::vector<uint32_t> id(12);
     ASSERT_TRUE(in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, z.data()));
     ASSERT_TRUE(in->read_image(0, 0, 1, 3, OIIO::TypeDesc::UINT32, id.data()));
     EXPECT_EQ(z, depth.floats);
-    EXPECT_EQ(id, ids.uints);
+    for (size_t p = 0; p < 6; ++p) {
+        EXPECT_EQ(id[p * 2 + size_t(at("id.instance") - 1)], ids.uints[p * 2]) << p;
+        EXPECT_EQ(id[p * 2 + size_t(at("id.atom") - 1)], ids.uints[p * 2 + 1]) << p;
+    }
     io::OutputSet bad;
     depth.width = 2;
     EXPECT_THROW(io::writeLayeredExr(bad, dir.path / "y.exr", {{"depth", depth}, {"id", ids}}),
