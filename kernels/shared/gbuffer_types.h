@@ -64,6 +64,6 @@ typedef struct {
     ss_float atomShadeWeight;
     ss_uint pad[3];
 } SemshadeGBufferParams;
-SEMSHADE_STATIC_ASSERT(sizeof(SemshadeGBufferParams) == 80, "GBufferParams layout");
+SEMSHADE_STATIC_ASSERT(sizeof(SemshadeGBufferParams) == 96, "GBufferParams layout");
 
 #endif
