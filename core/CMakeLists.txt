@@ -35,6 +35,7 @@ add_library(semshade_core STATIC
   io/DidYouMean.cpp
   io/InstallPaths.cpp
   io/Image.cpp
+  io/Resample.cpp
   io/InputFile.cpp
   io/Progress.cpp
   metrics/FeatureCongestion.cpp
@@ -46,6 +47,7 @@ add_library(semshade_core STATIC
   passes/LabelRegionsPass.cpp
   passes/GBufferPass.cpp
   passes/OcclusionPass.cpp
+  passes/OutlinePass.cpp
   passes/ShadowMarchPass.cpp
   preset/ParameterRows.cpp
   preset/ParameterTable.cpp
@@ -60,17 +62,21 @@ add_library(semshade_core STATIC
   render/Renderer.cpp
   scene/BuiltinScenes.cpp
   scene/CellpackRecipe.cpp
+  scene/ColorSchemes.cpp
   scene/HivCapsid.cpp
   scene/HivScene.cpp
   scene/LodSpheres.cpp
   scene/MortonOrder.cpp
+  scene/MultiscaleColors.cpp
   scene/Packer.cpp
+  scene/Palettes.cpp
   scene/ProceduralMolecule.cpp
   scene/RecipeStandIns.cpp
   scene/RegionLevels.cpp
   scene/Scene.cpp
   scene/SceneFile.cpp
   scene/StructureImport.cpp
+  scene/StructureSelections.cpp
   workspace/Autosave.cpp
   workspace/EditHistory.cpp
   workspace/FrameOutput.cpp

@@ -4,6 +4,7 @@ add_executable(semshade_tests
   blur_test.cpp
   bounce_test.cpp
   cache_location_test.cpp
+  color_test.cpp
   cli_options_test.cpp
   clutter_test.cpp
   gbuffer_test.cpp
@@ -12,6 +13,7 @@ add_executable(semshade_tests
   lod_test.cpp
   pipeline_test.cpp
   occlusion_test.cpp
+  outline_test.cpp
   output_set_test.cpp
   reference_test.cpp
   runtime_test.cpp
@@ -19,6 +21,7 @@ add_executable(semshade_tests
   schema_test.cpp
   shadow_test.cpp
   structure_test.cpp
+  structure_levels_test.cpp
   fuzz_replay_test.cpp
   image_input_test.cpp
   input_limits_test.cpp
@@ -27,6 +30,8 @@ add_executable(semshade_tests
   preset_library_test.cpp
   progress_test.cpp
   progressive_test.cpp
+  antialias_test.cpp
+  imaging_test.cpp
   visibility_test.cpp
   workspace_test.cpp)
 target_link_libraries(semshade_tests PRIVATE semshade_cli GTest::gtest)

@@ -10,13 +10,16 @@
 #include "preset/ParameterTable.hpp"
 #include "preset/Preset.hpp"
 #include "render/Renderer.hpp"
+#include "scene/ColorSchemes.hpp"
 #include "scene/SceneSource.hpp"
 #include "workspace/FrameOutput.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -39,7 +42,12 @@ struct RenderOptions {
     std::string device;
     SettingsFlags shading; ///< --preset, --quality, --shading, parameter flags
     std::string bookmark;
-    int refine = 1; ///< progressive refinement: at most this many frames (Renderer::refine)
+    int refine = 1;         ///< progressive refinement: at most this many frames (Renderer::refine)
+    int supersample = 1;    ///< render N× per axis, downsample (FrameJob::supersample)
+    bool aovLayers = false; ///< also one EXR with every --aov as named channels
+    int bitDepth = 0;       ///< 0: the format's default (io::ImageWriteOptions)
+    int jpegQuality = 0;    ///< JPEG / WebP quality, 0: 95
+    std::string background; ///< "transparent" or "opaque" over image.transparent; empty: the setting
     StructureFlags structure;
     CLI::Option* distanceOpt = nullptr;
     CLI::Option* orthoOpt = nullptr;
@@ -70,15 +78,33 @@ std::vector<std::string> checkOutputs(const RenderOptions& o) {
     if ((long long)o.width * o.height > kMaxPixels)
         throw UsageError("--width x --height " + std::to_string(o.width) + "x" + std::to_string(o.height) +
                          ": at most " + std::to_string(kMaxPixels) + " pixels (8192x8192) per image");
+    const long long bigW = (long long)o.width * o.supersample, bigH = (long long)o.height * o.supersample;
+    if (o.supersample > 1 && (bigW > kMaxSide || bigH > kMaxSide || bigW * bigH > kMaxPixels))
+        throw UsageError("--supersample " + std::to_string(o.supersample) + ": the rendered frame " +
+                         std::to_string(bigW) + "x" + std::to_string(bigH) + " exceeds " +
+                         std::to_string(kMaxSide) + " pixels per side or " + std::to_string(kMaxPixels) +
+                         " pixels");
     const std::filesystem::path out = o.out;
-    if (!io::isSupportedImagePath(out))
-        throw UsageError("--out " + o.out + ": the extension must be .png or .exr");
+    const std::optional<io::ImageFormat> format = io::imageFormatOf(out);
+    if (!format)
+        throw UsageError("--out " + o.out + ": the extension must be " + io::supportedImageExtensionsText());
+    if (!io::formatHasBitDepth(*format, o.bitDepth))
+        throw UsageError("--bit-depth " + std::to_string(o.bitDepth) + ": " +
+                         io::formatBitDepthsText(*format) + " (--out " + o.out + ")");
+    if (o.jpegQuality != 0 && *format != io::ImageFormat::Jpeg && *format != io::ImageFormat::Webp)
+        throw UsageError("--jpeg-quality: --out " + o.out + " is neither JPEG nor WebP");
+    if (o.background == "transparent" && *format == io::ImageFormat::Jpeg)
+        throw UsageError("--background transparent: JPEG has no alpha channel (--out " + o.out + ")");
     const std::vector<std::string>& aovs = o.aovs; // names checked by --aov's validator
     // Every output is a distinct file (--stats onto --out would replace the image with JSON,
     // --stats onto the preset the preset), and each destination is writable, before any work.
     std::vector<io::NamedOutput> outputs = {{"--out", out}};
     for (const auto& a : aovs)
         outputs.push_back({"--aov " + a, aovOutputPath(outputBase(out), a)});
+    if (o.aovLayers) {
+        if (aovs.empty()) throw UsageError("--aov-layers: give the buffers with --aov");
+        outputs.push_back({"--aov-layers", layeredAovPath(out)});
+    }
     if (!o.stats.empty()) outputs.push_back({"--stats", o.stats});
     refuseCollidingOutputs(outputs, readFiles(o));
     for (const auto& [what, path] : outputs)
@@ -126,12 +152,31 @@ void applyBookmark(const RenderOptions& o, const Settings& settings, CameraSpec&
     }
 }
 
+/// What every written image records about how it was made (PNG text, EXR/TIFF attributes).
+std::vector<std::pair<std::string, std::string>> imageMetadata(const RenderOptions& o, const Settings& s,
+                                                               const Camera& c) {
+    char camera[320];
+    std::snprintf(camera, sizeof camera,
+                  "position %.6g %.6g %.6g target %.6g %.6g %.6g up %.6g %.6g %.6g %s %.6g", c.position.x,
+                  c.position.y, c.position.z, c.target.x, c.target.y, c.target.z, c.up.x, c.up.y, c.up.z,
+                  c.orthographic ? "ortho-height" : "fov-y-degrees",
+                  c.orthographic ? 2.0 * c.orthoHalfHeight : 2.0 * std::atan(c.tanHalfFovY) * 180.0 / M_PI);
+    return {{"Software", kSoftwareVersion},
+            {"semshade:scene", o.scene},
+            {"semshade:preset", s.presetName.empty() ? "(none)" : s.presetName},
+            {"semshade:camera", camera},
+            {"semshade:shading", toString(s.mode)}};
+}
+
 int runRender(const RenderOptions& o) {
     // Validate everything cheap before touching a device or allocating a frame.
     const auto aovs = checkOutputs(o);
     const std::filesystem::path out = o.out;
     CameraSpec camSpec = cameraSpecFrom(o);
-    const Settings settings = settingsFrom(o.shading);
+    Settings settings = settingsFrom(o.shading);
+    if (!o.background.empty()) settings.transparent = o.background == "transparent";
+    if (settings.transparent && io::imageFormatOf(o.out) == io::ImageFormat::Jpeg)
+        throw UsageError("image.transparent: JPEG has no alpha channel (--out " + o.out + ")");
     applyBookmark(o, settings, camSpec);
 
     // Camera flags and the device fail here, before seconds of scene building (and its
@@ -143,9 +188,26 @@ int runRender(const RenderOptions& o) {
     }
     const cl::DeviceInfo device = cl::selectDevice(o.device);
 
-    const Scene scene = loadSceneReporting(withStructureFlags(o.scene, o.structure));
+    std::vector<StructureSelection> selections = settings.selections; // the preset's, then the flags'
+    for (StructureSelection& sel : o.structure.selections())
+        selections.push_back(std::move(sel));
+    const Scene scene = loadSceneReporting(withStructureFlags(o.scene, o.structure), selections);
     scene.validate();
     const Camera camera = makeCamera(scene, camSpec, o.width, o.height);
+    // A colour for a compartment the scene lacks would silently colour nothing: an error,
+    // before anything is rendered or written.
+    std::vector<std::string> unknown;
+    resolveRegionColors(scene, settings, &unknown);
+    if (!unknown.empty()) {
+        std::string known;
+        for (int n = 0; n < int(scene.nodes.size()) && n < 8; ++n)
+            known += (n ? ", " : "") + scene.path(n);
+        if (scene.nodes.size() > 8) known += ", ...";
+        const std::string& path = unknown.front();
+        throw std::invalid_argument((o.shading.preset.empty() ? std::string("settings") : o.shading.preset) +
+                                    ": /regions/" + path + "/color: '" + path + "' names no compartment of " +
+                                    scene.name + " (compartments: " + known + ")");
+    }
 
     cl::Context ctx(device);
     ctx.setProgress(&progress());
@@ -160,7 +222,12 @@ int runRender(const RenderOptions& o) {
     job.size = FrameSize::of(o.width, o.height);
     job.aovs = aovs;
     job.progressive.maxFrames = o.refine;
+    job.supersample = o.supersample;
+    job.write.bitDepth = o.bitDepth;
+    job.write.quality = o.jpegQuality;
+    job.write.metadata = imageMetadata(o, settings, camera);
     job.files = framePlanForImage(out, aovs);
+    if (o.aovLayers) job.layersPath = layeredAovPath(out);
     job.statsPath = o.stats;
     job.statsContext = {ctx.device().platformName + " | " + ctx.device().name, &scene, camera, job.size};
     // The total is the most frames; convergence usually stops it sooner.
@@ -226,6 +293,26 @@ Action addRenderCommand(CLI::App& app) {
                formatParameterNumber(kRefineTolerance) + " (1: one frame)")
         ->capture_default_str()
         ->check(numberIn(1, 4096, true));
+    cmd->add_option("--supersample", o->supersample,
+                    "Render N times the width and height and downsample with a Blackman-Harris filter "
+                    "(antialiasing for one-shot stills; radii in pixels scale with N)")
+        ->capture_default_str()
+        ->check(numberIn(1, 8, true));
+    cmd->add_flag("--aov-layers", o->aovLayers,
+                  "Also write every --aov buffer into one EXR, STEM.aovs.exr, as channels NAME.CHANNEL");
+    cmd->add_option("--bit-depth", o->bitDepth,
+                    "Bits per channel of --out: PNG 8|16, TIFF 8|16|32 (float), EXR 16|32, JPEG/WebP 8 "
+                    "(0: 8, EXR 32)")
+        ->capture_default_str()
+        ->check(numberIn(0, 32, true));
+    cmd->add_option("--jpeg-quality", o->jpegQuality, "JPEG or WebP quality 1..100 (0: 95)")
+        ->capture_default_str()
+        ->check(numberIn(0, 100, true));
+    cmd->add_option("--background", o->background,
+                    "transparent: straight alpha from coverage in --out (PNG, TIFF, WebP, EXR); opaque: the "
+                    "background colour (default: image.transparent)")
+        ->check(oneOf({"transparent", "opaque"}, "background"))
+        ->type_name("transparent|opaque");
     cmd->add_option("--stats", o->stats, "Write frame statistics (device, per-pass ms, memory) as JSON");
     addDeviceOption(*cmd, o->device);
     addQuietOption(*cmd);

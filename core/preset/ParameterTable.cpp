@@ -165,7 +165,10 @@ bool ParamDef::fieldMatchesKind() const {
         return std::holds_alternative<FieldAccess<bool>>(field);
     case ParamKind::Enum:
         return std::holds_alternative<FieldAccess<ShadingMode>>(field) ||
-               std::holds_alternative<FieldAccess<ToneMapping>>(field);
+               std::holds_alternative<FieldAccess<ToneMapping>>(field) ||
+               std::holds_alternative<FieldAccess<ColorScheme>>(field) ||
+               std::holds_alternative<FieldAccess<FogMode>>(field) ||
+               std::holds_alternative<FieldAccess<FogUnits>>(field);
     case ParamKind::Color:
     case ParamKind::Direction:
         return std::holds_alternative<FieldAccess<Rgb>>(field);
@@ -329,6 +332,16 @@ Settings movingCameraSettings(const Settings& s) {
     p.occlusionBlurRadius = scaled(s.occlusionBlurRadius);
     p.bounceBlurRadius = scaled(s.bounceBlurRadius);
     p.shadowBlurRadius = scaled(s.shadowBlurRadius);
+    return p;
+}
+
+Settings pixelScaledSettings(const Settings& s, float pixelScale) {
+    Settings p = s;
+    const auto scaled = [&](int r) { return r > 0 ? std::max(1, int(std::lround(r * pixelScale))) : 0; };
+    p.occlusionBlurRadius = scaled(s.occlusionBlurRadius);
+    p.bounceBlurRadius = scaled(s.bounceBlurRadius);
+    p.shadowBlurRadius = scaled(s.shadowBlurRadius);
+    p.lodPixels = s.lodPixels * pixelScale;
     return p;
 }
 

@@ -23,7 +23,8 @@ template <class T> struct FieldAccess {
 };
 /// A parameter's field, one alternative per field type the table holds.
 using ParamField = std::variant<FieldAccess<float>, FieldAccess<int>, FieldAccess<bool>,
-                                FieldAccess<ShadingMode>, FieldAccess<ToneMapping>, FieldAccess<Rgb>,
+                                FieldAccess<ShadingMode>, FieldAccess<ToneMapping>, FieldAccess<ColorScheme>,
+                                FieldAccess<FogMode>, FieldAccess<FogUnits>, FieldAccess<Rgb>,
                                 FieldAccess<std::vector<float>>, FieldAccess<std::vector<int>>>;
 
 struct ParamDef {

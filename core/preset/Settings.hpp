@@ -4,7 +4,8 @@
 // (a test checks it).
 #pragma once
 
-#include "preset/Schema.hpp" // ShadingMode, ToneMapping, Quality, RegionFlagOverrides
+#include "preset/Schema.hpp" // ShadingMode, ToneMapping, Quality, ColorScheme, RegionFlagOverrides
+#include "scene/StructureSelections.hpp"
 
 #include <array>
 #include <cmath>
@@ -34,6 +35,17 @@ struct LightSettings {
         if (!(len > 1e-12) || !std::isfinite(len)) return {0.0f, 0.0f, 0.0f};
         return {float(direction[0] / len), float(direction[1] / len), float(direction[2] / len)};
     }
+};
+
+/// One kind of outline line (kernels/outline.cl): width in pixels (times FrameSetup::pixelScale),
+/// colour (linear RGB), opacity, and depth fade: the opacity at the scene's far depth is
+/// (1 − depthFade) of that at its near depth, linear in between.
+struct OutlineLineSettings {
+    float width = 1.0f;
+    Rgb color{0.0f, 0.0f, 0.0f};
+    float opacity = 1.0f;
+    float depthFade = 0.0f;
+    bool operator==(const OutlineLineSettings&) const = default;
 };
 
 /// A saved view: the camera looks at the scene centre from `distance` Å along `viewDir`.
@@ -118,13 +130,45 @@ struct Settings {
     LightSettings fill{{0.6f, 0.1f, -0.8f}, {0.85f, 0.9f, 1.0f}, 0.3f};
     LightSettings back{{0.1f, 0.45f, 0.9f}, {1.0f, 1.0f, 1.0f}, 0.4f};
 
+    // Semantic outlines, drawn on the far side of each edge (kernels/outline.cl): where the region
+    // of the active level changes (boundary, blended by the level t), where the molecule instance
+    // changes, and where depth jumps by more than outlineCreaseJump within the frame (crease).
+    bool outlineEnabled = false;
+    OutlineLineSettings outlineBoundary{2.0f, {0.0f, 0.0f, 0.0f}, 1.0f, 0.0f};
+    OutlineLineSettings outlineMolecule{1.0f, {0.0f, 0.0f, 0.0f}, 0.85f, 0.0f};
+    OutlineLineSettings outlineCrease{1.0f, {0.0f, 0.0f, 0.0f}, 0.6f, 0.0f};
+    float outlineCreaseJump = 10.0f; ///< Å
+    float outlineMinSize = 8.0f;     ///< px: smaller molecules draw no molecule lines or creases
+
+    // Depth cueing: surfaces fade toward the background colour with depth (kernels/fog.cl).
+    FogMode fogMode = FogMode::Off;
+    FogUnits fogUnits = FogUnits::Scene; ///< start/end: fractions of the scene's depth, or Å
+    float fogStart = 0.25f;
+    float fogEnd = 1.0f;
+    float fogStrength = 0.8f; ///< fog amount at (linear) or approaching (exponential) the end
+
     // Image.
     float exposure = 0.0f; ///< stops
     ToneMapping toneMapping = ToneMapping::Aces;
     Rgb backgroundColor{0.02f, 0.02f, 0.025f};
+    /// Progressive refinement also jitters the pixel grid and accumulates the final image
+    /// through a reconstruction filter (antialiasing); off: only the effects' samples refine.
+    bool antialias = true;
+    /// Outputs get straight alpha from each pixel's coverage instead of the background colour.
+    bool transparent = false;
+
+    // Colours (core/scene/ColorSchemes.hpp): the scheme, the uniform scheme's colour (linear
+    // RGB), and per-region colours keyed by hierarchy path, inherited by children like the
+    // flags (linear RGB; presets write them "#rrggbb" under "regions").
+    ColorScheme colorScheme = ColorScheme::Scene;
+    Rgb uniformColor{0.70f, 0.62f, 0.50f};
+    std::map<std::string, Rgb> regionColors;
 
     // Per-region flags keyed by hierarchy path ("virion/capsid").
     std::map<std::string, RegionFlagOverrides> regionFlags;
+
+    // Structure files: shown atoms by gemmi selection, in the preset's order ("selections").
+    std::vector<StructureSelection> selections;
 
     // Named camera views (`semshade render --bookmark NAME`, the studio's view list).
     std::vector<CameraBookmark> bookmarks;
@@ -143,6 +187,10 @@ void applyQuality(Settings& s, Quality q);
 /// radius, half the bounce directions and shadow steps, blur radii scaled with the pixels
 /// (previewScale), so a preview blurs over the same area of the view as the full frame.
 Settings movingCameraSettings(const Settings& s);
+/// What a frame rendered at `pixelScale` image pixels per output pixel and axis renders
+/// (--supersample): blur radii and lod.pixels, given in output pixels, scaled by it, so the
+/// downsampled image has the look of the plain one.
+Settings pixelScaledSettings(const Settings& s, float pixelScale);
 /// Image extent of a preview of a `full`-pixel side: previewScale of it, at least 1.
 int previewExtent(const Settings& s, int full);
 Quality parseQuality(const std::string& name); ///< throws std::invalid_argument listing the names

@@ -4,6 +4,7 @@
 
 #include "shared/frame_layout.h"
 #include "shared/gbuffer_types.h"
+#include "shared/resolve_types.h"
 
 #include <stdexcept>
 
@@ -47,12 +48,23 @@ EffectState effectState(const Settings& s, const std::vector<uint32_t>& nodeFlag
         e.shadow = "no region casts shadow";
     else if (!receivesShadow)
         e.shadow = "no region receives shadow";
+    const auto draws = [](const OutlineLineSettings& l) { return l.width > 0.0f && l.opacity > 0.0f; };
+    if (!s.outlineEnabled)
+        e.outline = "outline.enabled is false";
+    else if (!draws(s.outlineBoundary) && !draws(s.outlineMolecule) && !draws(s.outlineCrease))
+        e.outline = "every outline width or opacity is 0";
+    else if (!(any & SEMSHADE_FLAG_OUTLINE))
+        e.outline = "no region has the outline flag";
+    if (s.fogMode == FogMode::Off)
+        e.fog = "fog.mode is off";
+    else if (!(s.fogStrength > 0.0f))
+        e.fog = "fog.strength is 0";
     return e;
 }
 
 FrameNodes::FrameNodes(cl::Context& ctx)
     : ctx_(ctx), gbuffer_(ctx), regions_(ctx), occlusion_(ctx), bounce_(ctx), shadow_(ctx), blur_(ctx),
-      composite_(ctx) {}
+      outline_(ctx), fog_(ctx), composite_(ctx) {}
 
 const std::string& FrameNodes::idleReason(const FrameSetup& f, int effect) {
     return effect == 0 ? f.off.occlusion : effect == 1 ? f.off.bounce : f.off.shadow;
@@ -76,7 +88,11 @@ void FrameNodes::declare(FrameGraph& g, FrameSetup& f) {
     }
     for (int e = 0; e < int(kEffects.size()); ++e)
         declareBlur(g, f, e);
+    declareOutline(g, f);
+    declareFog(g, f);
     declareComposite(g, f);
+    if (f.antialias) declareResolve(g, f);
+    declareDisplayLinear(g, f);
 }
 
 // --- G-buffer and regions: persistent, so refined frames after the first reuse them ------------
@@ -236,11 +252,14 @@ void FrameNodes::declareAccumulate(FrameGraph& g, FrameSetup& f, int effect) {
 void FrameNodes::declareBlur(FrameGraph& g, FrameSetup& f, int effect) {
     const Effect& e = kEffects[size_t(effect)];
     const std::string pass = std::string("blur-") + e.name, blurred = std::string(e.name) + "-blurred";
+    // Antialiased frames blur and composite this frame's own sample: the mean over jittered
+    // frames mixes neighbouring surfaces, which only the resolve's filter may do.
+    const std::string source = f.antialias ? std::string(e.name) + "-sample" : std::string(e.name);
     const int radius = blurRadius(f.settings, effect);
     if (radius == 0) {
         // Nothing to blur: the blurred name is the effect itself; the pass stays culled.
         g.addPass(
-            pass, [&](FrameGraph::Builder& b) { b.forward(blurred, b.read(e.name)); },
+            pass, [&, source](FrameGraph::Builder& b) { b.forward(blurred, b.read(source)); },
             [](const FrameGraph::Resources&) {}, "blur radius is 0");
         return;
     }
@@ -250,10 +269,10 @@ void FrameNodes::declareBlur(FrameGraph& g, FrameSetup& f, int effect) {
     auto ids = std::make_shared<Ids>();
     g.addPass(
         pass,
-        [&, ids, pass, blurred](FrameGraph::Builder& b) {
+        [&, ids, pass, blurred, source](FrameGraph::Builder& b) {
             b.read("depth");
             b.read("normal");
-            ids->src = b.read(e.name);
+            ids->src = b.read(source);
             ids->temp = b.create(pass + "-temp", {Element::Float, e.planes, 1});
             ids->dst = b.create(blurred, {Element::Float, e.planes, 1});
         },
@@ -296,12 +315,60 @@ void FrameNodes::declareUpload(FrameGraph& g, FrameSetup& f, const std::string& 
         });
 }
 
+// --- outlines and fog: overlays the composite lays over the shaded image ----------------------
+
+void FrameNodes::declareOutline(FrameGraph& g, FrameSetup& f) {
+    auto id = std::make_shared<FrameGraph::Id>(-1);
+    g.addPass(
+        OutlinePass::kName,
+        [&, id](FrameGraph::Builder& b) {
+            for (const char* n : {"depth", "instance-id", "region", "region-next", "flags"})
+                b.read(n);
+            *id = b.create("outline", {Element::Float, 4, 1});
+        },
+        [this, &f = f, id](const FrameGraph::Resources& r) {
+            OutlineFrame of = sceneDepthRange(f.scene, f.camera);
+            of.pixelScale = f.pixelScale;
+            // The region sets of the selection, whatever the shading mode (outlines are semantic
+            // in every mode); the atom level draws no boundaries.
+            const int atom = f.levels.atomLevel();
+            of.boundaryK = f.selection.levelK != atom;
+            of.boundaryK1 = f.selection.twoLevels() && f.selection.levelK1 != atom;
+            of.t = f.selection.twoLevels() ? f.selection.t : 0.0f;
+            const GBuffer gbuffer = gbufferView(r, f.size);
+            const RegionBuffers regions = regionsView(r);
+            FrameInputs in{gbuffer, regions};
+            in.view = f.view;
+            cl::Buffer dst = r.share(*id);
+            outline_.prepare(f.scene);
+            outline_.run(in, OutlinePass::params(f.settings, of, f.size, f.view), dst);
+        },
+        f.off.outline);
+}
+
+void FrameNodes::declareFog(FrameGraph& g, FrameSetup& f) {
+    auto id = std::make_shared<FrameGraph::Id>(-1);
+    g.addPass(
+        FogPass::kName,
+        [&, id](FrameGraph::Builder& b) {
+            b.read("depth");
+            b.read("instance-id");
+            *id = b.create("fog", {Element::Float, 1, 1});
+        },
+        [this, &f = f, id](const FrameGraph::Resources& r) {
+            const OutlineFrame of = sceneDepthRange(f.scene, f.camera);
+            cl::Buffer dst = r.share(*id);
+            fog_.run(gbufferView(r, f.size), FogPass::params(f.settings, of, f.size), dst);
+        },
+        f.off.fog);
+}
+
 // --- composite ---------------------------------------------------------------------------------
 
 void FrameNodes::declareComposite(FrameGraph& g, FrameSetup& f) {
     struct Ids {
         std::array<FrameGraph::Id, 3> effect{-1, -1, -1};
-        FrameGraph::Id composite = -1, display = -1;
+        FrameGraph::Id fog = -1, outline = -1, composite = -1, display = -1;
     };
     auto ids = std::make_shared<Ids>();
     g.addPass(
@@ -317,8 +384,11 @@ void FrameNodes::declareComposite(FrameGraph& g, FrameSetup& f) {
                 else if (idleReason(f, e).empty())
                     ids->effect[size_t(e)] = b.read(name + "-blurred");
             }
-            ids->composite = b.create("composite", {Element::Float, 3, 1});
-            ids->display = b.create("display", {Element::Uint, 1, 1});
+            if (f.off.fog.empty()) ids->fog = b.read("fog");
+            if (f.off.outline.empty()) ids->outline = b.read("outline");
+            // An antialiased frame's own image goes to the resolve, which writes the estimate.
+            ids->composite = b.create(f.antialias ? "composite-sample" : "composite", {Element::Float, 3, 1});
+            ids->display = b.create(f.antialias ? "display-sample" : "display", {Element::Uint, 1, 1});
         },
         [this, &f = f, ids](const FrameGraph::Resources& r) {
             CompositeInputs ci;
@@ -328,8 +398,65 @@ void FrameNodes::declareComposite(FrameGraph& g, FrameSetup& f) {
             ci.occlusion = in[0];
             ci.bounce = in[1];
             ci.shadow = in[2];
+            if (ids->fog >= 0) ci.fog = &r[ids->fog];
+            if (ids->outline >= 0) ci.outline = &r[ids->outline];
             cl::Buffer composite = r.share(ids->composite), display = r.share(ids->display);
             composite_.run(gbufferView(r, f.size), f.settings, ci, composite, display);
+        });
+}
+
+// --- antialiasing resolve (refined frames on a jittered grid) -----------------------------------
+
+void FrameNodes::declareResolve(FrameGraph& g, FrameSetup& f) {
+    struct Ids {
+        FrameGraph::Id sample = -1, instanceId = -1, sum = -1, composite = -1, display = -1;
+    };
+    auto ids = std::make_shared<Ids>();
+    g.addPass(
+        CompositePass::kResolveName,
+        [&, ids](FrameGraph::Builder& b) {
+            ids->sample = b.read("composite-sample");
+            ids->instanceId = b.read("instance-id");
+            ids->sum = b.create("resolve-sum", {Element::Float, int(SEMSHADE_RESOLVE_PLANES), 1},
+                                Lifetime::Persistent);
+            ids->composite = b.create("composite", {Element::Float, 3, 1});
+            ids->display = b.create("display", {Element::Uint, 1, 1});
+        },
+        [this, &f = f, ids](const FrameGraph::Resources& r) {
+            ResolveFrame frame;
+            frame.jitterX = f.camera.pixelJitterX;
+            frame.jitterY = f.camera.pixelJitterY;
+            frame.frameIndex = f.frameIndex;
+            cl::Buffer sum = r.share(ids->sum), composite = r.share(ids->composite),
+                       display = r.share(ids->display);
+            composite_.resolve(f.size, f.settings, frame, r[ids->sample], r[ids->instanceId], sum, composite,
+                               display);
+        });
+}
+
+void FrameNodes::declareDisplayLinear(FrameGraph& g, FrameSetup& f) {
+    struct Ids {
+        FrameGraph::Id composite = -1, instanceId = -1, sum = -1, out = -1;
+    };
+    auto ids = std::make_shared<Ids>();
+    g.addPass(
+        CompositePass::kDisplayLinearName,
+        [&, ids](FrameGraph::Builder& b) {
+            if (f.antialias) {
+                ids->sum = b.read("resolve-sum");
+            } else {
+                ids->composite = b.read("composite");
+                ids->instanceId = b.read("instance-id");
+            }
+            ids->out = b.create("display-linear", {Element::Float, 4, 1});
+        },
+        [this, &f = f, ids](const FrameGraph::Resources& r) {
+            cl::Buffer out = r.share(ids->out);
+            if (ids->sum >= 0)
+                composite_.displayLinear(f.size, f.settings, nullptr, nullptr, &r[ids->sum], out);
+            else
+                composite_.displayLinear(f.size, f.settings, &r[ids->composite], &r[ids->instanceId], nullptr,
+                                         out);
         });
 }
 

@@ -10,7 +10,15 @@
 //             <effect> (with Welford's M2 in visibility-m2 and shadow-m2)
 //   blurs:    <effect>-blurred (a forward of <effect> when the blur radius is 0), via a
 //             transient <effect>-blur-temp
+//   overlays: outline (4 planes: premultiplied line colour, coverage) and fog (1 plane: amount)
 //   composite: composite (linear HDR) and display (packed sRGB)
+//   antialiased refined frames (FrameSetup::antialias): the effects' blurs read
+//             <effect>-sample (this frame's, on this frame's jittered grid), the composite
+//             writes composite-sample and display-sample, and resolve folds them into the
+//             persistent resolve-sum and writes composite and display (the filtered
+//             estimate); the means <effect> are then AOVs only (culled unless requested)
+//   display-linear: the display image in float with coverage alpha, from the composite or
+//             the resolve's sums (for deep and transparent outputs; culled unless requested)
 #pragma once
 
 #include "graph/FrameGraph.hpp"
@@ -21,6 +29,7 @@
 #include "passes/GBufferPass.hpp"
 #include "passes/LabelRegionsPass.hpp"
 #include "passes/OcclusionPass.hpp"
+#include "passes/OutlinePass.hpp"
 #include "passes/ShadowMarchPass.hpp"
 #include "preset/Settings.hpp"
 #include "scene/RegionLevels.hpp"
@@ -34,7 +43,7 @@ namespace semshade {
 
 /// Why each effect contributes nothing with the frame's settings (empty: it is on).
 struct EffectState {
-    std::string occlusion, bounce, shadow;
+    std::string occlusion, bounce, shadow, outline, fog;
 };
 EffectState effectState(const Settings& s, const std::vector<uint32_t>& nodeFlags);
 
@@ -56,6 +65,12 @@ struct FrameSetup {
     uint32_t frameIndex = 0;
     bool accumulate = false; ///< a refined frame: effects fold into persistent means
     bool reuse = false;      ///< refined frame > 0: the G-buffer and regions are still in place
+    /// A refined frame on a jittered pixel grid (camera.pixelJitterX/Y): the final image
+    /// accumulates through the resolve pass; nothing of the previous frame's G-buffer is reused.
+    bool antialias = false;
+    /// Image pixels per display pixel and axis (--supersample N renders N× and downsamples):
+    /// line widths and radii given in display pixels scale by it.
+    float pixelScale = 1.0f;
     EffectState off;
     /// Resources the caller provides as images (unpadded, interleaved): their producers are
     /// replaced by an upload (benches composite a reference's occlusion over the G-buffer).
@@ -94,7 +109,11 @@ class FrameNodes {
     void declareAccumulate(FrameGraph& g, FrameSetup& f, int effect);
     void declareBlur(FrameGraph& g, FrameSetup& f, int effect);
     void declareUpload(FrameGraph& g, FrameSetup& f, const std::string& name, int planes);
+    void declareOutline(FrameGraph& g, FrameSetup& f);
+    void declareFog(FrameGraph& g, FrameSetup& f);
     void declareComposite(FrameGraph& g, FrameSetup& f);
+    void declareResolve(FrameGraph& g, FrameSetup& f);
+    void declareDisplayLinear(FrameGraph& g, FrameSetup& f);
     void readGBuffer(FrameGraph::Builder& b);
     void readRegions(FrameGraph::Builder& b);
     GBuffer gbufferView(const FrameGraph::Resources& r, const FrameSize& size) const;
@@ -116,6 +135,8 @@ class FrameNodes {
     BouncePass bounce_;
     ShadowMarchPass shadow_;
     BilateralBlurPass blur_;
+    OutlinePass outline_;
+    FogPass fog_;
     CompositePass composite_;
     GBufferIds gb_{};
     RegionIds rg_{};

@@ -9,11 +9,13 @@
 #include "io/Srgb.hpp"
 #include "passes/GBufferPass.hpp"
 #include "preset/Settings.hpp"
+#include "scene/MultiscaleColors.hpp"
 #include "scene/RegionLevels.hpp"
 #include "shared/view.h"
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -66,6 +68,9 @@ class Renderer {
     void setSettings(const Settings& settings);
     const Settings& settings() const { return settings_; }
     const std::vector<std::string>& unknownRegionPaths() const { return unknownPaths_; }
+    /// Paths of region colours (Settings::regionColors) that name no node; their colours are
+    /// not used (the CLI refuses them).
+    const std::vector<std::string>& unknownColorPaths() const { return unknownColorPaths_; }
     const RegionLevels& levels() const { return *levels_; }
 
     /// Renders what `aovs` (names from aovNames()) and the final image need; culls the rest.
@@ -86,6 +91,11 @@ class Renderer {
     /// leaves of independent per-pixel noise, Σ w² / (Σ w)² of the 1-D Gaussian taps (squared
     /// for 2-D, then the root: the same ratio); bilateral weights near edges keep more noise
     /// than this. Converged when N ≥ maxFrames, or N ≥ minFrames and blurredError ≤ tolerance.
+    /// With settings().antialias, frame n also moves the pixel grid by semshade_pixel_jitter(n)
+    /// (shared/sampling.h; frame 0 unmoved), renders every pass on that grid, and the
+    /// composite and display are the resolve's filtered mean over frames (kernels/resolve.cl);
+    /// the effects' means are then AOVs only, and both errors are the RMS standard error of
+    /// each pixel's own display luminance (edges included: jitter varies them most).
     /// Once converged, further calls render nothing and return the last stats.
     FrameStats refine(const Camera& camera, const FrameSize& size, const std::vector<std::string>& aovs = {},
                       const ProgressiveOptions& options = {});
@@ -102,16 +112,26 @@ class Renderer {
     /// The atom level still draws atoms only.
     void setLodForceLevel(int level) { lodForceLevel_ = level; }
     cl::Context& context() { return ctx_; }
+    /// Image pixels per output pixel and axis (--supersample N: the frame is N× the output
+    /// and is downsampled after): frames render pixelScaledSettings() and pass the scale on
+    /// (FrameSetup::pixelScale). Restarts refinement when it changes.
+    void setPixelScale(float scale);
+    float pixelScale() const { return pixelScale_; }
     /// Device bytes the frame graph holds now (culled passes hold none).
     size_t deviceBytes() const { return graph_.heldBytes(); }
 
   private:
+    /// Region colours, the scheme's colours for the G-buffer, the multiscale tables.
+    void updateColors(const Settings& settings);
     /// accumulate: frame `frameIndex` of the running estimate (see refine()).
     FrameStats renderFrame(const Camera& camera, const FrameSize& size, const std::vector<std::string>& aovs,
                            uint32_t frameIndex, bool accumulate,
                            const std::map<std::string, io::Image>& uploads);
     /// Raw and blurred error estimates (see refine()) after `frames` frames.
     std::pair<double, double> accumulatedError(int frames, bool occlusionRan, bool shadowRan);
+    /// The same for an antialiased estimate: from the resolve's Welford M2 of each pixel's
+    /// own display luminance, over pixels some frame saw a surface in.
+    std::pair<double, double> resolvedError(int frames);
 
     cl::Context& ctx_;
     const Scene& scene_;
@@ -119,7 +139,15 @@ class Renderer {
     std::unique_ptr<RegionLevels> levels_;
     std::vector<uint32_t> nodeFlags_;
     std::vector<std::string> unknownPaths_;
+    // Colours: per-node region colours, the multiscale tables (multiscale scheme only) and
+    // the per-instance colours they give a frame.
+    std::vector<std::optional<PackedColor>> regionColors_;
+    std::vector<std::string> unknownColorPaths_;
+    bool colorsAssigned_ = false;
+    std::unique_ptr<MultiscaleColors> multiscale_;
+    std::vector<PackedColor> frameColors_;
     int lodForceLevel_ = -1;
+    float pixelScale_ = 1.0f;
     std::unique_ptr<FrameNodes> nodes_;
     FrameGraph graph_;
 

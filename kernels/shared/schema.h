@@ -29,6 +29,19 @@
     X(Reinhard, REINHARD, "reinhard")                                                                        \
     X(Linear, LINEAR, "linear")
 
+/* Colour schemes (host only: core/scene/ColorSchemes.cpp), in enum order:
+ * X(Enumerator, "preset name", "help"). `scene` keeps the colours the scene carries. */
+#define SEMSHADE_COLOR_SCHEMES(X)                                                                            \
+    X(Scene, "scene", "the scene's own colours (structure files: by chain)")                                 \
+    X(Hierarchy, "hierarchy", "a Goodsell-like pastel per compartment")                                      \
+    X(Chain, "chain", "a colour-blind-safe colour per molecule template (a structure file's chain)")         \
+    X(Entity, "entity", "a colour-blind-safe colour per depth-1 compartment (a structure file's entity)")    \
+    X(Element, "element", "CPK/Jmol colours by element")                                                     \
+    X(Residue, "residue", "by residue class (hydrophobic, polar, acidic, basic, purine, pyrimidine, water)") \
+    X(Uniform, "uniform", "every atom color.uniform (--color)")                                              \
+    X(Multiscale, "multiscale",                                                                              \
+      "Chameleon: hue from the coarse level, lightness and chroma split among the children as you zoom")
+
 /* Quality levels (host only), in enum order, with what applyQuality sets:
  * X(Enumerator, "name", samples, bounceSamples, shadowSteps, occlusionBlur, bounceBlur, shadowBlur).
  * Chosen from `semshade bench accuracy` at 640x360 on the idle machine (README "Accuracy"):
@@ -44,14 +57,16 @@
 
 /* Per-compartment flags, in preset and UI order: X(Enumerator, KERNEL_SUFFIX, field of
  * RegionFlagOverrides, "preset key", "UI label", "column label", bit). VISIBLE is host only:
- * GBufferPass draws no instance of a compartment without it, so it is never in a pixel's flags. */
+ * GBufferPass draws no instance of a compartment without it, so it is never in a pixel's flags.
+ * OUTLINE: the outline pass draws this region's silhouette and creases (kernels/outline.cl). */
 #define SEMSHADE_REGION_FLAGS(X)                                                                             \
     X(CastsOcclusion, CASTS_OCCLUSION, castsOcclusion, "casts_occlusion", "casts occlusion", "CO", 8u)       \
     X(ReceivesOcclusion, RECEIVES_OCCLUSION, receivesOcclusion, "receives_occlusion", "receives occlusion",  \
       "RO", 1u)                                                                                              \
     X(CastsShadow, CASTS_SHADOW, castsShadow, "casts_shadow", "casts shadow", "CS", 4u)                      \
     X(ReceivesShadow, RECEIVES_SHADOW, receivesShadow, "receives_shadow", "receives shadow", "RS", 2u)       \
-    X(Visible, VISIBLE, visible, "visible", "visible", "V", 16u)
+    X(Visible, VISIBLE, visible, "visible", "visible", "V", 16u)                                             \
+    X(Outline, OUTLINE, outline, "outline", "outline", "OL", 32u)
 
 #define SEMSHADE_X_MODE_CONSTANT(e, K, name, help) SEMSHADE_MODE_##K,
 SEMSHADE_CONSTANTS{SEMSHADE_SHADING_MODES(SEMSHADE_X_MODE_CONSTANT)};
@@ -69,6 +84,21 @@ SEMSHADE_CONSTANTS{SEMSHADE_REGION_FLAGS(SEMSHADE_X_FLAG_CONSTANT)};
 #define SEMSHADE_X_FLAG_OR(e, K, field, key, label, column, bit) | bit
 SEMSHADE_CONSTANTS{SEMSHADE_ALL_REGION_FLAGS = 0u SEMSHADE_REGION_FLAGS(SEMSHADE_X_FLAG_OR)};
 #undef SEMSHADE_X_FLAG_OR
+
+/* Depth cueing (fog) curves, in enum order: X(Enumerator, KERNEL_SUFFIX, "preset name"). */
+#define SEMSHADE_FOG_MODES(X)                                                                                \
+    X(Off, OFF, "off")                                                                                       \
+    X(Linear, LINEAR, "linear")                                                                              \
+    X(Exponential, EXPONENTIAL, "exponential")
+
+/* What fog.start and fog.end measure (host only): X(Enumerator, "preset name"). */
+#define SEMSHADE_FOG_UNITS(X)                                                                                \
+    X(Scene, "scene")                                                                                        \
+    X(Angstrom, "angstrom")
+
+#define SEMSHADE_X_FOG_CONSTANT(e, K, name) SEMSHADE_FOG_##K,
+SEMSHADE_CONSTANTS{SEMSHADE_FOG_MODES(SEMSHADE_X_FOG_CONSTANT)};
+#undef SEMSHADE_X_FOG_CONSTANT
 
 /* Scene-spec parameters (host only: core/scene/BuiltinScenes.cpp), per kind of scene, in the
  * order `--scene` help lists them: X(SceneRequest kind, "key", "value name", min, max, "help"); the value
@@ -91,5 +121,8 @@ SEMSHADE_CONSTANTS{SEMSHADE_ALL_REGION_FLAGS = 0u SEMSHADE_REGION_FLAGS(SEMSHADE
 /* The region "level" the host passes for the atom level: the kernel then hashes instance and
  * atom into a region of its own per atom (shared/regions.h). */
 #define SEMSHADE_ATOM_LEVEL 0xffffffffu
+/* The region "level" the host passes for the residue level of structure files: the kernel
+ * hashes instance and the atom's residue (a per-atom table beside the atoms) instead. */
+#define SEMSHADE_RESIDUE_LEVEL 0xfffffffeu
 
 #endif
