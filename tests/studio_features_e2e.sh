@@ -73,8 +73,8 @@ wait_for '^studio: saved ' 30 || fail "Ctrl+S did not save"
 cp "$tmp/edit.json" "$tmp/baseline.json"
 import -window root "$tmp/before.png"
 
-# Visibility: the V box of virion/capsid (hierarchy row 4).
-click 309 155
+# Visibility: the V box of virion/capsid (hierarchy row 4; V is the fifth of six flag columns).
+click 281 155
 wait_for '^studio: edit visible off: virion/capsid' 10 || fail "clicking capsid's V box did not hide it"
 wait_for '^studio: frame 2 .*converged' 300 || fail "no converged frame after hiding the capsid"
 xdotool mousemove 5 990

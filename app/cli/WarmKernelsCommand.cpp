@@ -8,7 +8,8 @@
 // calls "smallgrid", is compiled apart). So this renders frames that launch every kernel with
 // the grids renders use: 1280x720 (the default size) of a synthetic scene with more than 65536
 // G-buffer chunks (builtin:hiv has ~70,000 visible) and of a small one (structures, tests),
-// at one and at two blended region levels, refined for two frames (the accumulate kernels).
+// at one and at two blended region levels, with outlines and fog, refined for two frames with and
+// without antialiasing (the resolve and the accumulate kernels).
 #include "CliProgress.hpp"
 #include "CliUtil.hpp"
 #include "Commands.hpp"
@@ -63,11 +64,23 @@ int runWarmKernels(const WarmOptions& o) {
             collect();
         }
         if (scene == &small) continue;
+        // The passes a default frame culls: outlines and fog, and the linear display image.
+        Settings s = renderer.settings();
+        s.outlineEnabled = true;
+        s.fogMode = FogMode::Linear;
+        renderer.setSettings(s);
+        renderer.render(framing, size, {"display-linear"});
+        collect();
+        // Refined frames, antialiased (the resolve kernels) and not (the effects' accumulators).
         ProgressiveOptions refine;
         refine.maxFrames = refine.minFrames = 2;
-        for (int frame = 0; frame < 2; ++frame) {
-            renderer.refine(framing, size, {}, refine);
-            collect();
+        for (const bool antialias : {true, false}) {
+            s.antialias = antialias;
+            renderer.setSettings(s);
+            for (int frame = 0; frame < 2; ++frame) {
+                renderer.refine(framing, size, {"display-linear"}, refine);
+                collect();
+            }
         }
     }
     // The roofline's programs (bench commands) are compiled; their launches are cheap to redo.
