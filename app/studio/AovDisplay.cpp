@@ -1,6 +1,7 @@
 // Buffer display for the inspector (AovDisplay.hpp): any AOV to 8-bit RGBA, raw values under a pixel.
 #include "AovDisplay.hpp"
 
+#include "io/Resample.hpp"
 #include "render/Renderer.hpp"
 #include "shared/gbuffer_types.h"
 
@@ -140,31 +141,8 @@ std::string probeText(const io::Image& img, int x, int y) {
 
 io::Image shrinkNearest(const io::Image& image, int width) {
     if (width <= 0 || image.width <= width) return image;
-    io::Image out;
-    out.width = width;
-    out.height = std::max(1, int(std::lround(double(image.height) * width / image.width)));
-    out.channels = image.channels;
-    out.isUint = image.isUint;
-    const size_t c = size_t(image.channelCount());
-    if (image.isUint)
-        out.uints.resize(out.pixelCount() * c);
-    else
-        out.floats.resize(out.pixelCount() * c);
-    for (int y = 0; y < out.height; ++y)
-        for (int x = 0; x < out.width; ++x) {
-            // Centre of the output pixel in the input.
-            const int sx = std::min(image.width - 1, int((x + 0.5) * image.width / out.width));
-            const int sy = std::min(image.height - 1, int((y + 0.5) * image.height / out.height));
-            const size_t from = (size_t(sy) * size_t(image.width) + size_t(sx)) * c;
-            const size_t to = (size_t(y) * size_t(out.width) + size_t(x)) * c;
-            for (size_t k = 0; k < c; ++k) {
-                if (image.isUint)
-                    out.uints[to + k] = image.uints[from + k];
-                else
-                    out.floats[to + k] = image.floats[from + k];
-            }
-        }
-    return out;
+    const int height = std::max(1, int(std::lround(double(image.height) * width / image.width)));
+    return io::resizeNearest(image, width, height);
 }
 
 } // namespace semshade::studio

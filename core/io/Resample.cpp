@@ -9,36 +9,6 @@
 #include <stdexcept>
 
 namespace semshade::io {
-namespace {
-
-Image nearest(const Image& src, int factor) {
-    Image out;
-    out.width = src.width / factor;
-    out.height = src.height / factor;
-    out.channels = src.channels;
-    out.isUint = src.isUint;
-    const size_t nc = size_t(src.channelCount());
-    if (src.isUint)
-        out.uints.resize(out.pixelCount() * nc);
-    else
-        out.floats.resize(out.pixelCount() * nc);
-    const int centre = factor / 2;
-    for (int y = 0; y < out.height; ++y)
-        for (int x = 0; x < out.width; ++x) {
-            const size_t from =
-                (size_t(y * factor + centre) * size_t(src.width) + size_t(x * factor + centre)) * nc;
-            const size_t to = (size_t(y) * size_t(out.width) + size_t(x)) * nc;
-            for (size_t c = 0; c < nc; ++c) {
-                if (src.isUint)
-                    out.uints[to + c] = src.uints[from + c];
-                else
-                    out.floats[to + c] = src.floats[from + c];
-            }
-        }
-    return out;
-}
-
-} // namespace
 
 Image downsample(const Image& src, int factor, SampleKind kind) {
     if (factor < 1 || src.width % factor != 0 || src.height % factor != 0)
@@ -46,7 +16,8 @@ Image downsample(const Image& src, int factor, SampleKind kind) {
                                     std::to_string(src.height) + " is not a multiple of " +
                                     std::to_string(factor));
     if (factor == 1) return src;
-    if (kind == SampleKind::Nearest || src.isUint) return nearest(src, factor);
+    if (kind == SampleKind::Nearest || src.isUint)
+        return resizeNearest(src, src.width / factor, src.height / factor);
     const int nc = src.channelCount();
     std::vector<float> values = src.floats;
     if (kind == SampleKind::SrgbEncoded)
@@ -68,6 +39,35 @@ Image downsample(const Image& src, int factor, SampleKind kind) {
         for (float& v : result.floats)
             v = linearToSrgb(std::clamp(v, 0.0f, 1.0f));
     return result;
+}
+
+Image resizeNearest(const Image& src, int width, int height) {
+    Image out;
+    out.width = width;
+    out.height = height;
+    out.channels = src.channels;
+    out.isUint = src.isUint;
+    const size_t nc = size_t(src.channelCount());
+    if (src.isUint)
+        out.uints.resize(out.pixelCount() * nc);
+    else
+        out.floats.resize(out.pixelCount() * nc);
+    for (int y = 0; y < out.height; ++y)
+        for (int x = 0; x < out.width; ++x) {
+            // The input pixel under the output pixel's centre (exact for a whole factor f:
+            // x·f + f/2, the block's centre sample).
+            const int sx = std::min(src.width - 1, int((x + 0.5) * src.width / out.width));
+            const int sy = std::min(src.height - 1, int((y + 0.5) * src.height / out.height));
+            const size_t from = (size_t(sy) * size_t(src.width) + size_t(sx)) * nc;
+            const size_t to = (size_t(y) * size_t(out.width) + size_t(x)) * nc;
+            for (size_t c = 0; c < nc; ++c) {
+                if (src.isUint)
+                    out.uints[to + c] = src.uints[from + c];
+                else
+                    out.floats[to + c] = src.floats[from + c];
+            }
+        }
+    return out;
 }
 
 } // namespace semshade::io

@@ -22,4 +22,9 @@ constexpr float kDownsampleFilterWidth = 3.0f;
 /// "blackman-harris" of kDownsampleFilterWidth; throws std::runtime_error if OIIO fails.
 Image downsample(const Image& src, int factor, SampleKind kind);
 
+/// `src` resized to width × height by taking, for each output pixel, the input pixel under its
+/// centre (no filtering, so ids stay ids). For a whole factor this is the sample at each block's
+/// centre, which downsample() uses for SampleKind::Nearest; the studio shrinks buffers with it.
+Image resizeNearest(const Image& src, int width, int height);
+
 } // namespace semshade::io
