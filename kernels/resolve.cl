@@ -23,9 +23,9 @@ static float shown(const SemshadeResolveParams* P, float hdr) {
 }
 
 __kernel void resolve(const SemshadeResolveParams P, __global const float* composite,
-                      __global const uint* instanceId, __global float* sum, __global const float* srgbEncode,
-                      __global const uchar* srgbBucket, __global float* outComposite,
-                      __global uint* display) {
+                      __global const uint* instanceId, __global const float* outline, const uint hasOutline,
+                      __global float* sum, __global const float* srgbEncode, __global const uchar* srgbBucket,
+                      __global float* outComposite, __global uint* display) {
     const uint i = get_global_id(0);
     const uint plane = P.plane;
     const int x = (int)(i % P.pitch), y = (int)(i / P.pitch);
@@ -48,7 +48,19 @@ __kernel void resolve(const SemshadeResolveParams P, __global const float* compo
             const float w = P.filterX[dx + 1] * P.filterY[dy + 1];
             const uint q = (uint)qy * P.pitch + (uint)qx;
             weight += w;
-            if (instanceId[q] == SEMSHADE_BACKGROUND) continue;
+            if (instanceId[q] == SEMSHADE_BACKGROUND) {
+                /* An outline drawn over the background (the outer side of a silhouette) covers
+                 * its share of the sample with the line's premultiplied colour (outline.cl); the
+                 * rest shows the background, as the composite shows it. */
+                const float line = hasOutline ? outline[q + 3u * plane] : 0.0f;
+                if (line <= 0.0f) continue;
+                coverage += w * line;
+                for (uint c = 0; c < 3u; ++c) {
+                    h[c] += w * outline[q + c * plane];
+                    d[c] += w * outline[q + c * plane];
+                }
+                continue;
+            }
             coverage += w;
             for (uint c = 0; c < 3u; ++c) {
                 const float v = composite[q + c * plane];
@@ -62,7 +74,7 @@ __kernel void resolve(const SemshadeResolveParams P, __global const float* compo
     const bool bg = instanceId[i] == SEMSHADE_BACKGROUND;
     float own[3];
     for (uint c = 0; c < 3u; ++c)
-        own[c] = bg ? P.background[c] : shown(&P, composite[i + c * plane]);
+        own[c] = bg ? composite[i + c * plane] : shown(&P, composite[i + c * plane]); /* bg: as shown */
     const float lum = 0.2126f * own[0] + 0.7152f * own[1] + 0.0722f * own[2];
 
     float total[SEMSHADE_RESOLVE_PLANES];
@@ -104,13 +116,16 @@ __kernel void resolve(const SemshadeResolveParams P, __global const float* compo
  * transparent background: 4 planes, linear display colour (background included, as the
  * packed display shows it) and alpha, the pixel's coverage. From one frame (coverage 0 or 1): */
 __kernel void display_linear_frame(const SemshadeResolveParams P, __global const float* composite,
-                                   __global const uint* instanceId, __global float* out) {
+                                   __global const uint* instanceId, __global const float* outline,
+                                   const uint hasOutline, __global float* out) {
     const uint i = get_global_id(0);
     const uint plane = P.plane;
     const bool bg = instanceId[i] == SEMSHADE_BACKGROUND;
+    /* A background pixel shows the background with any outline over it (the composite's value
+     * there, not tone mapped), and is covered as far as that line covers it. */
     for (uint c = 0; c < 3u; ++c)
-        out[i + c * plane] = bg ? P.background[c] : shown(&P, composite[i + c * plane]);
-    out[i + 3u * plane] = bg ? 0.0f : 1.0f;
+        out[i + c * plane] = bg ? composite[i + c * plane] : shown(&P, composite[i + c * plane]);
+    out[i + 3u * plane] = bg ? (hasOutline ? outline[i + 3u * plane] : 0.0f) : 1.0f;
 }
 
 /* … and from the antialiased estimate's sums (alpha: the filtered coverage). */

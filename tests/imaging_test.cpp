@@ -238,6 +238,44 @@ TEST(Imaging, TransparentEdgesCompositeLikeOpaqueRendersWithoutFringe) {
     EXPECT_LT(worst, 6.0 / 255.0);
 }
 
+// Outlines lie on the outer side of a silhouette, on background pixels: a transparent image must
+// keep them (alpha = the line's coverage there), single-frame and refined alike, so the image over
+// white or black is the opaque render with that background, lines included.
+TEST(Imaging, TransparentOutlinesOverTheBackgroundKeepTheirCoverage) {
+    TempDir dir;
+    const Scene scene = makeSpheresScene(400, 9);
+    for (const int frames : {1, 8}) {
+        Settings s;
+        s.samples = 8;
+        s.outlineEnabled = true;
+        s.outlineBoundary.width = 2.0f;
+        s.outlineBoundary.color = {0.0f, 0.0f, 0.0f};
+        s.outlineBoundary.opacity = 1.0f;
+        s.transparent = true;
+        renderTo(scene, s, dir.path / "t.png", frames);
+        s.transparent = false;
+        s.backgroundColor = {1.0f, 1.0f, 1.0f};
+        renderTo(scene, s, dir.path / "white.png", frames);
+        s.backgroundColor = {0.0f, 0.0f, 0.0f};
+        renderTo(scene, s, dir.path / "black.png", frames);
+        const io::Image t = io::readImage(dir.path / "t.png", true);
+        const io::Image white = io::readImage(dir.path / "white.png"),
+                        black = io::readImage(dir.path / "black.png");
+        ASSERT_EQ(t.channelCount(), 4);
+        double worst = 0.0;
+        for (size_t i = 0; i < t.pixelCount(); ++i) {
+            const double a = t.floats[i * 4 + 3];
+            for (int c = 0; c < 3; ++c) {
+                const double fg = io::srgbToLinear(double(t.floats[i * 4 + size_t(c)]));
+                worst = std::max(
+                    {worst, std::abs(io::linearToSrgb(a * fg + (1.0 - a)) - white.floats[i * 3 + size_t(c)]),
+                     std::abs(io::linearToSrgb(a * fg) - black.floats[i * 3 + size_t(c)])});
+            }
+        }
+        EXPECT_LT(worst, 6.0 / 255.0) << frames << " frame(s)";
+    }
+}
+
 TEST(Imaging, SupersampledStillIsFilteredAndHasTheOutputSize) {
     TempDir dir;
     const Scene scene = makeSpheresScene(400, 9);

@@ -121,12 +121,17 @@ void CompositePass::resolve(const FrameSize& size, const Settings& s, const Reso
     ensureBuffer(ctx_, outComposite, 3 * size.plane() * 4);
     ensureBuffer(ctx_, display, size.plane() * 4);
     cl_kernel k = ctx_.kernel("resolve.cl", "resolve");
-    cl::setArgs(k, P, composite, instanceId, sum, srgbEncode_, srgbBucket_, outComposite, display);
+    // Without an outline pass the kernel reads no line; any buffer stands in for the argument.
+    const cl::Buffer& outline = frame.outline ? *frame.outline : composite;
+    const cl_uint hasOutline = frame.outline ? 1u : 0u;
+    cl::setArgs(k, P, composite, instanceId, outline, hasOutline, sum, srgbEncode_, srgbBucket_, outComposite,
+                display);
     ctx_.launch(kResolveName, k, {size.plane(), 1}, {64, 1}, 1);
 }
 
 void CompositePass::displayLinear(const FrameSize& size, const Settings& s, const cl::Buffer* composite,
-                                  const cl::Buffer* instanceId, const cl::Buffer* sum, cl::Buffer& out) {
+                                  const cl::Buffer* instanceId, const cl::Buffer* sum,
+                                  const cl::Buffer* outline, cl::Buffer& out) {
     const SemshadeResolveParams P = resolveParams(size, s);
     ensureBuffer(ctx_, out, 4 * size.plane() * 4);
     cl_kernel k;
@@ -136,7 +141,8 @@ void CompositePass::displayLinear(const FrameSize& size, const Settings& s, cons
     } else {
         if (!composite || !instanceId) throw std::logic_error("displayLinear: no composite");
         k = ctx_.kernel("resolve.cl", "display_linear_frame");
-        cl::setArgs(k, P, *composite, *instanceId, out);
+        const cl_uint hasOutline = outline ? 1u : 0u;
+        cl::setArgs(k, P, *composite, *instanceId, outline ? *outline : *composite, hasOutline, out);
     }
     ctx_.launch(kDisplayLinearName, k, {size.plane(), 1}, {64, 1}, 1);
 }

@@ -30,6 +30,8 @@ std::array<float, 3> resolveFilterWeights(double jitter);
 struct ResolveFrame {
     double jitterX = 0.0, jitterY = 0.0; ///< pixels, the frame's Camera::pixelJitterX/Y
     uint32_t frameIndex = 0;             ///< 0 starts the sums
+    const cl::Buffer* outline =
+        nullptr; ///< the outline pass's 4 planes when it ran (lines over the background)
 };
 
 class CompositePass {
@@ -52,8 +54,11 @@ class CompositePass {
     /// The display image in float before its sRGB encode, with coverage alpha (4 planes,
     /// kernels/resolve.cl): from this frame's `composite` and `instanceId`, or, when `sum` is
     /// given, from an antialiased estimate's sums (then composite and instanceId are unused).
+    /// `outline` (the outline pass's planes, or null) gives background pixels under a line their
+    /// coverage.
     void displayLinear(const FrameSize& size, const Settings& s, const cl::Buffer* composite,
-                       const cl::Buffer* instanceId, const cl::Buffer* sum, cl::Buffer& out);
+                       const cl::Buffer* instanceId, const cl::Buffer* sum, const cl::Buffer* outline,
+                       cl::Buffer& out);
 
   private:
     SemshadeResolveParams resolveParams(const FrameSize& size, const Settings& s) const;

@@ -409,7 +409,7 @@ void FrameNodes::declareComposite(FrameGraph& g, FrameSetup& f) {
 
 void FrameNodes::declareResolve(FrameGraph& g, FrameSetup& f) {
     struct Ids {
-        FrameGraph::Id sample = -1, instanceId = -1, sum = -1, composite = -1, display = -1;
+        FrameGraph::Id sample = -1, instanceId = -1, outline = -1, sum = -1, composite = -1, display = -1;
     };
     auto ids = std::make_shared<Ids>();
     g.addPass(
@@ -417,6 +417,7 @@ void FrameNodes::declareResolve(FrameGraph& g, FrameSetup& f) {
         [&, ids](FrameGraph::Builder& b) {
             ids->sample = b.read("composite-sample");
             ids->instanceId = b.read("instance-id");
+            if (f.off.outline.empty()) ids->outline = b.read("outline");
             ids->sum = b.create("resolve-sum", {Element::Float, int(SEMSHADE_RESOLVE_PLANES), 1},
                                 Lifetime::Persistent);
             ids->composite = b.create("composite", {Element::Float, 3, 1});
@@ -427,6 +428,7 @@ void FrameNodes::declareResolve(FrameGraph& g, FrameSetup& f) {
             frame.jitterX = f.camera.pixelJitterX;
             frame.jitterY = f.camera.pixelJitterY;
             frame.frameIndex = f.frameIndex;
+            if (ids->outline >= 0) frame.outline = &r[ids->outline];
             cl::Buffer sum = r.share(ids->sum), composite = r.share(ids->composite),
                        display = r.share(ids->display);
             composite_.resolve(f.size, f.settings, frame, r[ids->sample], r[ids->instanceId], sum, composite,
@@ -436,7 +438,7 @@ void FrameNodes::declareResolve(FrameGraph& g, FrameSetup& f) {
 
 void FrameNodes::declareDisplayLinear(FrameGraph& g, FrameSetup& f) {
     struct Ids {
-        FrameGraph::Id composite = -1, instanceId = -1, sum = -1, out = -1;
+        FrameGraph::Id composite = -1, instanceId = -1, outline = -1, sum = -1, out = -1;
     };
     auto ids = std::make_shared<Ids>();
     g.addPass(
@@ -447,16 +449,17 @@ void FrameNodes::declareDisplayLinear(FrameGraph& g, FrameSetup& f) {
             } else {
                 ids->composite = b.read("composite");
                 ids->instanceId = b.read("instance-id");
+                if (f.off.outline.empty()) ids->outline = b.read("outline");
             }
             ids->out = b.create("display-linear", {Element::Float, 4, 1});
         },
         [this, &f = f, ids](const FrameGraph::Resources& r) {
             cl::Buffer out = r.share(ids->out);
             if (ids->sum >= 0)
-                composite_.displayLinear(f.size, f.settings, nullptr, nullptr, &r[ids->sum], out);
+                composite_.displayLinear(f.size, f.settings, nullptr, nullptr, &r[ids->sum], nullptr, out);
             else
                 composite_.displayLinear(f.size, f.settings, &r[ids->composite], &r[ids->instanceId], nullptr,
-                                         out);
+                                         ids->outline >= 0 ? &r[ids->outline] : nullptr, out);
         });
 }
 
