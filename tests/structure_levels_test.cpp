@@ -10,6 +10,7 @@
 #include "scene/SceneSource.hpp"
 #include "scene/StructureImport.hpp"
 #include "shared/regions.h"
+#include "support/ExpectOneLineError.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -62,18 +63,6 @@ size_t instancesIn(const Scene& s, const std::string& path) {
     for (const Instance& inst : s.instances)
         n += int(inst.node) == node;
     return n;
-}
-
-template <typename F> void expectOneLineError(F&& what, std::initializer_list<std::string> needles) {
-    try {
-        what();
-        ADD_FAILURE() << "no error; expected one naming " << *needles.begin();
-    } catch (const std::invalid_argument& e) {
-        const std::string msg = e.what();
-        EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
-        for (const std::string& n : needles)
-            EXPECT_NE(msg.find(n), std::string::npos) << "'" << n << "' not in: " << msg;
-    }
 }
 
 TEST(StructureLevels, HierarchyOf1tiiHasNamedEntitiesChainsResiduesAndAtoms) {
@@ -170,11 +159,11 @@ TEST(StructureLevels, BadSelectionsAreOneLineErrors) {
     ASSERT_TRUE(fs::exists(k1ubq)) << k1ubq;
     StructureImportOptions o;
     o.selections = {{"/*/Z", false, "--hide"}};
-    expectOneLineError([&] { importStructure(k1ubq, o); },
-                       {k1ubq, "--hide selection '/*/Z'", "matches no atom"});
+    test::expectOneLineError([&] { importStructure(k1ubq, o); },
+                             {k1ubq, "--hide selection '/*/Z'", "matches no atom"});
     o.selections = {{"/1/A/x-", false, "--hide"}};
-    expectOneLineError([&] { importStructure(k1ubq, o); }, {"--hide selection '/1/A/x-'"});
-    expectOneLineError(
+    test::expectOneLineError([&] { importStructure(k1ubq, o); }, {"--hide selection '/1/A/x-'"});
+    test::expectOneLineError(
         [&] {
             loadScene("builtin:sphere", nullptr, {{"water", true, "--show"}});
         },

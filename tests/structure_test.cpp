@@ -4,6 +4,7 @@
 #include "render/Renderer.hpp"
 #include "scene/SceneSource.hpp"
 #include "scene/StructureImport.hpp"
+#include "support/ExpectOneLineError.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -76,19 +77,6 @@ StructureImportOptions allAtoms() {
 
 glm::dvec3 worldAtom(const Scene& s, const Instance& inst, size_t atom) {
     return inst.position + inst.rotation * glm::dvec3(glm::vec3(s.templates[inst.templateIndex].atoms[atom]));
-}
-
-/// Expects `what` to throw std::invalid_argument with a one-line message holding every needle.
-template <typename F> void expectError(F&& what, std::initializer_list<std::string> needles) {
-    try {
-        what();
-        ADD_FAILURE() << "no error; expected one naming " << *needles.begin();
-    } catch (const std::invalid_argument& e) {
-        const std::string msg = e.what();
-        EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
-        for (const std::string& n : needles)
-            EXPECT_NE(msg.find(n), std::string::npos) << "'" << n << "' not in: " << msg;
-    }
 }
 
 /// The asymmetric unit: counts, hierarchy and coordinates equal gemmi's reading of the file.
@@ -250,9 +238,11 @@ TEST(StructureImport, ModelParameterPicksTheNthModel) {
     EXPECT_NEAR(b.x, st.models[1].chains[0].residues[0].atoms[0].pos.x, 1e-3);
     EXPECT_GT(glm::length(a - b), 1e-3); // NMR models differ
     const std::string past = std::string(k1d3z) + "?model=" + std::to_string(st.models.size() + 1);
-    expectError([&] { loadScene(past); }, {k1d3z, "model=" + std::to_string(st.models.size() + 1)});
-    expectError([&] { loadScene(std::string(k1d3z) + "?model=zero"); }, {k1d3z, "model"});
-    expectError([&] { loadScene(std::string(k1d3z) + "?frame=1"); }, {k1d3z, "frame", "model, assembly"});
+    test::expectOneLineError([&] { loadScene(past); },
+                             {k1d3z, "model=" + std::to_string(st.models.size() + 1)});
+    test::expectOneLineError([&] { loadScene(std::string(k1d3z) + "?model=zero"); }, {k1d3z, "model"});
+    test::expectOneLineError([&] { loadScene(std::string(k1d3z) + "?frame=1"); },
+                             {k1d3z, "frame", "model, assembly"});
 }
 
 /// Expands assembly `id` and compares with gemmi::make_assembly.
@@ -287,7 +277,8 @@ TEST(StructureImport, AssembliesMatchGemmiExpansion) {
     checkAssembly(k4jsv, 2); // chains A, C
     checkAssembly(k6yfy, 1); // mmCIF _pdbx_struct_assembly_gen over label_asym_ids
     checkAssembly(k6zu5, 1); // a large ribosome, 244 label_asym_ids in one generator
-    expectError([&] { loadScene(std::string(k4jsv) + "?assembly=9"); }, {k4jsv, "no assembly 9", "1, 2"});
+    test::expectOneLineError([&] { loadScene(std::string(k4jsv) + "?assembly=9"); },
+                             {k4jsv, "no assembly 9", "1, 2"});
 }
 
 // A two-operator assembly: one template, two rigid copies (identity and 180° about z + shift).
@@ -361,26 +352,26 @@ TEST(StructureImport, MmcifAssemblyOperatorsBecomeInstancesSharingATemplate) {
 TEST(StructureImport, BadFilesAreRejectedNamingTheFile) {
     const fs::path dir = tempDir();
     const std::string missing = (dir / "missing.pdb").string();
-    expectError([&] { loadScene(missing); }, {missing, "no such file"});
+    test::expectOneLineError([&] { loadScene(missing); }, {missing, "no such file"});
     const std::string garbageCif =
         writeText("garbage.cif", std::string("\x01\x02\xff\xfe data_ loop_ \"\n\0\0", 18));
-    expectError([&] { loadScene(garbageCif); }, {garbageCif});
+    test::expectOneLineError([&] { loadScene(garbageCif); }, {garbageCif});
     const std::string textPdb = writeText("text.pdb", "this is not a structure\nATOM\n");
-    expectError([&] { loadScene(textPdb); }, {textPdb});
+    test::expectOneLineError([&] { loadScene(textPdb); }, {textPdb});
     const std::string noAtomsCif = writeText("empty.cif", "data_EMPTY\n_entry.id EMPTY\n");
-    expectError([&] { loadScene(noAtomsCif); }, {noAtomsCif});
+    test::expectOneLineError([&] { loadScene(noAtomsCif); }, {noAtomsCif});
     std::string nan = kTwoCopies;
     nan.replace(nan.find("1.0 2.0 3.0"), 11, "1.0 ? 3.0");
     const std::string nanCif = writeText("nan.cif", nan);
-    expectError([&] { loadScene(nanCif); }, {nanCif, "non-finite"});
+    test::expectOneLineError([&] { loadScene(nanCif); }, {nanCif, "non-finite"});
     const std::string badGz = writeText("bad.pdb.gz", "not gzip at all");
-    expectError([&] { loadScene(badGz); }, {badGz});
+    test::expectOneLineError([&] { loadScene(badGz); }, {badGz});
     std::string unclosed = "data_X\nloop_\n_atom_site.id\n_atom_site.Cartn_x\n1 'unterminated\n";
     const std::string brokenCif = writeText("broken.cif", unclosed);
-    expectError([&] { loadScene(brokenCif); }, {brokenCif, "line"});
+    test::expectOneLineError([&] { loadScene(brokenCif); }, {brokenCif, "line"});
     const std::string dirCif = (dir / "folder.cif").string();
     fs::create_directories(dirCif);
-    expectError([&] { loadScene(dirCif); }, {dirCif});
+    test::expectOneLineError([&] { loadScene(dirCif); }, {dirCif});
 }
 
 TEST(StructureImport, SceneFileStructureTemplatesReadChains) {
@@ -411,7 +402,7 @@ TEST(StructureImport, SceneFileStructureTemplatesReadChains) {
         writeText("bad-chain.json", std::string(R"({"version": 1, "compartments": [{"name": "c"}],
  "templates": [{"name": "t", "structure": {"path": ")") +
                                         k4jsv + R"(", "chains": ["Q"]}}], "instances": []})");
-    expectError([&] { loadScene(bad); }, {bad, "/templates/0/structure", "no chain 'Q'", k4jsv});
+    test::expectOneLineError([&] { loadScene(bad); }, {bad, "/templates/0/structure", "no chain 'Q'", k4jsv});
 }
 
 TEST(StructureImport, UbiquitinRendersThroughTheRenderer) {
